@@ -1,0 +1,80 @@
+cmake_minimum_required(VERSION 3.22)
+project(cadapt VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Composite adaptive control of robot manipulators with online friction estimation")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CADAPT_BUILD_TESTS "Build the test suite" ON)
+option(CADAPT_BUILD_BENCHMARKS "Build the benchmarks (Google Benchmark)" ON)
+option(CADAPT_WERROR "Treat warnings as errors" OFF)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+
+# Warnings in one place.
+add_library(cadapt_warnings INTERFACE)
+target_compile_options(cadapt_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${CADAPT_WERROR}>:-Werror>)
+
+# The library.
+add_library(cadapt
+  src/two_link_arm.cpp
+  src/trajectory.cpp
+  src/friction.cpp
+  src/sensors.cpp
+  src/plant.cpp
+  src/controller.cpp
+  src/config.cpp
+  src/simulation.cpp)
+add_library(cadapt::cadapt ALIAS cadapt)
+target_include_directories(cadapt PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(cadapt PUBLIC Eigen3::Eigen PRIVATE yaml-cpp fmt::fmt cadapt_warnings)
+set_target_properties(cadapt PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The command-line program (uses the library like any user).
+add_executable(cadapt_cli apps/cadapt/main.cpp apps/cadapt/figures.cpp apps/cadapt/output.cpp)
+set_target_properties(cadapt_cli PROPERTIES OUTPUT_NAME cadapt)
+target_link_libraries(cadapt_cli PRIVATE cadapt fmt::fmt CLI11::CLI11 cadapt_warnings)
+target_compile_definitions(cadapt_cli PRIVATE
+  CADAPT_VERSION="${PROJECT_VERSION}"
+  CADAPT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+if(CADAPT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CADAPT_BUILD_BENCHMARKS)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  else()
+    message(STATUS "Google Benchmark not found: benchmarks are not built")
+  endif()
+endif()
+
+# Installation with an exported package (find_package(cadapt) in a consumer).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS cadapt cadapt_warnings EXPORT cadaptTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS cadapt_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/cadapt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT cadaptTargets NAMESPACE cadapt:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cadapt)
+configure_package_config_file(cmake/cadaptConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/cadaptConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cadapt)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/cadaptConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cadaptConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/cadaptConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cadapt)

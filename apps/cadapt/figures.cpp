@@ -1,0 +1,128 @@
+#include "figures.hpp"
+
+#include <cstdlib>
+#include <fmt/format.h>
+#include <fstream>
+
+namespace fs = std::filesystem;
+
+namespace cadapt::app {
+namespace {
+
+struct Figure {
+  std::string file;   // without extension
+  std::string title;  // the paper's caption
+  std::string ylabel;
+  std::string plot;   // gnuplot plot clause
+};
+
+std::vector<Figure> paper_figures(const Metrics& m) {
+  std::vector<Figure> f;
+  const char* data = "'../log.csv'";
+  for (int j = 1; j <= 2; ++j) {
+    f.push_back({fmt::format("fig{:02d}_position_q{}", 3 + j, j),
+                 fmt::format("Figure {}. Angular position for joint {}", 3 + j, j),
+                 fmt::format("q_{} [rad]", j),
+                 fmt::format("{0} every 5 using \"t\":\"qd{1}\" with lines lw 2 dt 2 lc rgb '#d62728' "
+                             "title 'desired q_{{d{1}}}', {0} every 5 using \"t\":\"q{1}\" with "
+                             "lines lw 1.5 lc rgb '#1f77b4' title 'q_{1}'",
+                             data, j)});
+  }
+  for (int j = 1; j <= 2; ++j) {
+    f.push_back({fmt::format("fig{:02d}_error_q{}", 5 + j, j),
+                 fmt::format("Figure {}. Angular position error for joint {}", 5 + j, j),
+                 fmt::format("q̃_{} = q_{} − q_{{d{}}} [mrad]", j, j, j),
+                 fmt::format("{0} every 2 using \"t\":(1000*(column(\"q{1}\")-column(\"qd{1}\"))) "
+                             "with lines lw 1 lc rgb '#1f77b4' title 'q̃_{1}'",
+                             data, j)});
+  }
+  for (int j = 1; j <= 2; ++j) {
+    f.push_back({fmt::format("fig{:02d}_torque_tau{}", 7 + j, j),
+                 fmt::format("Figure {}. Torque applied at joint {}", 7 + j, j),
+                 fmt::format("τ_{} [N·m]", j),
+                 fmt::format("{0} every 2 using \"t\":\"tau{1}\" with lines lw 1 lc rgb '#1f77b4' "
+                             "title 'τ_{1}'",
+                             data, j)});
+  }
+  const char* units[] = {"kg·m²", "kg·m", "kg·m²", "kg·m"};
+  for (int i = 1; i <= 4; ++i) {
+    const double truth = m.theta_true.size() >= 4 ? m.theta_true[i - 1] : 0.0;
+    f.push_back({fmt::format("fig{:02d}_theta{}", 9 + i, i),
+                 fmt::format("Figure {}. Evolution of the estimated parameter θ_{}", 9 + i, i),
+                 fmt::format("θ_{} [{}]", i, units[i - 1]),
+                 fmt::format("{0} every 5 using \"t\":\"theta{1}\" with lines lw 1.5 lc rgb "
+                             "'#1f77b4' title 'estimate θ̂_{1}', {2} with lines lw 2 dt 2 lc rgb "
+                             "'#d62728' title 'θ_{1}* = {2:.6g}'",
+                             data, i, truth)});
+  }
+  f.push_back({"fig14_coulomb", "Figure 14. Estimated Coulomb-like friction coefficients f_C1, f_C2",
+               "f_C [N·m]",
+               fmt::format("{0} every 5 using \"t\":\"fc1\" with lines lw 1.5 lc rgb '#1f77b4' "
+                           "title 'f̂_{{C1}}', {0} every 5 using \"t\":\"fc_true1\" with lines lw 2 "
+                           "dt 2 lc rgb '#1f77b4' title 'truth, joint 1 (mean of F_{{C+}}, "
+                           "F_{{C−}})', {0} every 5 using \"t\":\"fc2\" with lines lw 1.5 lc rgb "
+                           "'#ff7f0e' title 'f̂_{{C2}}', {0} every 5 using \"t\":\"fc_true2\" with "
+                           "lines lw 2 dt 2 lc rgb '#ff7f0e' title 'truth, joint 2'",
+                           data)});
+  f.push_back({"fig15_viscous", "Figure 15. Estimated viscous-like friction coefficients f_v1, f_v2",
+               "f_v [N·m·s/rad]",
+               fmt::format("{0} every 5 using \"t\":\"fv1\" with lines lw 1.5 lc rgb '#1f77b4' "
+                           "title 'f̂_{{v1}}', {0} every 5 using \"t\":\"fv_true1\" with lines lw 2 "
+                           "dt 2 lc rgb '#1f77b4' title 'truth, joint 1', {0} every 5 using "
+                           "\"t\":\"fv2\" with lines lw 1.5 lc rgb '#ff7f0e' title 'f̂_{{v2}}', "
+                           "{0} every 5 using \"t\":\"fv_true2\" with lines lw 2 dt 2 lc rgb "
+                           "'#ff7f0e' title 'truth, joint 2'",
+                           data)});
+  return f;
+}
+
+}  // namespace
+
+bool render_figures(const fs::path& dir, const Metrics& metrics, std::string& message) {
+  const fs::path fig_dir = dir / "figures";
+  fs::create_directories(fig_dir);
+  const fs::path script = fig_dir / "figures.gp";
+  {
+    std::ofstream gp(script);
+    gp << "# Figures 4-15 of the paper for this run. Re-render with: cd figures && gnuplot "
+          "figures.gp\n"
+          "set datafile separator ','\n"
+          "set grid lc rgb '#dddddd'\n"
+          "set key top right box opaque\n"
+          "set xlabel 't [s]'\n"
+          "set encoding utf8\n";
+    const auto figs = paper_figures(metrics);
+    for (const char* ext : {"png", "svg"}) {
+      if (std::string(ext) == "png") {
+        gp << "set terminal pngcairo size 1000,520 enhanced font 'DejaVu Sans,11'\n";
+      } else {
+        gp << "set terminal svg size 1000,520 enhanced dynamic font 'DejaVu Sans,11'\n";
+      }
+      for (const auto& f : figs) {
+        // Estimates converge from below: keep the key out of their way.
+        const bool estimate = f.file.find("theta") != std::string::npos ||
+                              f.file.find("coulomb") != std::string::npos ||
+                              f.file.find("viscous") != std::string::npos;
+        gp << fmt::format("set output '{}.{}'\nset title \"{}\" noenhanced\nset ylabel \"{}\"\n"
+                          "set key {} right box opaque\nplot {}\n",
+                          f.file, ext, f.title, f.ylabel, estimate ? "bottom" : "top", f.plot);
+      }
+    }
+    gp << "set output\n";
+  }
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
+    message = "gnuplot not found: figures skipped (install it: apt-get install gnuplot-nox; then "
+              "cd " + fig_dir.string() + " && gnuplot figures.gp)";
+    return false;
+  }
+  const std::string cmd =
+      fmt::format("cd '{}' && gnuplot figures.gp > gnuplot.log 2>&1", fig_dir.string());
+  if (std::system(cmd.c_str()) != 0) {
+    message = "gnuplot failed; see " + (fig_dir / "gnuplot.log").string();
+    return false;
+  }
+  fs::remove(fig_dir / "gnuplot.log");
+  return true;
+}
+
+}  // namespace cadapt::app

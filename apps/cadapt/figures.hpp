@@ -1,0 +1,16 @@
+#pragma once
+// The paper's Figures 4–15 for a run, rendered by gnuplot from its log.csv.
+
+#include <filesystem>
+#include <string>
+
+#include "cadapt/simulation.hpp"
+
+namespace cadapt::app {
+
+/// Writes `<dir>/figures/figures.gp` (a gnuplot script reading `<dir>/log.csv`) and runs gnuplot
+/// on it, producing PNG and SVG files of Figures 4–15. Returns false and sets `message` when
+/// gnuplot is missing or fails (the script is still written so the figures can be made later).
+bool render_figures(const std::filesystem::path& dir, const Metrics& metrics, std::string& message);
+
+}  // namespace cadapt::app

@@ -1,0 +1,267 @@
+// cadapt — command-line front end of the library: simulate the paper's experiment, inspect the
+// model, print the configuration. Exit statuses: 0 success, 1 internal error, 2 bad input,
+// 3 run stopped by the safety supervisor (docs/cli.md).
+
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <fmt/format.h>
+#include <fstream>
+#include <iostream>
+
+#include "cadapt/cadapt.hpp"
+#include "figures.hpp"
+#include "output.hpp"
+
+namespace fs = std::filesystem;
+using namespace cadapt;
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitInternal = 1;
+constexpr int kExitBadInput = 2;
+
+// "0.1,0.2" -> vector; UsageError naming the option otherwise.
+Vec parse_list(const std::string& text, const std::string& option, Eigen::Index n) {
+  std::vector<double> v;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    const std::size_t comma = text.find(',', pos);
+    const std::string item = text.substr(pos, comma == std::string::npos ? std::string::npos
+                                                                          : comma - pos);
+    try {
+      std::size_t used = 0;
+      v.push_back(std::stod(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw app::UsageError(fmt::format("{} '{}': expected {} comma-separated numbers", option,
+                                        text, n));
+    }
+    if (comma == std::string::npos) break;
+    pos = comma + 1;
+  }
+  if (static_cast<Eigen::Index>(v.size()) != n) {
+    throw app::UsageError(fmt::format("{} '{}': expected {} comma-separated numbers, found {}",
+                                      option, text, n, v.size()));
+  }
+  return Eigen::Map<Vec>(v.data(), n);
+}
+
+std::string json_vec(const Vec& v) {
+  std::string s = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) s += fmt::format("{}{}", i ? ", " : "", v[i]);
+  return s + "]";
+}
+std::string json_mat(const Mat& m) {
+  std::string s = "[";
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    s += (i ? ", " : "") + json_vec(m.row(i).transpose());
+  }
+  return s + "]";
+}
+
+std::string fmt_vec(const std::vector<double>& v, double scale, const char* spec) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    s += (i ? "  " : "") + fmt::format(fmt::runtime(spec), v[i] * scale);
+  }
+  return s;
+}
+
+// Progress on a terminal for runs longer than a second.
+ProgressFn terminal_progress(const std::string& label) {
+  if (!::isatty(STDERR_FILENO)) return {};
+  const auto start = std::chrono::steady_clock::now();
+  return [start, label, shown = false](double fraction) mutable {
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (elapsed < 1.0 && !shown) return;
+    shown = true;
+    const int width = 30;
+    const int filled = static_cast<int>(fraction * width);
+    std::fprintf(stderr, "\r%s [%s%s] %3.0f%%", label.c_str(), std::string(filled, '#').c_str(),
+                 std::string(width - filled, '.').c_str(), 100.0 * fraction);
+    if (fraction >= 1.0) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  };
+}
+
+int cmd_simulate(const std::string& config_path, const std::vector<std::string>& sets,
+                 const std::string& out, bool force, bool no_plots, bool quiet) {
+  const Config cfg = load_config(config_path, sets);
+  app::OutputDir dir(out, cfg.scenario.name, force);
+  const fs::path stage = dir.staging();
+  {
+    std::ofstream f(stage / "config.yaml");
+    f << to_yaml(cfg);
+  }
+  Metrics m;
+  {
+    CsvLogWriter log((stage / "log.csv").string());
+    m = simulate(cfg, &log, quiet ? ProgressFn{} : terminal_progress("simulating"));
+  }
+  {
+    std::ofstream f(stage / "metrics.json");
+    f << to_json(m);
+  }
+  std::string fig_msg;
+  bool figures_ok = true;
+  if (!no_plots) figures_ok = app::render_figures(stage, m, fig_msg);
+  dir.commit();
+
+  if (!quiet) {
+    const auto& c = cfg.controller;
+    fmt::print("cadapt simulate: scenario '{}', controller {} (update {}, regressor {}), "
+               "friction truth '{}'\n",
+               cfg.scenario.name, c.type, c.update, c.regressor, cfg.plant.friction.model);
+    fmt::print("  {:.0f} s at {:.0f} Hz, plant RK4 at {:.0f} Hz\n", cfg.simulation.duration,
+               1.0 / cfg.simulation.sample_time,
+               cfg.simulation.substeps / cfg.simulation.sample_time);
+    fmt::print("  tracking error RMS      [mrad]  {}   (tail, t >= {:.0f} s: {})\n",
+               fmt_vec(m.rms_error, 1e3, "{:8.3f}"), m.tail_start,
+               fmt_vec(m.rms_error_tail, 1e3, "{:.3f}"));
+    fmt::print("  tracking error max |.|  [mrad]  {}   (tail: {})\n",
+               fmt_vec(m.max_abs_error, 1e3, "{:8.3f}"),
+               fmt_vec(m.max_abs_error_tail, 1e3, "{:.3f}"));
+    fmt::print("  torque RMS / max        [N m]   {}   / {}\n", fmt_vec(m.rms_tau, 1, "{:8.2f}"),
+               fmt_vec(m.max_abs_tau, 1, "{:.2f}"));
+    if (!m.theta_final.empty()) {
+      fmt::print("  theta  estimate  {}\n         truth     {}\n", fmt_vec(m.theta_final, 1, "{:9.5f}"),
+                 fmt_vec(m.theta_true, 1, "{:9.5f}"));
+    }
+    if (!m.fc_final.empty()) {
+      fmt::print("  Coulomb  estimate {}   truth (mean F_C+/-) {}  [N m]\n",
+                 fmt_vec(m.fc_final, 1, "{:7.3f}"), fmt_vec(m.fc_true, 1, "{:.3f}"));
+      fmt::print("  viscous  estimate {}   truth {}  [N m s/rad]\n",
+                 fmt_vec(m.fv_final, 1, "{:7.3f}"), fmt_vec(m.fv_true, 1, "{:.3f}"));
+    }
+    fmt::print("  results: {}{}\n", dir.final_path().string(),
+               no_plots ? " (figures skipped: --no-plots)" : (figures_ok ? " (with figures/)" : ""));
+  }
+  if (!figures_ok) fmt::print(stderr, "warning: {}\n", fig_msg);
+  return kExitOk;
+}
+
+int cmd_model(const std::string& config_path, const std::vector<std::string>& sets,
+              const std::string& q_text, const std::string& dq_text, const std::string& v_text,
+              const std::string& a_text) {
+  const Config cfg = load_config(config_path, sets);
+  const Scenario sc = build_scenario(cfg);
+  const RobotModel& model = *sc.model;
+  const auto n = model.num_joints();
+  const auto p = model.num_parameters();
+  const Vec q = parse_list(q_text, "--q", n);
+  const Vec dq = parse_list(dq_text, "--dq", n);
+  const Vec v = v_text.empty() ? dq : parse_list(v_text, "--v", n);
+  const Vec a = a_text.empty() ? Vec::Zero(n) : parse_list(a_text, "--a", n);
+  Mat M(n, n), C(n, n), Yp(n, p), Yh(n, p), Y(n, p);
+  Vec g(n);
+  model.mass_matrix(q, M);
+  model.coriolis_matrix(q, dq, C);
+  model.gravity(q, g);
+  model.momentum_regressor(q, dq, Yp);
+  model.remainder_regressor(q, dq, Yh);
+  model.regressor(q, dq, v, a, Y);
+  fmt::print("{{\n  \"model\": \"{}\",\n  \"q\": {},\n  \"dq\": {},\n  \"v\": {},\n  \"a\": {},\n",
+             model.name(), json_vec(q), json_vec(dq), json_vec(v), json_vec(a));
+  fmt::print("  \"M\": {},\n  \"C\": {},\n  \"g\": {},\n  \"theta\": {},\n", json_mat(M),
+             json_mat(C), json_vec(g), json_vec(model.parameters()));
+  fmt::print("  \"Y_p\": {},\n  \"Y_h\": {},\n  \"Y_SL\": {}\n}}\n", json_mat(Yp), json_mat(Yh),
+             json_mat(Y));
+  return kExitOk;
+}
+
+int cmd_config(const std::string& config_path, const std::vector<std::string>& sets, bool keys) {
+  if (keys) {
+    fmt::print("| key | type | unit | description |\n|---|---|---|---|\n");
+    for (const auto& k : config_keys()) {
+      const std::string doc = k.choices.empty() ? k.doc : k.doc + " One of: " + k.choices + ".";
+      fmt::print("| `{}` | {} | {} | {} |\n", k.path, k.type, k.unit, doc);
+    }
+    return kExitOk;
+  }
+  fmt::print("{}", to_yaml(load_config(config_path, sets)));
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "cadapt — composite adaptive control of robot manipulators with online friction "
+      "estimation.\nSimulates the digital twin of the experiment of Gamez-Herrera et al., "
+      "Actuators 2025, 14(5), 237.\nExit status: 0 success, 1 internal error, 2 bad input, "
+      "3 stopped by the safety supervisor.",
+      "cadapt"};
+  app.set_version_flag("--version", std::string("cadapt ") + CADAPT_VERSION);
+  app.require_subcommand(1);
+
+  std::string config_path, out, q_text, dq_text, v_text, a_text;
+  std::vector<std::string> sets;
+  bool force = false, no_plots = false, quiet = false, keys = false;
+
+  auto* sim = app.add_subcommand(
+      "simulate", "Run the closed loop on the simulated twin; write log.csv, metrics.json, "
+                  "config.yaml and figures/ (the paper's Figures 4-15)");
+  sim->add_option("config", config_path,
+                  "YAML configuration (default: the built-in paper experiment, as "
+                  "configs/paper.yaml)")
+      ->check(CLI::ExistingFile);
+  sim->add_option("--out,-o", out,
+                  "Output folder (default: a new out/<scenario>/<date-time>/, linked as "
+                  "out/<scenario>/latest)");
+  sim->add_option("--set,-s", sets,
+                  "Override one configuration key, e.g. --set simulation.duration=10 "
+                  "(repeatable; the value is YAML)");
+  sim->add_flag("--force", force, "Replace the --out folder if it exists and is not empty");
+  sim->add_flag("--no-plots", no_plots, "Do not render the figures");
+  sim->add_flag("--quiet,-q", quiet, "Print nothing but warnings and errors");
+
+  auto* mdl = app.add_subcommand(
+      "model", "Print M, C, g, theta, Y_p, Y_h and Y_SL at one state as JSON (to check the "
+               "model against another engine)");
+  mdl->add_option("config", config_path, "YAML configuration (default: built-in)")
+      ->check(CLI::ExistingFile);
+  mdl->add_option("--q", q_text, "Joint positions, comma-separated [rad]")->required();
+  mdl->add_option("--dq", dq_text, "Joint velocities, comma-separated [rad/s]")->required();
+  mdl->add_option("--v", v_text, "Velocity argument v of Y_SL (default: dq) [rad/s]");
+  mdl->add_option("--a", a_text, "Acceleration argument a of Y_SL (default: 0) [rad/s^2]");
+  mdl->add_option("--set,-s", sets, "Override one configuration key (repeatable)");
+
+  auto* cfg = app.add_subcommand(
+      "config", "Print the resolved configuration as YAML (the defaults, a file, --set "
+                "overrides), or the list of keys");
+  cfg->add_option("config", config_path, "YAML configuration (default: built-in)")
+      ->check(CLI::ExistingFile);
+  cfg->add_option("--set,-s", sets, "Override one configuration key (repeatable)");
+  cfg->add_flag("--keys", keys, "Print every key with its type, unit and meaning (Markdown)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitBadInput;
+  }
+
+  try {
+    if (*sim) return cmd_simulate(config_path, sets, out, force, no_plots, quiet);
+    if (*mdl) return cmd_model(config_path, sets, q_text, dq_text, v_text, a_text);
+    if (*cfg) return cmd_config(config_path, sets, keys);
+  } catch (const ConfigError& e) {
+    fmt::print(stderr, "cadapt: error: {}\n", e.what());
+    return kExitBadInput;
+  } catch (const app::UsageError& e) {
+    fmt::print(stderr, "cadapt: error: {}\n", e.what());
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    fmt::print(stderr, "cadapt: error: {}\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "cadapt: internal error: {}\n", e.what());
+    return kExitInternal;
+  }
+  return kExitInternal;
+}

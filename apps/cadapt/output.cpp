@@ -1,0 +1,79 @@
+#include "output.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <ctime>
+#include <fmt/format.h>
+
+namespace fs = std::filesystem;
+
+namespace cadapt::app {
+namespace {
+std::string timestamp() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  localtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", &tm);
+  return buf;
+}
+}  // namespace
+
+OutputDir::OutputDir(const std::string& out, const std::string& scenario, bool force) {
+  if (out.empty()) {
+    // A new folder per run: running the main job twice never fails and never overwrites.
+    const fs::path base = fs::path("out") / (scenario.empty() ? "run" : scenario);
+    const std::string stamp = timestamp();
+    final_ = base / stamp;
+    for (int i = 2; fs::exists(final_); ++i) final_ = base / fmt::format("{}-{}", stamp, i);
+    is_default_ = true;
+  } else {
+    final_ = fs::path(out);
+    if (fs::exists(final_)) {
+      if (!fs::is_directory(final_)) {
+        throw UsageError(fmt::format("--out {}: exists and is not a folder", out));
+      }
+      if (!fs::is_empty(final_) && !force) {
+        throw UsageError(fmt::format(
+            "--out {}: folder exists and is not empty; choose another folder or pass --force "
+            "to replace it",
+            out));
+      }
+    }
+  }
+  const fs::path parent = final_.has_parent_path() ? final_.parent_path() : fs::path(".");
+  fs::create_directories(parent);
+  staging_ = parent / fmt::format(".{}.tmp-{}", final_.filename().string(), ::getpid());
+  fs::remove_all(staging_);
+  fs::create_directories(staging_);
+}
+
+OutputDir::~OutputDir() {
+  if (!committed_) {
+    std::error_code ec;
+    fs::remove_all(staging_, ec);
+  }
+}
+
+void OutputDir::commit() {
+  if (fs::exists(final_)) {
+    // Only reachable for an empty folder or under --force: move the old one aside first so a
+    // failure leaves either the old or the new results, never neither.
+    const fs::path old = staging_.string() + ".old";
+    fs::rename(final_, old);
+    fs::rename(staging_, final_);
+    fs::remove_all(old);
+  } else {
+    fs::rename(staging_, final_);
+  }
+  committed_ = true;
+  if (is_default_) {
+    const fs::path link = final_.parent_path() / "latest";
+    std::error_code ec;
+    fs::remove(link, ec);
+    fs::create_directory_symlink(final_.filename(), link, ec);  // best effort
+  }
+}
+
+}  // namespace cadapt::app

@@ -1,0 +1,39 @@
+#pragma once
+// Output folders that are never half-written and never overwrite a user's results: a run writes
+// into a hidden temporary folder next to its destination and renames it into place at the end.
+
+#include <filesystem>
+#include <string>
+
+namespace cadapt::app {
+
+/// Bad command-line input (exit status 2).
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// A run's output folder.
+class OutputDir {
+ public:
+  /// `out` empty: a new folder out/<scenario>/<date-time>/ (a `latest` link beside it).
+  /// `out` given: that folder; refused if it exists and is not empty, unless `force`.
+  OutputDir(const std::string& out, const std::string& scenario, bool force);
+  /// Removes the temporary folder if the run did not commit.
+  ~OutputDir();
+  OutputDir(const OutputDir&) = delete;
+  OutputDir& operator=(const OutputDir&) = delete;
+
+  /// Where to write while the run goes on.
+  const std::filesystem::path& staging() const { return staging_; }
+  /// Where the results will be once committed.
+  const std::filesystem::path& final_path() const { return final_; }
+  /// Renames the staging folder into place (replacing an old folder only under --force).
+  void commit();
+
+ private:
+  std::filesystem::path final_, staging_;
+  bool is_default_ = false;
+  bool committed_ = false;
+};
+
+}  // namespace cadapt::app

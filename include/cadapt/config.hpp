@@ -1,0 +1,138 @@
+#pragma once
+/// @file config.hpp
+/// The run configuration: plain structs with in-class defaults (SPEC §9), and one visitor
+/// (`visit_config`) that maps them to and from YAML, so that the file format, `--set` overrides,
+/// validation, the written `config.yaml` and the key list in the docs cannot drift apart.
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "cadapt/types.hpp"
+
+namespace cadapt {
+
+/// Bad configuration: the message names the key path, what was found and what was expected.
+class ConfigError : public std::runtime_error {
+ public:
+  ConfigError(std::string key, const std::string& message)
+      : std::runtime_error(key.empty() ? message : key + ": " + message), key_(std::move(key)) {}
+  /// Dotted key path of the offending value (may be empty for file-level errors).
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string key_;
+};
+
+/// Every setting of a run. Defaults are the paper experiment's digital twin (SPEC §9).
+struct Config {
+  struct Scenario {
+    std::string name = "paper";  ///< Scenario name; default output folder is out/<name>/.
+  } scenario;
+
+  struct Simulation {
+    double duration = 60.0;      ///< Simulated time [s].
+    double sample_time = 1e-3;   ///< Control period T_s [s].
+    int substeps = 10;           ///< RK4 plant steps per control period.
+  } simulation;
+
+  struct Robot {
+    std::string model = "two_link";  ///< Robot model (two_link).
+    double l1 = 0.313, l2 = 0.30, lc1 = 0.12, lc2 = 0.06;  ///< Lengths [m].
+    double m1 = 12.0, m2 = 3.0;                            ///< Masses [kg].
+    double I1 = 0.35, I2 = 0.025;                          ///< Inertias about the CoMs [kg·m²].
+    double gravity = kStandardGravity;                     ///< [m/s²].
+    Vec torque_limits = (Vec(2) << 200.0, 30.0).finished();  ///< Actuator limits [N·m].
+  } robot;
+
+  struct Plant {
+    std::string backend = "analytic";  ///< Physics of the plant (analytic).
+    Vec initial_q = Vec::Zero(2);      ///< q(0) [rad].
+    Vec initial_dq = Vec::Zero(2);     ///< q̇(0) [rad/s].
+    struct Friction {
+      std::string model = "paper";  ///< Truth model: none | paper.
+      Vec coulomb_pos = (Vec(2) << 7.0, 1.7).finished();  ///< F_C+ [N·m].
+      Vec coulomb_neg = (Vec(2) << 6.0, 1.4).finished();  ///< F_C− [N·m].
+      Vec viscous = (Vec(2) << 2.3, 0.18).finished();     ///< F_v [N·m·s/rad].
+      double tanh_slope = 100.0;                          ///< k_p [s/rad].
+      struct Variation {
+        std::string type = "none";  ///< none | drift | step.
+        double rate = 0.0;          ///< Relative drift per second (drift) [1/s].
+        double at = 30.0;           ///< Step time (step) [s].
+        double factor = 1.0;        ///< Scale after the step (step) [-].
+      } variation;
+    } friction;
+  } plant;
+
+  struct Sensors {
+    bool quantize = true;  ///< Quantize positions to the encoder resolution.
+    Vec encoder_counts = (Vec(2) << 1024000.0, 655360.0).finished();  ///< Counts/rev.
+    std::string velocity = "filtered";  ///< filtered | ideal.
+    double velocity_cutoff = 200.0;     ///< Velocity low-pass cut-off [Hz].
+  } sensors;
+
+  struct Controller {
+    std::string type = "composite_friction";  ///< composite_friction | composite | slotine_li.
+    std::string update = "implicit";          ///< implicit | euler.
+    std::string regressor = "slotine_li";     ///< slotine_li | paper.
+    std::string friction_filter_argument = "measured";  ///< measured | reference.
+    double tanh_slope = 100.0;                ///< k of the controller's tanh(k x) [s/rad].
+    struct Gains {
+      Mat Lambda = Eigen::Vector2d(3.0, 3.0).asDiagonal();
+      Mat K_D = Eigen::Vector2d(100.0, 10.0).asDiagonal();
+      double lambda_f = 130.0;
+      Mat Gamma1 = Eigen::Vector4d(0.23, 0.86080155, 0.65305335, 0.3).asDiagonal();
+      Mat kappa = Mat::Identity(2, 2);
+      Mat Gamma2 = Eigen::Vector2d(48.0, 18.48).asDiagonal();
+      Mat Gamma3 = Eigen::Vector2d(36.0, 6.15).asDiagonal();
+    } gains;
+    struct Initial {
+      Vec theta = Vec::Zero(4);  ///< θ̂(0).
+      Vec fc = Vec::Zero(2);     ///< θ̂_C(0) [N·m].
+      Vec fv = Vec::Zero(2);     ///< θ̂_v(0) [N·m·s/rad].
+    } initial;
+  } controller;
+
+  struct Trajectory {
+    std::string type = "smooth_multisine";  ///< smooth_multisine (the paper's (51)).
+    Vec b = (Vec(2) << 1.0471975511965976, 1.0471975511965976).finished();  ///< [rad].
+    Vec c = (Vec(2) << 0.26179938779914941, 0.19634954084936207).finished();  ///< [rad].
+    Vec d = (Vec(2) << 0.3, 0.4).finished();      ///< [s⁻³].
+    Vec omega = (Vec(2) << 1.5, 1.0).finished();  ///< [rad/s].
+  } trajectory;
+
+  struct Log {
+    int decimation = 1;  ///< Keep every N-th control period in log.csv.
+  } log;
+};
+
+/// One documented configuration key.
+struct ConfigKey {
+  std::string path;     ///< Dotted path, e.g. "controller.gains.K_D".
+  std::string type;     ///< number | integer | boolean | string | vector | matrix.
+  std::string choices;  ///< Allowed values of a string key, "a | b", or empty.
+  std::string unit;     ///< Unit, or empty.
+  std::string doc;      ///< One-line description.
+};
+
+/// Every key of the configuration, in file order.
+std::vector<ConfigKey> config_keys();
+
+/// Reads a configuration: the defaults, overridden by the YAML file at `path` (if not empty),
+/// overridden by each `key=value` of `overrides` (the value is parsed as YAML), then validated.
+/// Throws ConfigError naming the file (with line and column for YAML syntax errors), or the key.
+Config load_config(const std::string& path = "", const std::vector<std::string>& overrides = {});
+
+/// Parses a configuration from YAML text (with overrides), as load_config does for a file.
+/// `origin` names the source in error messages.
+Config parse_config(const std::string& yaml_text, const std::vector<std::string>& overrides = {},
+                    const std::string& origin = "<string>");
+
+/// Checks ranges and consistency; throws ConfigError naming the key.
+void validate(const Config& config);
+
+/// Writes the configuration as YAML, every key with its comment; parse_config(to_yaml(c))
+/// reproduces c exactly (numbers are written in shortest round-trip form).
+std::string to_yaml(const Config& config);
+
+}  // namespace cadapt

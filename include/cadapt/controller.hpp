@@ -1,0 +1,158 @@
+#pragma once
+/// @file controller.hpp
+/// Joint-space tracking controllers. The lifecycle follows ros2_control: construct (configure:
+/// read gains, allocate) → `reset` (activate at a state) → `update` once per period (real-time
+/// safe) → destroy.
+
+#include <memory>
+#include <string>
+
+#include <Eigen/Cholesky>
+
+#include "cadapt/robot_model.hpp"
+#include "cadapt/trajectory.hpp"
+
+namespace cadapt {
+
+/// Signals a controller exposes for logging, each sized at construction; a signal that does not
+/// apply to a controller type is left empty (size 0).
+struct ControllerDiagnostics {
+  Vec s;      ///< Sliding variable s = q̃̇ + Λ q̃ (n) [rad/s].
+  Vec e;      ///< Prediction (identification) error e (15) (n) [N·m].
+  Vec theta;  ///< Inertial parameter estimates θ̂ (p).
+  Vec fc;     ///< Coulomb-like friction estimates θ̂_C (n) [N·m].
+  Vec fv;     ///< Viscous friction estimates θ̂_v (n) [N·m·s/rad].
+};
+
+/// A joint-space tracking controller for n joints, run once per sample period.
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  /// Number of joints n.
+  virtual int num_joints() const = 0;
+  /// Type name as in the configuration (`controller.type`).
+  virtual std::string type() const = 0;
+  /// Activates the controller at time t0 [s] and measured state (q0, q̇0); resets all internal
+  /// states and estimates to their configured initial values. Not real-time safe.
+  virtual void reset(double t0, const VecCRef& q0, const VecCRef& dq0) = 0;
+  /// One control period at time t [s]: measured positions q (n) [rad] and velocities dq (n)
+  /// [rad/s], desired motion `ref`; writes the torque command (n) [N·m], already saturated to the
+  /// actuator limits. Real-time safe: no allocation, no locks, no I/O.
+  virtual void update(double t, const VecCRef& q, const VecCRef& dq, const TrajectoryPoint& ref,
+                      VecRef tau) = 0;
+  /// Internal signals after the last `update`.
+  const ControllerDiagnostics& diagnostics() const { return diag_; }
+
+ protected:
+  ControllerDiagnostics diag_;
+};
+
+/// How the composite update law (37) is discretized (SPEC §6 step 5).
+enum class UpdateMethod {
+  kImplicit,  ///< Backward Euler on the prediction term, forward Euler on the rest (default).
+  kEuler,     ///< Plain forward Euler.
+};
+
+/// Which regressor multiplies θ̂ in the control law (SPEC §3.1).
+enum class RegressorForm {
+  kSlotineLi,  ///< Y_SL(q, q̇, q̇_r, q̈_r): the form the Lyapunov proof needs (default).
+  kPaper,      ///< Y_SL(q, q̇_r, q̇_r, q̈_r): the paper's literal (34)–(35).
+};
+
+/// Velocity fed to the friction swapping filters W_C, W_v (SPEC §4).
+enum class FrictionFilterArgument {
+  kMeasured,   ///< The measured q̇ (default; makes the swapping identity exact).
+  kReference,  ///< The reference velocity q̇_r, as the paper writes it.
+};
+
+/// Gains of the composite adaptive controller (SPEC §5, §9).
+struct CompositeGains {
+  Mat Lambda;       ///< Λ (n×n) SPD [1/s]: sliding-surface slope.
+  Mat K_D;          ///< K_D (n×n) SPD [N·m·s/rad]: damping on s.
+  Mat Gamma1;       ///< Γ1 (p×p) SPD: adaptation gain of θ̂.
+  Mat kappa;        ///< κ (n×n) SPD [1/(N·m)²·...]: weight of the prediction error in (37).
+  Mat Gamma2;       ///< Γ2 (n×n) SPD: adaptation gain of θ̂_C.
+  Mat Gamma3;       ///< Γ3 (n×n) SPD: adaptation gain of θ̂_v.
+  double lambda_f = 130.0;    ///< Swapping filter bandwidth λ_f [rad/s], > 0.
+  double tanh_slope = 100.0;  ///< Slope k of the controller's tanh(k x) [s/rad], > 0.
+};
+
+/// Options of the composite adaptive controller.
+struct CompositeOptions {
+  UpdateMethod update = UpdateMethod::kImplicit;       ///< Discretization of (37).
+  RegressorForm regressor = RegressorForm::kSlotineLi; ///< Regressor of the control law.
+  FrictionFilterArgument friction_filter_argument = FrictionFilterArgument::kMeasured;
+  bool use_prediction_error = true;  ///< Composite term Wᵀ κ e in (37); false = Slotine–Li (κ=0).
+  bool estimate_friction = true;     ///< Run the estimators (41)–(42); false freezes θ̂_C, θ̂_v.
+  double sample_time = 1e-3;         ///< Control period T_s [s], > 0.
+  Vec torque_limits;                 ///< Actuator limits (n) [N·m], > 0.
+  Vec theta0;                        ///< Initial θ̂ (p).
+  Vec fc0;                           ///< Initial θ̂_C (n) [N·m].
+  Vec fv0;                           ///< Initial θ̂_v (n) [N·m·s/rad].
+};
+
+/// The paper's scheme (SPEC §4–§6): Slotine–Li control law with estimated feed-forward (40),
+/// composite update of θ̂ from tracking and prediction errors (37) with the swapping filter
+/// (12)–(15), and two independent friction estimators (41)–(42). Executes the step order of SPEC
+/// §6 in `update`.
+class CompositeAdaptiveController final : public Controller {
+ public:
+  /// Throws std::invalid_argument naming the offending gain or option on size mismatches,
+  /// non-positive scalars or gain matrices that are not symmetric positive definite.
+  CompositeAdaptiveController(std::shared_ptr<const RobotModel> model, CompositeGains gains,
+                              CompositeOptions options);
+
+  int num_joints() const override { return n_; }
+  std::string type() const override;
+  void reset(double t0, const VecCRef& q0, const VecCRef& dq0) override;
+  void update(double t, const VecCRef& q, const VecCRef& dq, const TrajectoryPoint& ref,
+              VecRef tau) override;
+
+  /// Lyapunov function (43), V = ½ sᵀ M s + ½ θ̃ᵀ Γ1⁻¹ θ̃ + ½ θ̃_Cᵀ Γ2⁻¹ θ̃_C + ½ θ̃_vᵀ Γ3⁻¹ θ̃_v,
+  /// evaluated with the current estimates against the given truth: M (n×n) the true inertia at
+  /// the true state, s (n) the true sliding variable, and the true parameters. A simulation
+  /// diagnostic; allocation-free (uses the controller's own workspace, so not thread-safe).
+  double lyapunov(const MatCRef& M, const VecCRef& s, const VecCRef& theta_true,
+                  const VecCRef& fc_true, const VecCRef& fv_true) const;
+
+  /// Filtered regressor W (n×p) of the last update.
+  const Mat& W() const { return W_; }
+  /// Filtered friction regressors W_C, W_v (diagonals, n) of the last update.
+  const Vec& W_C() const { return WC_; }
+  /// See W_C().
+  const Vec& W_v() const { return Wv_; }
+  /// Filtered applied torque y (n) [N·m] of the last update.
+  const Vec& y() const { return y_; }
+  /// The gains.
+  const CompositeGains& gains() const { return g_; }
+  /// The options.
+  const CompositeOptions& options() const { return o_; }
+
+ private:
+  std::shared_ptr<const RobotModel> model_;
+  CompositeGains g_;
+  CompositeOptions o_;
+  int n_, p_;
+  double a_, b_;  // filter constants a = exp(−λ_f T_s), b = 1 − (1 − a)/(λ_f T_s)
+  Mat Gamma1_inv_, Gamma2_inv_, Gamma3_inv_;
+  bool first_ = true;
+  // Swapping filter states and their previous inputs.
+  Mat Z_, uZ_, uZ_prev_;
+  Vec WC_, Wv_, uC_prev_, uV_prev_, y_, tau_prev_;
+  // Workspace.
+  Mat Yp_, Yh_, W_, Y_, kW_, A_;
+  Vec q_tilde_, dq_tilde_, dq_r_, ddq_r_, yc_, yv_, x_fric_, tmp_n_, tmp_n2_, r_p_, rhs_p_;
+  Eigen::LLT<Mat> llt_;
+  mutable Vec lyap_n_, lyap_n2_, lyap_p_, lyap_p2_;  // workspace of lyapunov()
+};
+
+/// SPEC §9 gains for the two-link twin: Λ = diag(3, 3), K_D = diag(100, 10), λ_f = 130,
+/// Γ1 = diag(0.23, 0.86080155, 0.65305335, 0.3), κ = I, Γ2 = diag(48, 18.48),
+/// Γ3 = diag(36, 6.15), k = 100.
+CompositeGains paper_gains();
+
+/// Throws std::invalid_argument("<what>: ...") unless `m` is `rows`×`rows`, symmetric and
+/// positive definite.
+void require_spd(const Mat& m, Eigen::Index rows, const std::string& what);
+
+}  // namespace cadapt

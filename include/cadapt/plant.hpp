@@ -1,0 +1,63 @@
+#pragma once
+/// @file plant.hpp
+/// The simulated arm: exact rigid-body dynamics plus a friction truth model, integrated with
+/// fixed-step RK4 between control samples, torque held constant (zero-order hold).
+
+#include <memory>
+
+#include <Eigen/Cholesky>
+
+#include "cadapt/friction.hpp"
+#include "cadapt/robot_model.hpp"
+
+namespace cadapt {
+
+/// M(q) q̈ + C(q, q̇) q̇ + g(q) + f(q̇, t) = sat(τ), integrated by RK4.
+class SimulatedPlant {
+ public:
+  /// `torque_limits` (n) [N·m], > 0: the actuators clip the commanded torque to ±limit.
+  /// Throws std::invalid_argument on size mismatches.
+  SimulatedPlant(std::shared_ptr<const RobotModel> model,
+                 std::shared_ptr<const FrictionModel> friction, Vec torque_limits);
+
+  /// Sets the state (q0, q̇0) at time t0 [s].
+  void reset(const VecCRef& q0, const VecCRef& dq0, double t0 = 0.0);
+
+  /// Applies τ (n) [N·m] (clipped to the limits) for `dt` [s] in `substeps` RK4 steps.
+  /// Real-time safe.
+  void step(const VecCRef& tau, double dt, int substeps);
+
+  /// Joint acceleration q̈ (n) [rad/s²] at (t, q, q̇) under torque τ (already clipped).
+  /// Real-time safe.
+  void acceleration(double t, const VecCRef& q, const VecCRef& dq, const VecCRef& tau,
+                    VecRef ddq);
+
+  /// Current time [s].
+  double time() const { return t_; }
+  /// Current joint positions (n) [rad].
+  const Vec& q() const { return q_; }
+  /// Current joint velocities (n) [rad/s].
+  const Vec& dq() const { return dq_; }
+  /// Torque applied during the last step (n) [N·m], after clipping.
+  const Vec& applied_torque() const { return tau_applied_; }
+  /// The rigid-body model.
+  const RobotModel& model() const { return *model_; }
+  /// The friction truth model.
+  const FrictionModel& friction() const { return *friction_; }
+  /// Actuator torque limits (n) [N·m].
+  const Vec& torque_limits() const { return limits_; }
+
+ private:
+  std::shared_ptr<const RobotModel> model_;
+  std::shared_ptr<const FrictionModel> friction_;
+  Vec limits_;
+  double t_ = 0.0;
+  Vec q_, dq_, tau_applied_;
+  // Workspace (sized once).
+  Mat M_, C_;
+  Vec g_, f_, rhs_;
+  Eigen::LLT<Mat> llt_;
+  Vec k1q_, k1v_, k2q_, k2v_, k3q_, k3v_, k4q_, k4v_, qs_, vs_;
+};
+
+}  // namespace cadapt

@@ -1,0 +1,59 @@
+#pragma once
+/// @file trajectory.hpp
+/// Desired joint trajectories with analytic derivatives (pluggable through `Trajectory`).
+
+#include <memory>
+
+#include "cadapt/types.hpp"
+
+namespace cadapt {
+
+/// Desired joint motion at one instant.
+struct TrajectoryPoint {
+  Vec q;    ///< Desired positions q_d (n) [rad].
+  Vec dq;   ///< Desired velocities q̇_d (n) [rad/s].
+  Vec ddq;  ///< Desired accelerations q̈_d (n) [rad/s²].
+
+  TrajectoryPoint() = default;
+  /// A point sized for n joints, all zero.
+  explicit TrajectoryPoint(int n) : q(Vec::Zero(n)), dq(Vec::Zero(n)), ddq(Vec::Zero(n)) {}
+};
+
+/// A desired joint trajectory, evaluated analytically.
+class Trajectory {
+ public:
+  virtual ~Trajectory() = default;
+  /// Number of joints n.
+  virtual int num_joints() const = 0;
+  /// Writes q_d(t), q̇_d(t), q̈_d(t) into `out` (already sized n). Real-time safe.
+  virtual void evaluate(double t, TrajectoryPoint& out) const = 0;
+};
+
+/// Parameters of the paper's trajectory (51), one entry per joint.
+struct SmoothMultisineParameters {
+  Vec b;      ///< Final offset b_i [rad].
+  Vec c;      ///< Amplitude c_i of the multisine [rad].
+  Vec d;      ///< Smooth-start rate d_i [s⁻³].
+  Vec omega;  ///< Base frequency ω_i [rad/s].
+};
+
+/// The paper's trajectory (51):
+///   q_di(t) = (1 − e^{−d_i t³}) [b_i + c_i (sin ω_i t + cos 3ω_i t + sin 5ω_i t)],
+/// with analytic first and second derivatives. q_d(0) = q̇_d(0) = 0.
+class SmoothMultisineTrajectory final : public Trajectory {
+ public:
+  /// Throws std::invalid_argument if the four vectors do not have one common, positive size.
+  explicit SmoothMultisineTrajectory(SmoothMultisineParameters params);
+  int num_joints() const override { return static_cast<int>(p_.b.size()); }
+  void evaluate(double t, TrajectoryPoint& out) const override;
+  /// The parameters this trajectory was built from.
+  const SmoothMultisineParameters& parameters() const { return p_; }
+
+ private:
+  SmoothMultisineParameters p_;
+};
+
+/// SPEC §7 values: b = (π/3, π/3), c = (π/12, π/16), d = (0.3, 0.4), ω = (1.5, 1.0).
+SmoothMultisineParameters paper_trajectory_parameters();
+
+}  // namespace cadapt

@@ -1,0 +1,407 @@
+#include "cadapt/simulation.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fmt/format.h>
+#include <limits>
+#include <stdexcept>
+
+#include "cadapt/two_link_arm.hpp"
+
+namespace cadapt {
+
+// --- CSV --------------------------------------------------------------------------------------
+
+CsvLogWriter::CsvLogWriter(const std::string& path) : path_(path), buf_(1 << 20) {
+  file_ = std::fopen(path.c_str(), "wb");
+  if (!file_) {
+    throw std::runtime_error(fmt::format("{}: cannot open for writing: {}", path,
+                                         std::strerror(errno)));
+  }
+}
+
+CsvLogWriter::~CsvLogWriter() {
+  if (file_) std::fclose(file_);
+}
+
+void CsvLogWriter::flush() {
+  if (used_ > 0 && std::fwrite(buf_.data(), 1, used_, file_) != used_) failed_ = true;
+  used_ = 0;
+}
+
+void CsvLogWriter::begin(const std::vector<std::string>& columns) {
+  std::string header;
+  for (std::size_t i = 0; i < columns.size(); ++i) header += (i ? "," : "") + columns[i];
+  header += '\n';
+  if (std::fwrite(header.data(), 1, header.size(), file_) != header.size()) failed_ = true;
+}
+
+void CsvLogWriter::row(const double* values, std::size_t count) {
+  // A row is at most count × 25 characters; flush first if it might not fit.
+  if (used_ + count * 26 + 2 > buf_.size()) flush();
+  char* p = buf_.data() + used_;
+  for (std::size_t i = 0; i < count; ++i) {
+    if (i) *p++ = ',';
+    p = fmt::format_to(p, "{:.10g}", values[i]);
+  }
+  *p++ = '\n';
+  used_ = static_cast<std::size_t>(p - buf_.data());
+}
+
+void CsvLogWriter::end() {
+  flush();
+  if (std::fclose(file_) != 0) failed_ = true;
+  file_ = nullptr;
+  if (failed_) throw std::runtime_error(path_ + ": write failed (disk full?)");
+}
+
+std::size_t MemoryLog::column(const std::string& name) const {
+  const auto it = std::find(columns_.begin(), columns_.end(), name);
+  if (it == columns_.end()) throw std::out_of_range("no log column named " + name);
+  return static_cast<std::size_t>(it - columns_.begin());
+}
+
+std::vector<double> MemoryLog::series(const std::string& name) const {
+  const std::size_t c = column(name);
+  std::vector<double> out;
+  out.reserve(rows_.size());
+  for (const auto& r : rows_) out.push_back(r[c]);
+  return out;
+}
+
+// --- JSON -------------------------------------------------------------------------------------
+
+namespace {
+std::string json_number(double v) {
+  if (!std::isfinite(v)) return "null";
+  return fmt::format("{}", v);
+}
+std::string json_array(const std::vector<double>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + json_number(v[i]);
+  return s + "]";
+}
+}  // namespace
+
+std::string to_json(const Metrics& m) {
+  std::string s = "{\n";
+  auto num = [&](const char* k, double v) { s += fmt::format("  \"{}\": {},\n", k, json_number(v)); };
+  auto arr = [&](const char* k, const std::vector<double>& v) {
+    s += fmt::format("  \"{}\": {},\n", k, json_array(v));
+  };
+  s += "  \"status\": \"completed\",\n";
+  num("joints", m.joints);
+  num("parameters", m.parameters);
+  num("duration", m.duration);
+  num("tail_start", m.tail_start);
+  num("steps", static_cast<double>(m.steps));
+  arr("rms_error", m.rms_error);
+  arr("max_abs_error", m.max_abs_error);
+  arr("rms_error_tail", m.rms_error_tail);
+  arr("max_abs_error_tail", m.max_abs_error_tail);
+  arr("rms_tau", m.rms_tau);
+  arr("max_abs_tau", m.max_abs_tau);
+  arr("saturation_time", m.saturation_time);
+  arr("energy", m.energy);
+  arr("theta_final", m.theta_final);
+  arr("theta_true", m.theta_true);
+  arr("theta_rel_error", m.theta_rel_error);
+  num("theta_error_norm_final", m.theta_error_norm_final);
+  arr("fc_final", m.fc_final);
+  arr("fv_final", m.fv_final);
+  arr("fc_true", m.fc_true);
+  arr("fv_true", m.fv_true);
+  arr("fc_rel_error", m.fc_rel_error);
+  arr("fv_rel_error", m.fv_rel_error);
+  num("V_initial", m.V_initial);
+  num("V_final", m.V_final);
+  s += fmt::format("  \"V_max_increase\": {}\n}}\n", json_number(m.V_max_increase));
+  return s;
+}
+
+// --- building a scenario ----------------------------------------------------------------------
+
+namespace {
+TwoLinkParameters two_link_parameters(const Config& c) {
+  TwoLinkParameters p;
+  p.l1 = c.robot.l1;
+  p.l2 = c.robot.l2;
+  p.lc1 = c.robot.lc1;
+  p.lc2 = c.robot.lc2;
+  p.m1 = c.robot.m1;
+  p.m2 = c.robot.m2;
+  p.I1 = c.robot.I1;
+  p.I2 = c.robot.I2;
+  p.gravity = c.robot.gravity;
+  return p;
+}
+
+std::shared_ptr<const FrictionModel> make_friction(const Config& c, int n) {
+  const auto& f = c.plant.friction;
+  if (f.model == "none") return std::make_shared<NoFriction>(n);
+  PaperFrictionParameters p;
+  p.coulomb_pos = f.coulomb_pos;
+  p.coulomb_neg = f.coulomb_neg;
+  p.viscous = f.viscous;
+  p.tanh_slope = f.tanh_slope;
+  const auto& v = f.variation;
+  p.variation.type = v.type == "drift"  ? FrictionVariation::Type::kDrift
+                     : v.type == "step" ? FrictionVariation::Type::kStep
+                                        : FrictionVariation::Type::kNone;
+  p.variation.rate = v.rate;
+  p.variation.at = v.at;
+  p.variation.factor = v.factor;
+  return std::make_shared<PaperFriction>(p);
+}
+}  // namespace
+
+std::unique_ptr<Controller> make_controller(const Config& c,
+                                            std::shared_ptr<const RobotModel> model) {
+  const auto& cc = c.controller;
+  CompositeGains g;
+  g.Lambda = cc.gains.Lambda;
+  g.K_D = cc.gains.K_D;
+  g.lambda_f = cc.gains.lambda_f;
+  g.Gamma1 = cc.gains.Gamma1;
+  g.kappa = cc.gains.kappa;
+  g.Gamma2 = cc.gains.Gamma2;
+  g.Gamma3 = cc.gains.Gamma3;
+  g.tanh_slope = cc.tanh_slope;
+  CompositeOptions o;
+  o.update = cc.update == "euler" ? UpdateMethod::kEuler : UpdateMethod::kImplicit;
+  o.regressor = cc.regressor == "paper" ? RegressorForm::kPaper : RegressorForm::kSlotineLi;
+  o.friction_filter_argument = cc.friction_filter_argument == "reference"
+                                   ? FrictionFilterArgument::kReference
+                                   : FrictionFilterArgument::kMeasured;
+  o.use_prediction_error = cc.type != "slotine_li";
+  o.estimate_friction = cc.type == "composite_friction";
+  o.sample_time = c.simulation.sample_time;
+  o.torque_limits = c.robot.torque_limits;
+  o.theta0 = cc.initial.theta;
+  o.fc0 = cc.initial.fc;
+  o.fv0 = cc.initial.fv;
+  return std::make_unique<CompositeAdaptiveController>(std::move(model), g, o);
+}
+
+Scenario build_scenario(const Config& config) {
+  validate(config);
+  Scenario sc;
+  sc.config = config;
+  // The controller gets the same model object: its regressors use only l1 and g (SPEC §2), the
+  // physical parameters behind M, C, g are the plant's truth and never reach the control law.
+  sc.model = std::make_shared<TwoLinkArm>(two_link_parameters(config));
+  const int n = sc.model->num_joints();
+  sc.friction = make_friction(config, n);
+  SmoothMultisineParameters tp;
+  tp.b = config.trajectory.b;
+  tp.c = config.trajectory.c;
+  tp.d = config.trajectory.d;
+  tp.omega = config.trajectory.omega;
+  sc.trajectory = std::make_unique<SmoothMultisineTrajectory>(tp);
+  sc.controller = make_controller(config, sc.model);
+  sc.plant = std::make_unique<SimulatedPlant>(sc.model, sc.friction, config.robot.torque_limits);
+  SensorOptions so;
+  so.quantize = config.sensors.quantize;
+  so.encoder_counts = config.sensors.encoder_counts;
+  so.velocity = config.sensors.velocity == "ideal" ? VelocityMode::kIdeal : VelocityMode::kFiltered;
+  so.velocity_cutoff = config.sensors.velocity_cutoff;
+  so.sample_time = config.simulation.sample_time;
+  sc.sensors = std::make_unique<JointSensors>(n, so);
+  return sc;
+}
+
+// --- the loop ---------------------------------------------------------------------------------
+
+Metrics simulate(const Config& config, LogSink* sink, const ProgressFn& progress) {
+  Scenario sc = build_scenario(config);
+  return simulate(sc, sink, progress);
+}
+
+Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress) {
+  const Config& cfg = sc.config;
+  const RobotModel& model = *sc.model;
+  Controller& ctrl = *sc.controller;
+  SimulatedPlant& plant = *sc.plant;
+  const int n = model.num_joints();
+  const int p = model.num_parameters();
+  const double Ts = cfg.simulation.sample_time;
+  const long N = std::lround(cfg.simulation.duration / Ts);
+  const double tail_start = cfg.simulation.duration * 2.0 / 3.0;
+  const Vec theta_true = model.parameters();
+  const auto* composite = dynamic_cast<const CompositeAdaptiveController*>(&ctrl);
+  const Mat& Lambda = cfg.controller.gains.Lambda;
+  const Vec& limits = cfg.robot.torque_limits;
+
+  // Initial state.
+  plant.reset(cfg.plant.initial_q, cfg.plant.initial_dq, 0.0);
+  sc.sensors->reset(cfg.plant.initial_q, cfg.plant.initial_dq);
+  ctrl.reset(0.0, cfg.plant.initial_q, cfg.plant.initial_dq);
+
+  // Everything the loop writes is sized here.
+  TrajectoryPoint ref(n);
+  Vec q_m = Vec::Zero(n), dq_m = Vec::Zero(n), tau = Vec::Zero(n);
+  Vec fc_true = Vec::Zero(n), fv_true = Vec::Zero(n), s_true = Vec::Zero(n), err = Vec::Zero(n);
+  Mat M = Mat::Zero(n, n);
+  const ControllerDiagnostics& d0 = ctrl.diagnostics();
+  Vec theta_k = d0.theta, fc_k = d0.fc, fv_k = d0.fv;  // estimates in force during period k
+  Vec sum_e2 = Vec::Zero(n), max_e = Vec::Zero(n), sum_e2_tail = Vec::Zero(n),
+      max_e_tail = Vec::Zero(n), sum_tau2 = Vec::Zero(n), max_tau = Vec::Zero(n),
+      sat = Vec::Zero(n), energy = Vec::Zero(n);
+  long count_tail = 0;
+  double V_prev = std::numeric_limits<double>::quiet_NaN(), V_initial = 0.0, V = 0.0,
+         V_max_inc = 0.0;
+
+  // Log columns.
+  std::vector<std::string> cols{"t"};
+  auto add = [&](const char* base, int count) {
+    for (int i = 1; i <= count; ++i) cols.push_back(fmt::format("{}{}", base, i));
+  };
+  add("q", n);
+  add("qd", n);
+  add("dq", n);
+  add("dqd", n);
+  add("qm", n);
+  add("dqm", n);
+  add("tau", n);
+  add("theta", p);
+  add("fc", n);
+  add("fv", n);
+  add("s", n);
+  add("e", n);
+  cols.push_back("V");
+  add("fc_true", n);
+  add("fv_true", n);
+  cols.push_back("theta_err_norm");
+  std::vector<double> row(cols.size(), 0.0);
+  if (sink) sink->begin(cols);
+  const int decimation = cfg.log.decimation;
+
+  for (long k = 0; k <= N; ++k) {
+    const double t = static_cast<double>(k) * Ts;
+    // §6 step 1: sample the sensors; steps 2–5 happen inside the controller.
+    sc.sensors->measure(plant.q(), plant.dq(), q_m, dq_m);
+    sc.trajectory->evaluate(t, ref);
+
+    // Truth-side diagnostics at t_k with the estimates θ̂_k that produce τ_k: tracking error and
+    // V (43) from the true state (V_k = V(s_k, θ̂_k), the sequence the Lyapunov test checks).
+    const ControllerDiagnostics& d = ctrl.diagnostics();
+    theta_k = d.theta;
+    fc_k = d.fc;
+    fv_k = d.fv;
+    err = plant.q() - ref.q;
+    s_true = plant.dq() - ref.dq;
+    s_true.noalias() += Lambda * err;
+    sc.friction->equivalent_coefficients(t, fc_true, fv_true);
+    if (composite) {
+      model.mass_matrix(plant.q(), M);
+      V = composite->lyapunov(M, s_true, theta_true, fc_true, fv_true);
+      if (k == 0) V_initial = V;
+      if (k > 0) V_max_inc = std::max(V_max_inc, V - V_prev);
+      V_prev = V;
+    }
+    const double theta_err = theta_k.size() ? (theta_k - theta_true).norm() : 0.0;
+
+    // §6 steps 2–5 happen inside the controller: filters, law, saturation, estimate update.
+    ctrl.update(t, q_m, dq_m, ref, tau);
+
+    // Metrics over every period (the log may be decimated).
+    if (k < N) {
+      for (int i = 0; i < n; ++i) {
+        const double e2 = err[i] * err[i];
+        sum_e2[i] += e2;
+        max_e[i] = std::max(max_e[i], std::abs(err[i]));
+        if (t >= tail_start) {
+          sum_e2_tail[i] += e2;
+          max_e_tail[i] = std::max(max_e_tail[i], std::abs(err[i]));
+        }
+        sum_tau2[i] += tau[i] * tau[i];
+        max_tau[i] = std::max(max_tau[i], std::abs(tau[i]));
+        if (std::abs(tau[i]) >= limits[i] * (1.0 - 1e-12)) sat[i] += Ts;
+        energy[i] += std::abs(tau[i] * plant.dq()[i]) * Ts;
+      }
+      if (t >= tail_start) ++count_tail;
+    }
+
+    if (sink && k % decimation == 0) {
+      std::size_t c = 0;
+      row[c++] = t;
+      auto put = [&](const Vec& v, int count) {
+        for (int i = 0; i < count; ++i) row[c++] = v.size() ? v[i] : 0.0;
+      };
+      put(plant.q(), n);
+      put(ref.q, n);
+      put(plant.dq(), n);
+      put(ref.dq, n);
+      put(q_m, n);
+      put(dq_m, n);
+      put(tau, n);
+      put(theta_k, p);
+      put(fc_k, n);
+      put(fv_k, n);
+      put(d.s, n);
+      put(d.e, n);
+      row[c++] = composite ? V : std::numeric_limits<double>::quiet_NaN();
+      put(fc_true, n);
+      put(fv_true, n);
+      row[c++] = theta_err;
+      sink->row(row.data(), row.size());
+    }
+    if (progress && k % 1000 == 0) progress(static_cast<double>(k) / static_cast<double>(N));
+
+    // §6 step 4: the saturated torque is held over [t_k, t_{k+1}).
+    if (k < N) plant.step(tau, Ts, cfg.simulation.substeps);
+  }
+  if (sink) sink->end();
+  if (progress) progress(1.0);
+
+  // Summaries.
+  Metrics m;
+  m.joints = n;
+  m.parameters = p;
+  m.duration = cfg.simulation.duration;
+  m.tail_start = tail_start;
+  m.steps = N;
+  auto vec = [](const Vec& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
+  const double inv_n = N > 0 ? 1.0 / static_cast<double>(N) : 0.0;
+  const double inv_tail = count_tail > 0 ? 1.0 / static_cast<double>(count_tail) : 0.0;
+  m.rms_error = vec((sum_e2 * inv_n).cwiseSqrt());
+  m.max_abs_error = vec(max_e);
+  m.rms_error_tail = vec((sum_e2_tail * inv_tail).cwiseSqrt());
+  m.max_abs_error_tail = vec(max_e_tail);
+  m.rms_tau = vec((sum_tau2 * inv_n).cwiseSqrt());
+  m.max_abs_tau = vec(max_tau);
+  m.saturation_time = vec(sat);
+  m.energy = vec(energy);
+  m.theta_true = vec(theta_true);
+  auto rel = [](const Vec& est, const Vec& truth) {
+    std::vector<double> r(static_cast<std::size_t>(est.size()));
+    for (Eigen::Index i = 0; i < est.size(); ++i) {
+      r[static_cast<std::size_t>(i)] = truth[i] != 0.0 ? (est[i] - truth[i]) / truth[i]
+                                                       : std::numeric_limits<double>::quiet_NaN();
+    }
+    return r;
+  };
+  if (theta_k.size()) {
+    m.theta_final = vec(theta_k);
+    m.theta_rel_error = rel(theta_k, theta_true);
+    m.theta_error_norm_final = (theta_k - theta_true).norm();
+  }
+  const double t_end = static_cast<double>(N) * Ts;
+  sc.friction->equivalent_coefficients(t_end, fc_true, fv_true);
+  m.fc_true = vec(fc_true);
+  m.fv_true = vec(fv_true);
+  if (fc_k.size()) {
+    m.fc_final = vec(fc_k);
+    m.fv_final = vec(fv_k);
+    m.fc_rel_error = rel(fc_k, fc_true);
+    m.fv_rel_error = rel(fv_k, fv_true);
+  }
+  m.V_initial = V_initial;
+  m.V_final = V;
+  m.V_max_increase = V_max_inc;
+  return m;
+}
+
+}  // namespace cadapt
