@@ -30,6 +30,7 @@ add_library(cadapt
   src/friction.cpp
   src/sensors.cpp
   src/plant.cpp
+  src/swapping_filter.cpp
   src/controller.cpp
   src/config.cpp
   src/simulation.cpp)

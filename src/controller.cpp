@@ -40,7 +40,10 @@ void require_size(const Vec& v, Eigen::Index n, const std::string& what) {
 CompositeAdaptiveController::CompositeAdaptiveController(std::shared_ptr<const RobotModel> model,
                                                          CompositeGains gains,
                                                          CompositeOptions options)
-    : model_(std::move(model)), g_(std::move(gains)), o_(std::move(options)) {
+    : model_(std::move(model)),
+      g_(std::move(gains)),
+      o_(std::move(options)),
+      filter_(model_, g_.lambda_f, g_.tanh_slope, o_.sample_time) {
   n_ = model_->num_joints();
   p_ = model_->num_parameters();
   // Validate gains and options (bad user input: exceptions naming the key).
@@ -50,12 +53,6 @@ CompositeAdaptiveController::CompositeAdaptiveController(std::shared_ptr<const R
   require_spd(g_.kappa, n_, "controller.gains.kappa");
   require_spd(g_.Gamma2, n_, "controller.gains.Gamma2");
   require_spd(g_.Gamma3, n_, "controller.gains.Gamma3");
-  if (!(g_.lambda_f > 0.0) || !std::isfinite(g_.lambda_f)) {
-    throw std::invalid_argument("controller.gains.lambda_f: must be a finite number > 0");
-  }
-  if (!(g_.tanh_slope > 0.0) || !std::isfinite(g_.tanh_slope)) {
-    throw std::invalid_argument("controller.tanh_slope: must be a finite number > 0");
-  }
   if (!(o_.sample_time > 0.0)) {
     throw std::invalid_argument("simulation.sample_time: must be > 0");
   }
@@ -70,19 +67,15 @@ CompositeAdaptiveController::CompositeAdaptiveController(std::shared_ptr<const R
   require_size(o_.fc0, n_, "controller.initial.fc");
   require_size(o_.fv0, n_, "controller.initial.fv");
 
-  // Discretization constants of the swapping filter F = λ_f/(s + λ_f) (SPEC §6 step 2).
-  const double lt = g_.lambda_f * o_.sample_time;
-  a_ = std::exp(-lt);
-  b_ = 1.0 - (1.0 - a_) / lt;
   Gamma1_inv_ = g_.Gamma1.inverse();
   Gamma2_inv_ = g_.Gamma2.inverse();
   Gamma3_inv_ = g_.Gamma3.inverse();
 
   // Preallocate every state and workspace once.
-  Z_ = uZ_ = uZ_prev_ = Yp_ = Yh_ = W_ = Y_ = kW_ = Mat::Zero(n_, p_);
+  Y_ = kW_ = Mat::Zero(n_, p_);
   A_ = Mat::Zero(p_, p_);
-  WC_ = Wv_ = uC_prev_ = uV_prev_ = y_ = tau_prev_ = Vec::Zero(n_);
-  q_tilde_ = dq_tilde_ = dq_r_ = ddq_r_ = yc_ = yv_ = x_fric_ = tmp_n_ = tmp_n2_ = Vec::Zero(n_);
+  tau_prev_ = Vec::Zero(n_);
+  q_tilde_ = dq_tilde_ = dq_r_ = ddq_r_ = yc_ = yv_ = tmp_n_ = tmp_n2_ = Vec::Zero(n_);
   r_p_ = rhs_p_ = lyap_p_ = lyap_p2_ = Vec::Zero(p_);
   lyap_n_ = lyap_n2_ = Vec::Zero(n_);
   llt_ = Eigen::LLT<Mat>(p_);
@@ -99,7 +92,7 @@ std::string CompositeAdaptiveController::type() const {
 
 void CompositeAdaptiveController::reset(double /*t0*/, const VecCRef& /*q0*/,
                                         const VecCRef& /*dq0*/) {
-  first_ = true;
+  filter_.reset();
   diag_.theta = o_.theta0;
   diag_.fc = o_.fc0;
   diag_.fv = o_.fv0;
@@ -111,7 +104,6 @@ void CompositeAdaptiveController::reset(double /*t0*/, const VecCRef& /*q0*/,
 void CompositeAdaptiveController::update(double /*t*/, const VecCRef& q, const VecCRef& dq,
                                          const TrajectoryPoint& ref, VecRef tau) {
   const double Ts = o_.sample_time;
-  const double lf = g_.lambda_f;
   const double k = g_.tanh_slope;
   Vec& theta = diag_.theta;
   Vec& fc = diag_.fc;
@@ -128,40 +120,17 @@ void CompositeAdaptiveController::update(double /*t*/, const VecCRef& q, const V
   ddq_r_ = ref.ddq;
   ddq_r_.noalias() -= g_.Lambda * dq_tilde_;
 
-  // Step 2: swapping filters. Inputs at t_k: u_Z = Y_h − λ_f Y_p, u_C = tanh(k x), u_v = x.
-  model_->momentum_regressor(q, dq, Yp_);
-  model_->remainder_regressor(q, dq, Yh_);
-  uZ_ = Yh_ - lf * Yp_;
+  // Step 2: advance the swapping filters to t_k (W, W_C, W_v, y).
   if (o_.friction_filter_argument == FrictionFilterArgument::kMeasured) {
-    x_fric_ = dq;
+    filter_.update(q, dq, dq, tau_prev_);
   } else {
-    x_fric_ = dq_r_;
+    filter_.update(q, dq, dq_r_, tau_prev_);
   }
-  if (first_) {
-    // Z(0) = −λ_f Y_p(q0, q̇0) makes W θ* + W_C θ_C + W_v θ_v ≡ y from t = 0 (SPEC §4).
-    Z_ = -lf * Yp_;
-    WC_.setZero();
-    Wv_.setZero();
-    y_.setZero();
-    first_ = false;
-  } else {
-    // y: exact for the zero-order-held torque; the rest: first-order hold between samples.
-    y_ = a_ * y_ + (1.0 - a_) * tau_prev_;
-    Z_ = a_ * Z_ + (1.0 - a_) * uZ_prev_ + b_ * (uZ_ - uZ_prev_);
-    for (int i = 0; i < n_; ++i) {
-      const double uc = std::tanh(k * x_fric_[i]);
-      WC_[i] = a_ * WC_[i] + (1.0 - a_) * uC_prev_[i] + b_ * (uc - uC_prev_[i]);
-      Wv_[i] = a_ * Wv_[i] + (1.0 - a_) * uV_prev_[i] + b_ * (x_fric_[i] - uV_prev_[i]);
-    }
-  }
-  uZ_prev_ = uZ_;
-  for (int i = 0; i < n_; ++i) uC_prev_[i] = std::tanh(k * x_fric_[i]);
-  uV_prev_ = x_fric_;
-  // W = λ_f Y_p + Z; prediction error (15) e = W θ̂ + W_C θ̂_C + W_v θ̂_v − y.
-  W_ = lf * Yp_ + Z_;
-  tmp_n2_ = WC_.cwiseProduct(fc) + Wv_.cwiseProduct(fv) - y_;  // friction part minus y
+  const Mat& W = filter_.W();
+  // Prediction error (15): e = W θ̂ + W_C θ̂_C + W_v θ̂_v − y.
+  tmp_n2_ = filter_.W_C().cwiseProduct(fc) + filter_.W_v().cwiseProduct(fv) - filter_.y();
   diag_.e = tmp_n2_;
-  diag_.e.noalias() += W_ * theta;
+  diag_.e.noalias() += W * theta;
 
   // Step 3: control law (40) with the estimated feed-forward.
   if (o_.regressor == RegressorForm::kSlotineLi) {
@@ -176,7 +145,8 @@ void CompositeAdaptiveController::update(double /*t*/, const VecCRef& q, const V
   tau.noalias() -= g_.K_D * s;
 
   // Step 4: saturation; the saturated torque is what the plant receives and what y filters.
-  tau = tau.cwiseMax(-o_.torque_limits).cwiseMin(o_.torque_limits);
+  // std::clamp keeps a NaN a NaN, so a diverged law is never hidden behind the limits.
+  for (int i = 0; i < n_; ++i) tau[i] = std::clamp(tau[i], -o_.torque_limits[i], o_.torque_limits[i]);
   tau_prev_ = tau;
 
   // Step 5: advance the estimates by one period.
@@ -186,9 +156,9 @@ void CompositeAdaptiveController::update(double /*t*/, const VecCRef& q, const V
       // (Γ1⁻¹ + T_s Wᵀκ W) θ̂⁺ = Γ1⁻¹ θ̂ − T_s (Y_SLᵀ s + Wᵀ κ (W_C θ̂_C + W_v θ̂_v − y)):
       // SPEC §6's (I + T_s Γ1 Wᵀ κ W) θ̂⁺ = … premultiplied by Γ1⁻¹, symmetric positive definite.
       tmp_n_.noalias() = g_.kappa * tmp_n2_;
-      r_p_.noalias() += W_.transpose() * tmp_n_;
-      kW_.noalias() = g_.kappa * W_;
-      A_.noalias() = W_.transpose() * kW_;
+      r_p_.noalias() += W.transpose() * tmp_n_;
+      kW_.noalias() = g_.kappa * W;
+      A_.noalias() = W.transpose() * kW_;
       A_ *= Ts;
       A_ += Gamma1_inv_;
       rhs_p_.noalias() = Gamma1_inv_ * theta;
@@ -199,7 +169,7 @@ void CompositeAdaptiveController::update(double /*t*/, const VecCRef& q, const V
     } else {
       // Forward Euler of (37): θ̂⁺ = θ̂ − T_s Γ1 (Y_SLᵀ s + Wᵀ κ e).
       tmp_n_.noalias() = g_.kappa * diag_.e;
-      r_p_.noalias() += W_.transpose() * tmp_n_;
+      r_p_.noalias() += W.transpose() * tmp_n_;
       theta.noalias() -= Ts * (g_.Gamma1 * r_p_);
     }
   } else {

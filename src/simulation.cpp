@@ -91,7 +91,11 @@ std::string to_json(const Metrics& m) {
   auto arr = [&](const char* k, const std::vector<double>& v) {
     s += fmt::format("  \"{}\": {},\n", k, json_array(v));
   };
-  s += "  \"status\": \"completed\",\n";
+  s += fmt::format("  \"status\": \"{}\",\n", m.status);
+  if (m.status != "completed") {
+    s += fmt::format("  \"stop_reason\": \"{}\",\n  \"stop_time\": {},\n", m.stop_reason,
+                     json_number(m.stop_time));
+  }
   num("joints", m.joints);
   num("parameters", m.parameters);
   num("duration", m.duration);
@@ -249,7 +253,9 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress) {
   Vec sum_e2 = Vec::Zero(n), max_e = Vec::Zero(n), sum_e2_tail = Vec::Zero(n),
       max_e_tail = Vec::Zero(n), sum_tau2 = Vec::Zero(n), max_tau = Vec::Zero(n),
       sat = Vec::Zero(n), energy = Vec::Zero(n);
-  long count_tail = 0;
+  long count_tail = 0, steps_done = 0;
+  std::string stop_reason;
+  double stop_time = std::numeric_limits<double>::quiet_NaN();
   double V_prev = std::numeric_limits<double>::quiet_NaN(), V_initial = 0.0, V = 0.0,
          V_max_inc = 0.0;
 
@@ -305,6 +311,18 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress) {
 
     // §6 steps 2–5 happen inside the controller: filters, law, saturation, estimate update.
     ctrl.update(t, q_m, dq_m, ref, tau);
+    const bool estimates_finite =
+        d.theta.allFinite() && d.fc.allFinite() && d.fv.allFinite() && d.e.allFinite();
+    if (!tau.allFinite() || !estimates_finite || !plant.q().allFinite() ||
+        !plant.dq().allFinite()) {
+      // The loop has diverged (e.g. forward Euler beyond its stability limit): stop here and say
+      // so, rather than integrate NaNs to the end.
+      stop_reason = !estimates_finite ? "non-finite parameter estimate or prediction error"
+                    : !tau.allFinite() ? "non-finite torque command"
+                                       : "non-finite plant state";
+      stop_time = t;
+      break;
+    }
 
     // Metrics over every period (the log may be decimated).
     if (k < N) {
@@ -322,6 +340,7 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress) {
         energy[i] += std::abs(tau[i] * plant.dq()[i]) * Ts;
       }
       if (t >= tail_start) ++count_tail;
+      ++steps_done;
     }
 
     if (sink && k % decimation == 0) {
@@ -362,9 +381,12 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress) {
   m.parameters = p;
   m.duration = cfg.simulation.duration;
   m.tail_start = tail_start;
-  m.steps = N;
+  m.steps = steps_done;
+  m.status = stop_reason.empty() ? "completed" : "stopped";
+  m.stop_reason = stop_reason;
+  m.stop_time = stop_time;
   auto vec = [](const Vec& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
-  const double inv_n = N > 0 ? 1.0 / static_cast<double>(N) : 0.0;
+  const double inv_n = steps_done > 0 ? 1.0 / static_cast<double>(steps_done) : 0.0;
   const double inv_tail = count_tail > 0 ? 1.0 / static_cast<double>(count_tail) : 0.0;
   m.rms_error = vec((sum_e2 * inv_n).cwiseSqrt());
   m.max_abs_error = vec(max_e);
@@ -388,7 +410,7 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress) {
     m.theta_rel_error = rel(theta_k, theta_true);
     m.theta_error_norm_final = (theta_k - theta_true).norm();
   }
-  const double t_end = static_cast<double>(N) * Ts;
+  const double t_end = stop_reason.empty() ? static_cast<double>(N) * Ts : stop_time;
   sc.friction->equivalent_coefficients(t_end, fc_true, fv_true);
   m.fc_true = vec(fc_true);
   m.fv_true = vec(fv_true);

@@ -23,6 +23,7 @@ namespace {
 constexpr int kExitOk = 0;
 constexpr int kExitInternal = 1;
 constexpr int kExitBadInput = 2;
+constexpr int kExitStopped = 3;  // the run ended before its duration (divergence, supervisor)
 
 // "0.1,0.2" -> vector; UsageError naming the option otherwise.
 Vec parse_list(const std::string& text, const std::string& option, Eigen::Index n) {
@@ -129,19 +130,24 @@ int cmd_simulate(const std::string& config_path, const std::vector<std::string>&
     fmt::print("  torque RMS / max        [N m]   {}   / {}\n", fmt_vec(m.rms_tau, 1, "{:8.2f}"),
                fmt_vec(m.max_abs_tau, 1, "{:.2f}"));
     if (!m.theta_final.empty()) {
-      fmt::print("  theta  estimate  {}\n         truth     {}\n", fmt_vec(m.theta_final, 1, "{:9.5f}"),
-                 fmt_vec(m.theta_true, 1, "{:9.5f}"));
+      fmt::print("  theta  estimate  {}\n         truth     {}\n", fmt_vec(m.theta_final, 1, "{:10.5g}"),
+                 fmt_vec(m.theta_true, 1, "{:10.5g}"));
     }
     if (!m.fc_final.empty()) {
       fmt::print("  Coulomb  estimate {}   truth (mean F_C+/-) {}  [N m]\n",
-                 fmt_vec(m.fc_final, 1, "{:7.3f}"), fmt_vec(m.fc_true, 1, "{:.3f}"));
+                 fmt_vec(m.fc_final, 1, "{:8.4g}"), fmt_vec(m.fc_true, 1, "{:.3f}"));
       fmt::print("  viscous  estimate {}   truth {}  [N m s/rad]\n",
-                 fmt_vec(m.fv_final, 1, "{:7.3f}"), fmt_vec(m.fv_true, 1, "{:.3f}"));
+                 fmt_vec(m.fv_final, 1, "{:8.4g}"), fmt_vec(m.fv_true, 1, "{:.3f}"));
     }
     fmt::print("  results: {}{}\n", dir.final_path().string(),
                no_plots ? " (figures skipped: --no-plots)" : (figures_ok ? " (with figures/)" : ""));
   }
   if (!figures_ok) fmt::print(stderr, "warning: {}\n", fig_msg);
+  if (m.status != "completed") {
+    fmt::print(stderr, "cadapt: run stopped at t = {:.3f} s: {} (results up to the stop are kept)\n",
+               m.stop_time, m.stop_reason);
+    return kExitStopped;
+  }
   return kExitOk;
 }
 

@@ -8,6 +8,7 @@
 #include "cadapt/plant.hpp"
 #include "cadapt/robot_model.hpp"
 #include "cadapt/sensors.hpp"
+#include "cadapt/swapping_filter.hpp"
 #include "cadapt/simulation.hpp"
 #include "cadapt/trajectory.hpp"
 #include "cadapt/two_link_arm.hpp"

@@ -10,6 +10,7 @@
 #include <Eigen/Cholesky>
 
 #include "cadapt/robot_model.hpp"
+#include "cadapt/swapping_filter.hpp"
 #include "cadapt/trajectory.hpp"
 
 namespace cadapt {
@@ -115,14 +116,10 @@ class CompositeAdaptiveController final : public Controller {
   double lyapunov(const MatCRef& M, const VecCRef& s, const VecCRef& theta_true,
                   const VecCRef& fc_true, const VecCRef& fv_true) const;
 
-  /// Filtered regressor W (n×p) of the last update.
-  const Mat& W() const { return W_; }
-  /// Filtered friction regressors W_C, W_v (diagonals, n) of the last update.
-  const Vec& W_C() const { return WC_; }
-  /// See W_C().
-  const Vec& W_v() const { return Wv_; }
-  /// Filtered applied torque y (n) [N·m] of the last update.
-  const Vec& y() const { return y_; }
+  /// The swapping filter (W, W_C, W_v, y of the last update).
+  const SwappingFilter& filter() const { return filter_; }
+  /// Filtered regressor W (n×p) of the last update (shorthand for filter().W()).
+  const Mat& W() const { return filter_.W(); }
   /// The gains.
   const CompositeGains& gains() const { return g_; }
   /// The options.
@@ -132,16 +129,13 @@ class CompositeAdaptiveController final : public Controller {
   std::shared_ptr<const RobotModel> model_;
   CompositeGains g_;
   CompositeOptions o_;
-  int n_, p_;
-  double a_, b_;  // filter constants a = exp(−λ_f T_s), b = 1 − (1 − a)/(λ_f T_s)
+  SwappingFilter filter_;
+  int n_ = 0, p_ = 0;
   Mat Gamma1_inv_, Gamma2_inv_, Gamma3_inv_;
-  bool first_ = true;
-  // Swapping filter states and their previous inputs.
-  Mat Z_, uZ_, uZ_prev_;
-  Vec WC_, Wv_, uC_prev_, uV_prev_, y_, tau_prev_;
+  Vec tau_prev_;  // torque applied over the last period (after saturation)
   // Workspace.
-  Mat Yp_, Yh_, W_, Y_, kW_, A_;
-  Vec q_tilde_, dq_tilde_, dq_r_, ddq_r_, yc_, yv_, x_fric_, tmp_n_, tmp_n2_, r_p_, rhs_p_;
+  Mat Y_, kW_, A_;
+  Vec q_tilde_, dq_tilde_, dq_r_, ddq_r_, yc_, yv_, tmp_n_, tmp_n2_, r_p_, rhs_p_;
   Eigen::LLT<Mat> llt_;
   mutable Vec lyap_n_, lyap_n2_, lyap_p_, lyap_p2_;  // workspace of lyapunov()
 };

@@ -79,6 +79,9 @@ struct Metrics {
   double duration = 0.0;               ///< Simulated time [s].
   double tail_start = 0.0;             ///< Start of the tail window (last third) [s].
   long steps = 0;                      ///< Control periods run.
+  std::string status = "completed";    ///< "completed", or "stopped" if the run ended early.
+  std::string stop_reason;             ///< Why the run stopped (empty if completed).
+  double stop_time = 0.0;              ///< When the run stopped [s] (NaN if completed).
   std::vector<double> rms_error;       ///< RMS of q̃ = q − q_d over the run [rad].
   std::vector<double> max_abs_error;   ///< max |q̃| over the run [rad].
   std::vector<double> rms_error_tail;  ///< RMS of q̃ over the tail [rad].

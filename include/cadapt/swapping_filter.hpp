@@ -1,0 +1,51 @@
+#pragma once
+/// @file swapping_filter.hpp
+/// The swapping technique (SPEC §4, paper (12)–(15)): filtering the dynamics with
+/// F = λ_f/(s + λ_f) removes the acceleration, giving y = F[τ] = W θ* + W_C θ_C + W_v θ_v with
+///   W = λ_f Y_p(q, q̇) + Z,  Ż = λ_f (Y_h − λ_f Y_p − Z),  Z(0) = −λ_f Y_p(q(0), q̇(0)),
+///   W_C = F[Y_C(x)],  W_v = F[Y_v(x)],  y = F[τ_applied].
+/// Sampled at T_s: y exactly (torque zero-order held), the other inputs by first-order hold.
+
+#include <memory>
+
+#include "cadapt/robot_model.hpp"
+
+namespace cadapt {
+
+/// Discrete swapping filter for an n-joint, p-parameter model. Storage sized at construction.
+class SwappingFilter {
+ public:
+  /// `lambda_f` [rad/s] > 0, `tanh_slope` k [s/rad] > 0 of Y_C = diag(tanh(k x)), `sample_time`
+  /// T_s [s] > 0. Throws std::invalid_argument otherwise.
+  SwappingFilter(std::shared_ptr<const RobotModel> model, double lambda_f, double tanh_slope,
+                 double sample_time);
+
+  /// Forgets the past: the next `update` starts the filters (Z(0) = −λ_f Y_p, others 0).
+  void reset() { first_ = true; }
+
+  /// Advances the filters from t_{k−1} to t_k. `q`, `dq` (n): the state at t_k; `x` (n): the
+  /// velocity fed to the friction regressors at t_k [rad/s]; `tau_prev` (n): the torque applied
+  /// over [t_{k−1}, t_k) [N·m] (ignored on the first call). Real-time safe.
+  void update(const VecCRef& q, const VecCRef& dq, const VecCRef& x, const VecCRef& tau_prev);
+
+  /// Filtered regressor W (n×p).
+  const Mat& W() const { return W_; }
+  /// Diagonal of the filtered Coulomb regressor W_C (n).
+  const Vec& W_C() const { return WC_; }
+  /// Diagonal of the filtered viscous regressor W_v (n).
+  const Vec& W_v() const { return Wv_; }
+  /// Filtered applied torque y (n) [N·m].
+  const Vec& y() const { return y_; }
+  /// Filter pole a = exp(−λ_f T_s).
+  double pole() const { return a_; }
+
+ private:
+  std::shared_ptr<const RobotModel> model_;
+  double lambda_f_, k_, Ts_;
+  double a_, b_;  // a = exp(−λ_f T_s), b = 1 − (1 − a)/(λ_f T_s) (first-order-hold weight)
+  bool first_ = true;
+  Mat Yp_, Yh_, uZ_, uZ_prev_, Z_, W_;
+  Vec uC_, uC_prev_, uV_prev_, WC_, Wv_, y_;
+};
+
+}  // namespace cadapt

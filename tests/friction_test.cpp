@@ -1,0 +1,64 @@
+// Friction truth models: the paper's anisotropic tanh model and its time variation.
+
+#include "cadapt/friction.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace cadapt {
+namespace {
+
+TEST(PaperFriction, AnisotropicCoulombAndViscous) {
+  const PaperFriction f(paper_friction_parameters());
+  Vec out(2);
+  f.torque(0.0, Eigen::Vector2d(1.0, 1.0), out);  // tanh(100) = 1 to double precision
+  EXPECT_NEAR(out[0], 7.0 + 2.3, 1e-12);
+  EXPECT_NEAR(out[1], 1.7 + 0.18, 1e-12);
+  f.torque(0.0, Eigen::Vector2d(-1.0, -1.0), out);
+  EXPECT_NEAR(out[0], -(6.0 + 2.3), 1e-12);
+  EXPECT_NEAR(out[1], -(1.4 + 0.18), 1e-12);
+  f.torque(0.0, Eigen::Vector2d(0.0, 0.0), out);
+  EXPECT_EQ(out.norm(), 0.0);
+  // Continuous through zero, slope F_C± k_p + F_v on each side.
+  const double h = 1e-9;
+  f.torque(0.0, Eigen::Vector2d(h, -h), out);
+  EXPECT_NEAR(out[0] / h, 7.0 * 100 + 2.3, 1e-3);
+  EXPECT_NEAR(out[1] / -h, 1.4 * 100 + 0.18, 1e-3);
+  Vec fc(2), fv(2);
+  f.equivalent_coefficients(0.0, fc, fv);
+  EXPECT_DOUBLE_EQ(fc[0], 6.5);
+  EXPECT_DOUBLE_EQ(fc[1], 1.55);
+  EXPECT_DOUBLE_EQ(fv[0], 2.3);
+}
+
+TEST(PaperFriction, TimeVariation) {
+  auto p = paper_friction_parameters();
+  p.variation.type = FrictionVariation::Type::kStep;
+  p.variation.at = 10.0;
+  p.variation.factor = 1.5;
+  const PaperFriction step(p);
+  Vec a(2), b(2);
+  step.torque(9.999, Eigen::Vector2d(0.5, 0.5), a);
+  step.torque(10.0, Eigen::Vector2d(0.5, 0.5), b);
+  EXPECT_NEAR(b[0], 1.5 * a[0], 1e-12);
+  p.variation.type = FrictionVariation::Type::kDrift;
+  p.variation.rate = 0.01;
+  const PaperFriction drift(p);
+  Vec fc(2), fv(2);
+  drift.equivalent_coefficients(20.0, fc, fv);
+  EXPECT_NEAR(fv[1], 0.18 * 1.2, 1e-12);
+  EXPECT_NEAR(fc[0], 6.5 * 1.2, 1e-12);
+}
+
+TEST(PaperFriction, RejectsBadParameters) {
+  auto p = paper_friction_parameters();
+  p.viscous = Vec::Ones(3);
+  EXPECT_THROW(PaperFriction{p}, std::invalid_argument);
+  p = paper_friction_parameters();
+  p.tanh_slope = 0.0;
+  EXPECT_THROW(PaperFriction{p}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace cadapt
