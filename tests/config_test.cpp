@@ -267,7 +267,9 @@ TEST(ConfigRoundTrip, OverriddenConfigReproducesExactly) {
 
 TEST(ConfigRoundTrip, TrickyScenarioNamesSurvive) {
   for (const std::string name : {"true", "null", "~", "123", "1e3", "", " padded ", "a: b",
-                                 "# not a comment", "[x]", "it's \"quoted\"", "ünïcødé"}) {
+                                 "# not a comment", "[x]", "it's \"quoted\"", "ünïcødé",
+                                 "two\nlines", "tab\there", "trailing # hash", "- dash", "&anchor",
+                                 "*alias", "!tag", "{a: 1}", "%percent", "@at", "`tick`", "'single'"}) {
     Config c;
     c.scenario.name = name;
     Config back;
@@ -532,6 +534,29 @@ TEST(ConfigErrors, FileNamedInMessages) {
   expect_config_error([&] { load_config(file.string()); }, "simulation.substeps",
                       {file.string() + ":3:", "an integer"}, "file origin");
   std::filesystem::remove_all(dir);
+}
+
+// --- Known defects of src/config.cpp (described in the test report); enable once fixed. ------
+
+// "simulation.duration: 5" at the top level passes the unknown-key check (the name is a leaf
+// path) but the reader only follows nested mappings, so the value is dropped without a word.
+TEST(ConfigErrors, DISABLED_FlatDottedKeyInFileIsRejected) {
+  expect_yaml_error("simulation.duration: 5\n", "simulation.duration", {"test.yaml:1:"});
+}
+
+// std::ifstream opens a directory on Linux and reads nothing: load_config returns the defaults.
+TEST(ConfigErrors, DISABLED_DirectoryIsNotAConfigFile) {
+  char tmpl[] = "/tmp/cadapt_config_test_XXXXXX";
+  ASSERT_NE(::mkdtemp(tmpl), nullptr);
+  const std::string dir = tmpl;
+  expect_config_error([&] { load_config(dir); }, "", {dir}, "directory as config file");
+  std::filesystem::remove_all(dir);
+}
+
+// A non-scalar mapping key makes it->first.as<std::string>() throw YAML::TypedBadConversion,
+// which is not a ConfigError (the CLI then reports an internal error, exit 1, instead of 2).
+TEST(ConfigErrors, DISABLED_NonScalarKeyIsAConfigError) {
+  expect_yaml_error("? [a, b]\n: 1\n", "", {"test.yaml:1:"});
 }
 
 }  // namespace

@@ -1,1 +1,183 @@
+// The composite adaptive controller, one step at a time: the control law (40) and the update
+// laws against independent evaluations of the formulas of SPEC §5–§6.
+
+#include "cadapt/controller.hpp"
+
 #include <gtest/gtest.h>
+
+#include <Eigen/LU>
+#include <cmath>
+
+#include "cadapt/two_link_arm.hpp"
+#include "test_support.hpp"
+
+namespace cadapt {
+namespace {
+
+CompositeOptions options(UpdateMethod update) {
+  CompositeOptions o;
+  o.update = update;
+  o.torque_limits = Eigen::Vector2d(1e6, 1e6);  // no saturation in these checks
+  o.theta0 = Eigen::Vector4d(0.7, 0.1, 0.05, 2.0);
+  o.fc0 = Eigen::Vector2d(5.0, 1.0);
+  o.fv0 = Eigen::Vector2d(2.0, 0.1);
+  return o;
+}
+
+struct Step {
+  Vec q, dq;
+  TrajectoryPoint ref{2};
+};
+
+Step random_step(std::mt19937_64& rng) {
+  Step s;
+  s.q = test::uniform(rng, 2, -1.0, 1.0);
+  s.dq = test::uniform(rng, 2, -2.0, 2.0);
+  s.ref.q = test::uniform(rng, 2, -1.0, 1.0);
+  s.ref.dq = test::uniform(rng, 2, -2.0, 2.0);
+  s.ref.ddq = test::uniform(rng, 2, -5.0, 5.0);
+  return s;
+}
+
+// Runs two updates (the second has non-trivial filter states), checking the second against the
+// formulas evaluated independently from the filter's W, W_C, W_v, y.
+void check_second_step(UpdateMethod update) {
+  auto arm = std::make_shared<TwoLinkArm>();
+  const CompositeGains g = paper_gains();
+  CompositeAdaptiveController c(arm, g, options(update));
+  std::mt19937_64 rng(test::seed());
+  Vec tau(2);
+  const Step s0 = random_step(rng);
+  c.reset(0.0, s0.q, s0.dq);
+  c.update(0.0, s0.q, s0.dq, s0.ref, tau);
+  const Step s1 = random_step(rng);
+  const Vec theta = c.diagnostics().theta, fc = c.diagnostics().fc, fv = c.diagnostics().fv;
+  c.update(1e-3, s1.q, s1.dq, s1.ref, tau);
+
+  // Independent evaluation of (27)–(29), (40), (15), (37), (41), (42).
+  const Vec qt = s1.q - s1.ref.q, dqt = s1.dq - s1.ref.dq;
+  const Vec s = dqt + g.Lambda * qt;
+  const Vec dqr = s1.ref.dq - g.Lambda * qt;
+  const Vec ddqr = s1.ref.ddq - g.Lambda * dqt;
+  Mat Y(2, 4);
+  arm->regressor(s1.q, s1.dq, dqr, ddqr, Y);
+  const Vec yc = (g.tanh_slope * dqr).array().tanh();
+  const Vec tau_expected = Y * theta + yc.cwiseProduct(fc) + dqr.cwiseProduct(fv) - g.K_D * s;
+  EXPECT_LE(test::max_abs_diff(tau, tau_expected), 1e-12);
+  EXPECT_LE(test::max_abs_diff(c.diagnostics().s, s), 1e-14);
+
+  const auto& f = c.filter();
+  const Mat& W = f.W();
+  const Vec e = W * theta + f.W_C().cwiseProduct(fc) + f.W_v().cwiseProduct(fv) - f.y();
+  EXPECT_LE(test::max_abs_diff(c.diagnostics().e, e), 1e-12);
+
+  const double Ts = 1e-3;
+  Vec theta_next;
+  if (update == UpdateMethod::kEuler) {
+    theta_next = theta - Ts * g.Gamma1 * (Y.transpose() * s + W.transpose() * g.kappa * e);
+  } else {
+    // SPEC §6 literally: (I + T_s Γ1 Wᵀ κ W) θ⁺ = θ − T_s Γ1 (Yᵀ s + Wᵀ κ (W_C θ_C + W_v θ_v − y)).
+    const Mat A = Mat::Identity(4, 4) + Ts * g.Gamma1 * W.transpose() * g.kappa * W;
+    const Vec rest = f.W_C().cwiseProduct(fc) + f.W_v().cwiseProduct(fv) - f.y();
+    const Vec rhs = theta - Ts * g.Gamma1 * (Y.transpose() * s + W.transpose() * g.kappa * rest);
+    theta_next = A.partialPivLu().solve(rhs);
+  }
+  EXPECT_LE(test::max_abs_diff(c.diagnostics().theta, theta_next), 1e-12);
+  EXPECT_LE(test::max_abs_diff(c.diagnostics().fc, fc - Ts * g.Gamma2 * yc.cwiseProduct(s)), 1e-12);
+  EXPECT_LE(test::max_abs_diff(c.diagnostics().fv, fv - Ts * g.Gamma3 * dqr.cwiseProduct(s)), 1e-12);
+}
+
+TEST(CompositeAdaptiveController, ImplicitStepMatchesSpecFormula) {
+  check_second_step(UpdateMethod::kImplicit);
+}
+
+TEST(CompositeAdaptiveController, EulerStepMatchesSpecFormula) {
+  check_second_step(UpdateMethod::kEuler);
+}
+
+TEST(CompositeAdaptiveController, PaperRegressorUsesReferenceVelocityEverywhere) {
+  auto arm = std::make_shared<TwoLinkArm>();
+  auto o = options(UpdateMethod::kImplicit);
+  o.regressor = RegressorForm::kPaper;
+  CompositeAdaptiveController c(arm, paper_gains(), o);
+  std::mt19937_64 rng(test::seed() + 1);
+  const Step st = random_step(rng);
+  Vec tau(2);
+  c.reset(0.0, st.q, st.dq);
+  const Vec theta = c.diagnostics().theta;
+  c.update(0.0, st.q, st.dq, st.ref, tau);
+  const auto& g = c.gains();
+  const Vec qt = st.q - st.ref.q, dqt = st.dq - st.ref.dq;
+  const Vec s = dqt + g.Lambda * qt, dqr = st.ref.dq - g.Lambda * qt;
+  const Vec ddqr = st.ref.ddq - g.Lambda * dqt;
+  Mat Y(2, 4);
+  arm->regressor(st.q, dqr, dqr, ddqr, Y);  // Y(q, q̇_r, q̈_r), the paper's (35)
+  const Vec yc = (g.tanh_slope * dqr).array().tanh();
+  const Vec expected = Y * theta + yc.cwiseProduct(o.fc0) + dqr.cwiseProduct(o.fv0) - g.K_D * s;
+  EXPECT_LE(test::max_abs_diff(tau, expected), 1e-12);
+}
+
+TEST(CompositeAdaptiveController, SaturatesAndFiltersTheSaturatedTorque) {
+  auto arm = std::make_shared<TwoLinkArm>();
+  auto o = options(UpdateMethod::kImplicit);
+  o.torque_limits = Eigen::Vector2d(1.0, 0.5);
+  CompositeAdaptiveController c(arm, paper_gains(), o);
+  TrajectoryPoint ref(2);
+  ref.q << 1.0, -1.0;  // large error: the law asks for far more than the limits
+  Vec tau(2);
+  const Vec q = Vec::Zero(2), dq = Vec::Zero(2);
+  c.reset(0.0, q, dq);
+  c.update(0.0, q, dq, ref, tau);
+  EXPECT_EQ(tau[0], 1.0);
+  EXPECT_EQ(tau[1], -0.5);
+  c.update(1e-3, q, dq, ref, tau);
+  // y = F[τ_applied]: after one period y = (1 − a) τ_applied(0).
+  const double a = c.filter().pole();
+  EXPECT_NEAR(c.filter().y()[0], (1 - a) * 1.0, 1e-15);
+  EXPECT_NEAR(c.filter().y()[1], (1 - a) * -0.5, 1e-15);
+}
+
+TEST(CompositeAdaptiveController, TypesSwitchTheEstimators) {
+  auto arm = std::make_shared<TwoLinkArm>();
+  auto o = options(UpdateMethod::kImplicit);
+  o.estimate_friction = false;
+  CompositeAdaptiveController c(arm, paper_gains(), o);
+  EXPECT_EQ(c.type(), "composite");
+  std::mt19937_64 rng(test::seed() + 2);
+  Vec tau(2);
+  const Step st = random_step(rng);
+  c.reset(0.0, st.q, st.dq);
+  c.update(0.0, st.q, st.dq, st.ref, tau);
+  EXPECT_EQ(c.diagnostics().fc, o.fc0);  // frozen
+  EXPECT_EQ(c.diagnostics().fv, o.fv0);
+  EXPECT_NE(c.diagnostics().theta, o.theta0);
+  o.use_prediction_error = false;
+  EXPECT_EQ(CompositeAdaptiveController(arm, paper_gains(), o).type(), "slotine_li");
+}
+
+TEST(CompositeAdaptiveController, RejectsBadGainsNamingThem) {
+  auto arm = std::make_shared<TwoLinkArm>();
+  auto expect_message = [&](CompositeGains g, const std::string& key) {
+    try {
+      CompositeAdaptiveController c(arm, g, options(UpdateMethod::kImplicit));
+      ADD_FAILURE() << "accepted bad " << key;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
+  CompositeGains g = paper_gains();
+  g.K_D(0, 0) = -1.0;
+  expect_message(g, "controller.gains.K_D");
+  g = paper_gains();
+  g.Gamma1(0, 1) = 0.1;  // not symmetric
+  expect_message(g, "controller.gains.Gamma1");
+  g = paper_gains();
+  g.Lambda = Mat::Identity(3, 3);
+  expect_message(g, "controller.gains.Lambda");
+  g = paper_gains();
+  g.lambda_f = 0.0;
+  expect_message(g, "controller.gains.lambda_f");
+}
+
+}  // namespace
+}  // namespace cadapt

@@ -1,1 +1,102 @@
+// Real-time claims as tests: the control step and the plant step allocate nothing.
+//
+// Every heap allocation of the process is counted by interposing the C allocator (malloc,
+// calloc, realloc, posix_memalign, aligned_alloc, memalign) over glibc's: Eigen allocates with
+// malloc directly and operator new ends in malloc, so nothing escapes. The counter must not move
+// across 10⁴ control + plant steps.
+
 #include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstddef>
+#include <cerrno>
+#include <cstdlib>
+#include <memory>
+#include <new>
+
+#include "cadapt/simulation.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+
+void* malloc(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t n, std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_realloc(p, size);
+}
+void* memalign(std::size_t alignment, std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_memalign(alignment, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) {
+  return memalign(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
+  void* p = memalign(alignment, size);
+  if (!p) return ENOMEM;
+  *out = p;
+  return 0;
+}
+}
+
+namespace cadapt {
+namespace {
+
+class NoAllocation : public ::testing::TestWithParam<std::vector<std::string>> {};
+
+TEST_P(NoAllocation, ControlAndPlantSteps) {
+  Scenario sc = build_scenario(parse_config("", GetParam()));
+  const int n = sc.model->num_joints();
+  TrajectoryPoint ref(n);
+  Vec q_m = Vec::Zero(n), dq_m = Vec::Zero(n), tau = Vec::Zero(n);
+  sc.plant->reset(Vec::Zero(n), Vec::Zero(n));
+  sc.sensors->reset(Vec::Zero(n), Vec::Zero(n));
+  sc.controller->reset(0.0, Vec::Zero(n), Vec::Zero(n));
+  const double Ts = sc.config.simulation.sample_time;
+  const long before = g_allocations.load();
+  for (int k = 0; k < 10000; ++k) {
+    const double t = k * Ts;
+    sc.sensors->measure(sc.plant->q(), sc.plant->dq(), q_m, dq_m);
+    sc.trajectory->evaluate(t, ref);
+    sc.controller->update(t, q_m, dq_m, ref, tau);
+    sc.plant->step(tau, Ts, sc.config.simulation.substeps);
+  }
+  const long after = g_allocations.load();
+  EXPECT_EQ(after - before, 0) << "allocations in 10^4 control + plant steps";
+  // The counter works: an Eigen allocation and an operator new outside the loop are both seen.
+  {
+    Vec v(100);
+    v.setZero();
+    EXPECT_EQ(g_allocations.load(), after + 1);
+    auto p = std::make_unique<int>(3);
+    EXPECT_EQ(g_allocations.load(), after + 2);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    EveryControllerVariant, NoAllocation,
+    ::testing::Values(std::vector<std::string>{},
+                      std::vector<std::string>{"controller.update=euler"},
+                      std::vector<std::string>{"controller.regressor=paper"},
+                      std::vector<std::string>{"controller.type=composite"},
+                      std::vector<std::string>{"controller.type=slotine_li"},
+                      std::vector<std::string>{"controller.friction_filter_argument=reference"},
+                      std::vector<std::string>{"plant.friction.model=none",
+                                               "sensors.velocity=ideal"}));
+
+}  // namespace
+}  // namespace cadapt
