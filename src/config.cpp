@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
@@ -183,8 +184,9 @@ struct Reader {
 
   [[noreturn]] static void fail(const std::string& from, const std::string& path,
                                 const std::string& expected, const YAML::Node& n) {
-    throw ConfigError(path, fmt::format("{}: {}: expected {}, found {}", from, path, expected,
-                                        describe(n)));
+    // "file:line:col: key: ..." for a file, "--set key: ..." for an override.
+    const std::string source = from == "--set" ? "--set " + path : from + ": " + path;
+    throw ConfigError(path, fmt::format("{}: expected {}, found {}", source, expected, describe(n)));
   }
 
   static double number(const YAML::Node& n, const std::string& from, const std::string& path,
@@ -361,10 +363,23 @@ void check_unknown(const YAML::Node& node, const std::string& prefix,
                    const std::set<std::string>& leaves, const std::set<std::string>& sections,
                    const std::vector<ConfigKey>& keys, const std::string& origin) {
   for (auto it = node.begin(); it != node.end(); ++it) {
-    const std::string name = it->first.as<std::string>();
+    if (!it->first.IsScalar()) {
+      throw ConfigError(prefix, fmt::format("{}: expected a key name, found {}",
+                                            where(origin, it->first), describe(it->first)));
+    }
+    const std::string name = it->first.Scalar();
     const std::string path = prefix.empty() ? name : prefix + "." + name;
+    if (name.find('.') != std::string::npos) {
+      // A dotted name in a file would otherwise be silently ignored by the nested reader.
+      throw ConfigError(path, fmt::format("{}: {}: dotted key names are for --set; in a file, "
+                                          "nest the sections ({}:\n  {}: ...)",
+                                          where(origin, it->first), path,
+                                          name.substr(0, name.find('.')),
+                                          name.substr(name.find('.') + 1)));
+    }
     if (leaves.count(path)) continue;
     if (sections.count(path)) {
+      if (it->second.IsNull()) continue;  // a section whose keys are all commented out
       if (!it->second.IsMap()) {
         throw ConfigError(path, fmt::format("{}: {}: expected a mapping of keys, found {}",
                                             where(origin, it->second), path,
@@ -421,7 +436,7 @@ Config read(const YAML::Node& root, const std::vector<std::string>& overrides,
       throw ConfigError(key, fmt::format("--set {}: value '{}' is not valid YAML ({})", key,
                                          value, e.msg));
     }
-    reader.overrides[key] = {v, "--set " + key};
+    reader.overrides[key] = {v, "--set"};
   }
   Config c;
   visit_config(c, reader);
@@ -452,6 +467,9 @@ Config parse_config(const std::string& yaml_text, const std::vector<std::string>
 
 Config load_config(const std::string& path, const std::vector<std::string>& overrides) {
   if (path.empty()) return read(YAML::Node(), overrides, "<defaults>");
+  if (std::filesystem::is_directory(path)) {
+    throw ConfigError("", fmt::format("{}: is a folder, not a configuration file", path));
+  }
   std::ifstream in(path);
   if (!in) {
     throw ConfigError("", fmt::format("{}: cannot open the configuration file", path));

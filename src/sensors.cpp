@@ -32,6 +32,7 @@ double JointSensors::quantize(int i, double q) const {
 void JointSensors::reset(const VecCRef& q0, const VecCRef& dq0) {
   for (Eigen::Index i = 0; i < q0.size(); ++i) q_prev_[i] = quantize(static_cast<int>(i), q0[i]);
   v_filt_ = dq0;
+  first_ = true;
 }
 
 void JointSensors::measure(const VecCRef& q_true, const VecCRef& dq_true, VecRef q_m,
@@ -41,6 +42,9 @@ void JointSensors::measure(const VecCRef& q_true, const VecCRef& dq_true, VecRef
   }
   if (opt_.velocity == VelocityMode::kIdeal) {
     dq_m = dq_true;
+  } else if (first_) {
+    // No previous sample yet: hand over the velocity the estimator was started with.
+    dq_m = v_filt_;
   } else {
     // Backward difference, then v_k = α v_{k−1} + (1 − α) Δq/T_s.
     for (Eigen::Index i = 0; i < q_true.size(); ++i) {
@@ -50,6 +54,7 @@ void JointSensors::measure(const VecCRef& q_true, const VecCRef& dq_true, VecRef
     dq_m = v_filt_;
   }
   q_prev_ = q_m;
+  first_ = false;
 }
 
 }  // namespace cadapt

@@ -387,11 +387,13 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress) {
   m.stop_time = stop_time;
   auto vec = [](const Vec& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
   const double inv_n = steps_done > 0 ? 1.0 / static_cast<double>(steps_done) : 0.0;
-  const double inv_tail = count_tail > 0 ? 1.0 / static_cast<double>(count_tail) : 0.0;
+  // A run stopped before the tail has no tail statistics (NaN, written as null).
+  const double inv_tail = count_tail > 0 ? 1.0 / static_cast<double>(count_tail)
+                                         : std::numeric_limits<double>::quiet_NaN();
   m.rms_error = vec((sum_e2 * inv_n).cwiseSqrt());
   m.max_abs_error = vec(max_e);
   m.rms_error_tail = vec((sum_e2_tail * inv_tail).cwiseSqrt());
-  m.max_abs_error_tail = vec(max_e_tail);
+  m.max_abs_error_tail = vec(count_tail > 0 ? max_e_tail : Vec(max_e_tail * inv_tail));
   m.rms_tau = vec((sum_tau2 * inv_n).cwiseSqrt());
   m.max_abs_tau = vec(max_tau);
   m.saturation_time = vec(sat);

@@ -78,7 +78,7 @@ Vec to_vec(const YAML::Node& n) {
   return v;
 }
 
-class Cli : public ::testing::Test {
+class cli : public ::testing::Test {
  protected:
   void SetUp() override {
     char tmpl[] = "/tmp/cadapt_cli_test_XXXXXX";
@@ -115,7 +115,7 @@ class Cli : public ::testing::Test {
 // simulate: the files of a run
 // ---------------------------------------------------------------------------------------------
 
-TEST_F(Cli, SimulateWritesLogMetricsAndConfig) {
+TEST_F(cli, SimulateWritesLogMetricsAndConfig) {
   const fs::path out = dir_ / "run";
   const Result r = run("simulate --out " + quote(out.string()) +
                        " --no-plots --set simulation.duration=2");
@@ -206,7 +206,7 @@ TEST_F(Cli, SimulateWritesLogMetricsAndConfig) {
   EXPECT_EQ(to_yaml(c), to_yaml(load_config("", {"simulation.duration=2"})));
 }
 
-TEST_F(Cli, SimulateFromConfigFileWithOverride) {
+TEST_F(cli, SimulateFromConfigFileWithOverride) {
   const fs::path cfg = dir_ / "short.yaml";
   std::ofstream(cfg) << "simulation:\n  duration: 5\nlog:\n  decimation: 10\n";
   const fs::path out = dir_ / "run";
@@ -221,7 +221,7 @@ TEST_F(Cli, SimulateFromConfigFileWithOverride) {
   EXPECT_EQ(c.log.decimation, 10);
 }
 
-TEST_F(Cli, SimulateRendersFigures) {
+TEST_F(cli, SimulateRendersFigures) {
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
     GTEST_SKIP() << "gnuplot not installed";
   }
@@ -261,7 +261,7 @@ TEST_F(Cli, SimulateRendersFigures) {
 // Output folder rules
 // ---------------------------------------------------------------------------------------------
 
-TEST_F(Cli, RefusesNonEmptyOutUnlessForced) {
+TEST_F(cli, RefusesNonEmptyOutUnlessForced) {
   const fs::path out = dir_ / "results";
   fs::create_directories(out);
   const fs::path precious = out / "precious.txt";
@@ -291,7 +291,7 @@ TEST_F(Cli, RefusesNonEmptyOutUnlessForced) {
   }
 }
 
-TEST_F(Cli, EmptyExistingOutIsAccepted) {
+TEST_F(cli, EmptyExistingOutIsAccepted) {
   const fs::path out = dir_ / "empty";
   fs::create_directories(out);
   const Result r =
@@ -300,7 +300,7 @@ TEST_F(Cli, EmptyExistingOutIsAccepted) {
   EXPECT_TRUE(fs::is_regular_file(out / "log.csv"));
 }
 
-TEST_F(Cli, OutMayBeNestedButNotAFile) {
+TEST_F(cli, OutMayBeNestedButNotAFile) {
   const fs::path nested = dir_ / "a" / "b" / "c";
   const Result r =
       run("simulate --out " + quote(nested.string()) + " --no-plots --set simulation.duration=1");
@@ -316,7 +316,7 @@ TEST_F(Cli, OutMayBeNestedButNotAFile) {
   EXPECT_EQ(read_file(file), "x");
 }
 
-TEST_F(Cli, DefaultOutputFolderIsNewPerRunWithLatestLink) {
+TEST_F(cli, DefaultOutputFolderIsNewPerRunWithLatestLink) {
   const fs::path cwd = dir_ / "work";
   fs::create_directories(cwd);
   const fs::path base = cwd / "out" / "paper";
@@ -363,7 +363,7 @@ TEST_F(Cli, DefaultOutputFolderIsNewPerRunWithLatestLink) {
 // model
 // ---------------------------------------------------------------------------------------------
 
-TEST_F(Cli, ModelJsonIsConsistent) {
+TEST_F(cli, ModelJsonIsConsistent) {
   const Result r = run("model --q 0.3,-0.7 --dq 1.1,0.4");
   ASSERT_EQ(r.status, 0) << r.err;
   YAML::Node j;
@@ -410,7 +410,7 @@ TEST_F(Cli, ModelJsonIsConsistent) {
   EXPECT_LE(max_abs_diff(Yh * theta, g - C.transpose() * dq), 1e-12);
 }
 
-TEST_F(Cli, ModelUsesVAndA) {
+TEST_F(cli, ModelUsesVAndA) {
   const Result r = run("model --q -1.2,2.5 --dq 0.7,-1.9 --v 0.2,0.3 --a 1.5,-4");
   ASSERT_EQ(r.status, 0) << r.err;
   const YAML::Node j = YAML::Load(r.out);
@@ -422,7 +422,7 @@ TEST_F(Cli, ModelUsesVAndA) {
   EXPECT_LE(max_abs_diff(Y * theta, M * a + C * v + g), 1e-12);
 }
 
-TEST_F(Cli, ModelRejectsBadVectors) {
+TEST_F(cli, ModelRejectsBadVectors) {
   const Result one = run("model --q 0.3 --dq 1.1,0.4");
   EXPECT_EQ(one.status, 2);
   EXPECT_TRUE(contains(one.err, "--q")) << one.err;
@@ -437,7 +437,7 @@ TEST_F(Cli, ModelRejectsBadVectors) {
 // config
 // ---------------------------------------------------------------------------------------------
 
-TEST_F(Cli, ConfigPrintsTheDefaults) {
+TEST_F(cli, ConfigPrintsTheDefaults) {
   const Result r = run("config");
   ASSERT_EQ(r.status, 0) << r.err;
   Config c;
@@ -452,7 +452,7 @@ TEST_F(Cli, ConfigPrintsTheDefaults) {
   EXPECT_EQ(o.controller.update, "euler");
 }
 
-TEST_F(Cli, ConfigKeysListsEveryKey) {
+TEST_F(cli, ConfigKeysListsEveryKey) {
   const Result r = run("config --keys");
   ASSERT_EQ(r.status, 0) << r.err;
   for (const char* k : {"simulation.duration", "controller.gains.K_D", "plant.friction.model",
@@ -468,7 +468,7 @@ TEST_F(Cli, ConfigKeysListsEveryKey) {
 // Exit statuses and help
 // ---------------------------------------------------------------------------------------------
 
-TEST_F(Cli, UnknownSetKeyIsBadInput) {
+TEST_F(cli, UnknownSetKeyIsBadInput) {
   const fs::path out = dir_ / "run";
   const Result r = run("simulate --out " + quote(out.string()) +
                        " --no-plots --set simulation.duraton=2");
@@ -483,7 +483,7 @@ TEST_F(Cli, UnknownSetKeyIsBadInput) {
   EXPECT_EQ(c.out, "");
 }
 
-TEST_F(Cli, MalformedConfigFileIsBadInput) {
+TEST_F(cli, MalformedConfigFileIsBadInput) {
   const fs::path bad = dir_ / "bad.yaml";
   std::ofstream(bad) << "simulation:\n  duration: [1, 2\nrobot: {\n";
   const fs::path out = dir_ / "run";
@@ -504,20 +504,20 @@ TEST_F(Cli, MalformedConfigFileIsBadInput) {
   EXPECT_TRUE(contains(v.err, "simulation.substeps")) << v.err;
 }
 
-TEST_F(Cli, MissingConfigFileIsBadInput) {
+TEST_F(cli, MissingConfigFileIsBadInput) {
   const Result r = run("simulate " + quote((dir_ / "nope.yaml").string()) + " --no-plots");
   EXPECT_EQ(r.status, 2);
   EXPECT_TRUE(contains(r.err, "nope.yaml")) << r.err;
   EXPECT_FALSE(fs::exists(dir_ / "out")) << "no output folder for a failed start";
 }
 
-TEST_F(Cli, UsageErrorsAreBadInput) {
+TEST_F(cli, UsageErrorsAreBadInput) {
   EXPECT_EQ(run("").status, 2) << "a subcommand is required";
   EXPECT_EQ(run("frobnicate").status, 2);
   EXPECT_EQ(run("simulate --no-such-option").status, 2);
 }
 
-TEST_F(Cli, HelpExitsZero) {
+TEST_F(cli, HelpExitsZero) {
   const Result top = run("--help");
   EXPECT_EQ(top.status, 0) << top.err;
   for (const char* s : {"simulate", "model", "config", "Exit status"}) {
@@ -533,7 +533,7 @@ TEST_F(Cli, HelpExitsZero) {
 // The brief asks that `cadapt --help` itself mention --set, --out and --no-plots. CLI11's
 // top-level help lists only the subcommands, so this fails until main.cpp adds, e.g., a footer
 // with the common options (see the test report). Enable once decided.
-TEST_F(Cli, DISABLED_TopLevelHelpMentionsSimulateOptions) {
+TEST_F(cli, TopLevelHelpMentionsSimulateOptions) {
   const Result top = run("--help");
   EXPECT_EQ(top.status, 0);
   for (const char* s : {"--set", "--out", "--no-plots"}) {

@@ -81,7 +81,7 @@ void expect_set_error(const std::string& set, const std::string& key,
 // Defaults (SPEC §9)
 // ---------------------------------------------------------------------------------------------
 
-TEST(ConfigDefaults, MatchSpecSection9) {
+TEST(configDefaults, MatchSpecSection9) {
   const Config c;
   EXPECT_EQ(c.scenario.name, "paper");
   EXPECT_EQ(c.simulation.duration, 60.0);
@@ -151,14 +151,14 @@ TEST(ConfigDefaults, MatchSpecSection9) {
   EXPECT_NO_THROW(validate(c));
 }
 
-TEST(ConfigDefaults, LoadWithoutFileGivesDefaults) {
+TEST(configDefaults, LoadWithoutFileGivesDefaults) {
   EXPECT_EQ(to_yaml(load_config()), to_yaml(Config{}));
   EXPECT_EQ(to_yaml(parse_config("")), to_yaml(Config{}));
   // A document with only comments is an empty configuration, not an error.
   EXPECT_EQ(to_yaml(parse_config("# nothing here\n")), to_yaml(Config{}));
 }
 
-TEST(ConfigKeys, CompleteUniqueAndTyped) {
+TEST(configKeys, CompleteUniqueAndTyped) {
   const auto keys = config_keys();
   std::set<std::string> paths;
   for (const auto& k : keys) {
@@ -195,7 +195,7 @@ TEST(ConfigKeys, CompleteUniqueAndTyped) {
 // Round trip
 // ---------------------------------------------------------------------------------------------
 
-TEST(ConfigRoundTrip, DefaultsReproduceExactly) {
+TEST(configRoundTrip, DefaultsReproduceExactly) {
   const Config c;
   const std::string text = to_yaml(c);
   const Config back = parse_config(text);
@@ -207,7 +207,7 @@ TEST(ConfigRoundTrip, DefaultsReproduceExactly) {
   EXPECT_EQ(back.sensors.quantize, c.sensors.quantize);
 }
 
-TEST(ConfigRoundTrip, OverriddenConfigReproducesExactly) {
+TEST(configRoundTrip, OverriddenConfigReproducesExactly) {
   Config c;
   c.scenario.name = "round trip: #1";  // needs quoting in YAML
   c.simulation.duration = 0.1 + 0.2;   // 0.30000000000000004: needs all 17 digits
@@ -265,7 +265,7 @@ TEST(ConfigRoundTrip, OverriddenConfigReproducesExactly) {
   EXPECT_EQ(back.log.decimation, 10);
 }
 
-TEST(ConfigRoundTrip, TrickyScenarioNamesSurvive) {
+TEST(configRoundTrip, TrickyScenarioNamesSurvive) {
   for (const std::string name : {"true", "null", "~", "123", "1e3", "", " padded ", "a: b",
                                  "# not a comment", "[x]", "it's \"quoted\"", "ünïcødé",
                                  "two\nlines", "tab\there", "trailing # hash", "- dash", "&anchor",
@@ -278,7 +278,7 @@ TEST(ConfigRoundTrip, TrickyScenarioNamesSurvive) {
   }
 }
 
-TEST(ConfigRoundTrip, WrittenYamlHasOneCommentedLinePerKey) {
+TEST(configRoundTrip, WrittenYamlHasOneCommentedLinePerKey) {
   const std::string text = to_yaml(Config{});
   // Every leaf key appears as "<indent><leaf>: <value>  # <doc>" on its own line, indented by
   // its depth.
@@ -300,7 +300,7 @@ TEST(ConfigRoundTrip, WrittenYamlHasOneCommentedLinePerKey) {
 // configs/paper.yaml
 // ---------------------------------------------------------------------------------------------
 
-TEST(ConfigPaperYaml, EqualsBuiltInDefaults) {
+TEST(configPaperYaml, EqualsBuiltInDefaults) {
   const std::string path = std::string(CADAPT_SOURCE_DIR) + "/configs/paper.yaml";
   ASSERT_TRUE(std::filesystem::is_regular_file(path))
       << path << " is missing (generate it with: cadapt config > configs/paper.yaml)";
@@ -317,7 +317,7 @@ TEST(ConfigPaperYaml, EqualsBuiltInDefaults) {
 // Overrides
 // ---------------------------------------------------------------------------------------------
 
-TEST(ConfigOverrides, SetStringsTakeEffect) {
+TEST(configOverrides, SetStringsTakeEffect) {
   const Config c = load_config("", {"simulation.duration=5", "controller.update=euler",
                                     "controller.gains.K_D=[50, 5]"});
   EXPECT_EQ(c.simulation.duration, 5.0);
@@ -329,7 +329,7 @@ TEST(ConfigOverrides, SetStringsTakeEffect) {
   EXPECT_TRUE(same(c.controller.gains.Lambda, diag({3.0, 3.0})));
 }
 
-TEST(ConfigOverrides, MoreValueKinds) {
+TEST(configOverrides, MoreValueKinds) {
   const Config c = parse_config("", {"sensors.quantize=false", "simulation.substeps=4",
                                      "controller.gains.K_D=[[100, 1], [1, 10]]",
                                      "scenario.name=x=y", "plant.initial_q=[0.1, -0.2]"});
@@ -342,7 +342,7 @@ TEST(ConfigOverrides, MoreValueKinds) {
   EXPECT_TRUE(same(c.plant.initial_q, vec({0.1, -0.2})));
 }
 
-TEST(ConfigOverrides, OverrideWinsOverFileText) {
+TEST(configOverrides, OverrideWinsOverFileText) {
   const std::string yaml =
       "simulation:\n  duration: 7\n  substeps: 3\ncontroller:\n  update: implicit\n"
       "  gains:\n    K_D: [20, 2]\n";
@@ -364,7 +364,7 @@ TEST(ConfigOverrides, OverrideWinsOverFileText) {
             9.0);
 }
 
-TEST(ConfigOverrides, LoadConfigReadsFileThenOverrides) {
+TEST(configOverrides, LoadConfigReadsFileThenOverrides) {
   char tmpl[] = "/tmp/cadapt_config_test_XXXXXX";
   ASSERT_NE(::mkdtemp(tmpl), nullptr);
   const std::filesystem::path dir(tmpl);
@@ -385,7 +385,7 @@ TEST(ConfigOverrides, LoadConfigReadsFileThenOverrides) {
 // Rejected input
 // ---------------------------------------------------------------------------------------------
 
-TEST(ConfigErrors, MalformedYamlNamesLineAndColumn) {
+TEST(configErrors, MalformedYamlNamesLineAndColumn) {
   // Line 2 holds the broken flow sequence.
   expect_config_error([] { parse_config("simulation:\n  duration: [1, 2\nrobot: {\n", {}, "bad.yaml"); },
                       "", {"bad.yaml:", "malformed YAML"}, "unclosed list");
@@ -406,7 +406,7 @@ TEST(ConfigErrors, MalformedYamlNamesLineAndColumn) {
   }
 }
 
-TEST(ConfigErrors, UnknownKeySuggestsTheNearestOne) {
+TEST(configErrors, UnknownKeySuggestsTheNearestOne) {
   expect_yaml_error("simulation:\n  duraton: 5\n", "simulation.duraton",
                     {"unknown key", "did you mean 'simulation.duration'", "test.yaml:2:"});
   expect_yaml_error("controller:\n  gains:\n    KD: [1, 2]\n", "controller.gains.KD",
@@ -414,13 +414,13 @@ TEST(ConfigErrors, UnknownKeySuggestsTheNearestOne) {
   expect_yaml_error("simulaton:\n  duration: 5\n", "simulaton", {"unknown key"});
 }
 
-TEST(ConfigErrors, SectionMustBeAMapping) {
+TEST(configErrors, SectionMustBeAMapping) {
   expect_yaml_error("simulation: 5\n", "simulation", {"expected a mapping"});
   expect_config_error([] { parse_config("- 1\n- 2\n"); }, "", {"expected a mapping"},
                       "top-level list");
 }
 
-TEST(ConfigErrors, WrongType) {
+TEST(configErrors, WrongType) {
   expect_yaml_error("simulation:\n  duration: abc\n", "simulation.duration",
                     {"expected a number", "'abc'", "test.yaml:2:"});
   expect_yaml_error("simulation:\n  duration: 5abc\n", "simulation.duration",
@@ -432,7 +432,7 @@ TEST(ConfigErrors, WrongType) {
   expect_yaml_error("scenario:\n  name: [a, b]\n", "scenario.name", {"a string"});
 }
 
-TEST(ConfigErrors, NonFiniteNumbers) {
+TEST(configErrors, NonFiniteNumbers) {
   expect_yaml_error("simulation:\n  duration: .inf\n", "simulation.duration",
                     {"finite"});
   expect_yaml_error("robot:\n  m1: .nan\n", "robot.m1", {"finite"});
@@ -440,7 +440,7 @@ TEST(ConfigErrors, NonFiniteNumbers) {
   expect_set_error("controller.gains.lambda_f=.nan", "controller.gains.lambda_f", {"finite"});
 }
 
-TEST(ConfigErrors, NonPositiveSampleTime) {
+TEST(configErrors, NonPositiveSampleTime) {
   expect_yaml_error("simulation:\n  sample_time: 0\n", "simulation.sample_time", {"> 0"});
   expect_yaml_error("simulation:\n  sample_time: -1e-3\n", "simulation.sample_time", {"> 0"});
   expect_yaml_error("simulation:\n  duration: 0\n", "simulation.duration", {"> 0"});
@@ -448,20 +448,20 @@ TEST(ConfigErrors, NonPositiveSampleTime) {
                     {"at most"});
 }
 
-TEST(ConfigErrors, Substeps) {
+TEST(configErrors, Substeps) {
   expect_yaml_error("simulation:\n  substeps: 0\n", "simulation.substeps", {">= 1"});
   expect_yaml_error("simulation:\n  substeps: -3\n", "simulation.substeps", {">= 1"});
   expect_yaml_error("simulation:\n  substeps: 2.5\n", "simulation.substeps", {"an integer"});
   expect_yaml_error("log:\n  decimation: 0\n", "log.decimation", {">= 1"});
 }
 
-TEST(ConfigErrors, NonSymmetricGamma1) {
+TEST(configErrors, NonSymmetricGamma1) {
   expect_yaml_error(
       "controller:\n  gains:\n    Gamma1: [[1, 0.5, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]\n",
       "controller.gains.Gamma1", {"symmetric"});
 }
 
-TEST(ConfigErrors, NonPositiveDefiniteKD) {
+TEST(configErrors, NonPositiveDefiniteKD) {
   expect_yaml_error("controller:\n  gains:\n    K_D: [[1, 2], [2, 1]]\n", "controller.gains.K_D",
                     {"positive definite"});
   expect_yaml_error("controller:\n  gains:\n    K_D: [100, -10]\n", "controller.gains.K_D",
@@ -472,7 +472,7 @@ TEST(ConfigErrors, NonPositiveDefiniteKD) {
                    {"positive definite"});
 }
 
-TEST(ConfigErrors, WrongSizeMatricesAndVectors) {
+TEST(configErrors, WrongSizeMatricesAndVectors) {
   expect_yaml_error("controller:\n  gains:\n    Lambda: [3, 3, 3]\n", "controller.gains.Lambda",
                     {"2x2"});
   expect_yaml_error("controller:\n  gains:\n    Gamma1: [1, 1]\n", "controller.gains.Gamma1",
@@ -484,46 +484,46 @@ TEST(ConfigErrors, WrongSizeMatricesAndVectors) {
                     {"4 values"});
 }
 
-TEST(ConfigErrors, TorqueLimitsMustBePositive) {
+TEST(configErrors, TorqueLimitsMustBePositive) {
   expect_yaml_error("robot:\n  torque_limits: [200, 0]\n", "robot.torque_limits",
                     {"robot.torque_limits[1]", "> 0"});
   expect_yaml_error("robot:\n  torque_limits: [-1, 30]\n", "robot.torque_limits",
                     {"robot.torque_limits[0]", "> 0"});
 }
 
-TEST(ConfigErrors, UnknownChoiceValue) {
+TEST(configErrors, UnknownChoiceValue) {
   expect_yaml_error("controller:\n  type: pid\n", "controller.type",
                     {"'pid'", "composite_friction | composite | slotine_li"});
   expect_set_error("controller.update=rk4", "controller.update", {"implicit | euler"});
   expect_set_error("plant.friction.model=lugre_typo", "plant.friction.model", {"none | paper"});
 }
 
-TEST(ConfigErrors, BadSetSyntax) {
+TEST(configErrors, BadSetSyntax) {
   expect_set_error("simulation.duration", "", {"expected key=value", "simulation.duration"});
   expect_set_error("=5", "", {"expected key=value"});
   expect_set_error("simulation.duration=[1,", "simulation.duration", {"not valid YAML"});
   expect_set_error("simulation.duration=", "simulation.duration", {"expected a number"});
 }
 
-TEST(ConfigErrors, SetUnknownKey) {
+TEST(configErrors, SetUnknownKey) {
   expect_set_error("simulation.duraton=5", "simulation.duraton",
                    {"unknown key", "did you mean 'simulation.duration'"});
   // A section is not a key.
   expect_set_error("simulation=5", "simulation", {"unknown key"});
 }
 
-TEST(ConfigErrors, ValuesFromSetAreValidated) {
+TEST(configErrors, ValuesFromSetAreValidated) {
   expect_set_error("simulation.sample_time=0", "simulation.sample_time", {"> 0"});
   expect_set_error("simulation.substeps=2.5", "simulation.substeps", {"an integer"});
   expect_set_error("simulation.duration=abc", "simulation.duration", {"--set simulation.duration", "'abc'"});
 }
 
-TEST(ConfigErrors, MissingFile) {
+TEST(configErrors, MissingFile) {
   const std::string path = "/nonexistent/cadapt/no_such_config.yaml";
   expect_config_error([&] { load_config(path); }, "", {path, "cannot open"}, "missing file");
 }
 
-TEST(ConfigErrors, FileNamedInMessages) {
+TEST(configErrors, FileNamedInMessages) {
   char tmpl[] = "/tmp/cadapt_config_test_XXXXXX";
   ASSERT_NE(::mkdtemp(tmpl), nullptr);
   const std::filesystem::path dir(tmpl);
@@ -540,12 +540,12 @@ TEST(ConfigErrors, FileNamedInMessages) {
 
 // "simulation.duration: 5" at the top level passes the unknown-key check (the name is a leaf
 // path) but the reader only follows nested mappings, so the value is dropped without a word.
-TEST(ConfigErrors, DISABLED_FlatDottedKeyInFileIsRejected) {
+TEST(configErrors, FlatDottedKeyInFileIsRejected) {
   expect_yaml_error("simulation.duration: 5\n", "simulation.duration", {"test.yaml:1:"});
 }
 
 // std::ifstream opens a directory on Linux and reads nothing: load_config returns the defaults.
-TEST(ConfigErrors, DISABLED_DirectoryIsNotAConfigFile) {
+TEST(configErrors, DirectoryIsNotAConfigFile) {
   char tmpl[] = "/tmp/cadapt_config_test_XXXXXX";
   ASSERT_NE(::mkdtemp(tmpl), nullptr);
   const std::string dir = tmpl;
@@ -555,7 +555,7 @@ TEST(ConfigErrors, DISABLED_DirectoryIsNotAConfigFile) {
 
 // A non-scalar mapping key makes it->first.as<std::string>() throw YAML::TypedBadConversion,
 // which is not a ConfigError (the CLI then reports an internal error, exit 1, instead of 2).
-TEST(ConfigErrors, DISABLED_NonScalarKeyIsAConfigError) {
+TEST(configErrors, NonScalarKeyIsAConfigError) {
   expect_yaml_error("? [a, b]\n: 1\n", "", {"test.yaml:1:"});
 }
 

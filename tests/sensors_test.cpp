@@ -42,6 +42,18 @@ TEST(JointSensors, FilteredVelocityTracksARamp) {
   EXPECT_NEAR(dqm[1], v[1], 2 * res);
 }
 
+TEST(JointSensors, FirstSampleReportsTheInitialVelocity) {
+  // No previous sample to difference at t0: the estimator reports the q̇0 it was started with
+  // (the swapping filter's Z(0) = −λ_f Y_p(q0, q̇0) depends on it).
+  JointSensors s(2, paper_sensors());
+  const Eigen::Vector2d q0(0.1, 0.2), dq0(1.0, -1.0);
+  s.reset(q0, dq0);
+  Vec qm(2), dqm(2);
+  s.measure(q0, dq0, qm, dqm);
+  EXPECT_EQ(dqm[0], 1.0);
+  EXPECT_EQ(dqm[1], -1.0);
+}
+
 TEST(JointSensors, IdealModeHandsOverTheTruth) {
   auto opt = paper_sensors();
   opt.velocity = VelocityMode::kIdeal;

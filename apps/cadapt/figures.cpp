@@ -32,7 +32,7 @@ std::vector<Figure> paper_figures(const Metrics& m) {
     f.push_back({fmt::format("fig{:02d}_error_q{}", 5 + j, j),
                  fmt::format("Figure {}. Angular position error for joint {}", 5 + j, j),
                  fmt::format("q̃_{} = q_{} − q_{{d{}}} [mrad]", j, j, j),
-                 fmt::format("{0} every 2 using \"t\":(1000*(column(\"q{1}\")-column(\"qd{1}\"))) "
+                 fmt::format("{0} using \"t\":(1000*(column(\"q{1}\")-column(\"qd{1}\"))) "
                              "with lines lw 1 lc rgb '#1f77b4' title 'q̃_{1}'",
                              data, j)});
   }
@@ -40,22 +40,23 @@ std::vector<Figure> paper_figures(const Metrics& m) {
     f.push_back({fmt::format("fig{:02d}_torque_tau{}", 7 + j, j),
                  fmt::format("Figure {}. Torque applied at joint {}", 7 + j, j),
                  fmt::format("τ_{} [N·m]", j),
-                 fmt::format("{0} every 2 using \"t\":\"tau{1}\" with lines lw 1 lc rgb '#1f77b4' "
+                 fmt::format("{0} using \"t\":\"tau{1}\" with lines lw 1 lc rgb '#1f77b4' "
                              "title 'τ_{1}'",
                              data, j)});
   }
   const char* units[] = {"kg·m²", "kg·m", "kg·m²", "kg·m"};
+  const char* sub[] = {"", "₁", "₂", "₃", "₄"};
   for (int i = 1; i <= 4; ++i) {
     const double truth = m.theta_true.size() >= 4 ? m.theta_true[i - 1] : 0.0;
     f.push_back({fmt::format("fig{:02d}_theta{}", 9 + i, i),
-                 fmt::format("Figure {}. Evolution of the estimated parameter θ_{}", 9 + i, i),
+                 fmt::format("Figure {}. Evolution of the estimated parameter θ{}", 9 + i, sub[i]),
                  fmt::format("θ_{} [{}]", i, units[i - 1]),
                  fmt::format("{0} every 5 using \"t\":\"theta{1}\" with lines lw 1.5 lc rgb "
                              "'#1f77b4' title 'estimate θ̂_{1}', {2} with lines lw 2 dt 2 lc rgb "
                              "'#d62728' title 'θ_{1}* = {2:.6g}'",
                              data, i, truth)});
   }
-  f.push_back({"fig14_coulomb", "Figure 14. Estimated Coulomb-like friction coefficients f_C1, f_C2",
+  f.push_back({"fig14_coulomb", "Figure 14. Estimated Coulomb-like friction coefficients f_C₁, f_C₂",
                "f_C [N·m]",
                fmt::format("{0} every 5 using \"t\":\"fc1\" with lines lw 1.5 lc rgb '#1f77b4' "
                            "title 'f̂_{{C1}}', {0} every 5 using \"t\":\"fc_true1\" with lines lw 2 "
@@ -64,7 +65,7 @@ std::vector<Figure> paper_figures(const Metrics& m) {
                            "'#ff7f0e' title 'f̂_{{C2}}', {0} every 5 using \"t\":\"fc_true2\" with "
                            "lines lw 2 dt 2 lc rgb '#ff7f0e' title 'truth, joint 2'",
                            data)});
-  f.push_back({"fig15_viscous", "Figure 15. Estimated viscous-like friction coefficients f_v1, f_v2",
+  f.push_back({"fig15_viscous", "Figure 15. Estimated viscous-like friction coefficients f_v₁, f_v₂",
                "f_v [N·m·s/rad]",
                fmt::format("{0} every 5 using \"t\":\"fv1\" with lines lw 1.5 lc rgb '#1f77b4' "
                            "title 'f̂_{{v1}}', {0} every 5 using \"t\":\"fv_true1\" with lines lw 2 "
@@ -103,9 +104,13 @@ bool render_figures(const fs::path& dir, const Metrics& metrics, std::string& me
         const bool estimate = f.file.find("theta") != std::string::npos ||
                               f.file.find("coulomb") != std::string::npos ||
                               f.file.find("viscous") != std::string::npos;
+        // Positions rise to b and oscillate about it: the lower right corner is free.
+        const bool position = f.file.find("position") != std::string::npos;
         gp << fmt::format("set output '{}.{}'\nset title \"{}\" noenhanced\nset ylabel \"{}\"\n"
-                          "set key {} right box opaque\nplot {}\n",
-                          f.file, ext, f.title, f.ylabel, estimate ? "bottom" : "top", f.plot);
+                          "set key {} box opaque\nplot {}\n",
+                          f.file, ext, f.title, f.ylabel,
+                          estimate ? "bottom right" : (position ? "bottom right" : "top right"),
+                          f.plot);
       }
     }
     gp << "set output\n";

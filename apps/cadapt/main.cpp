@@ -1,6 +1,6 @@
 // cadapt — command-line front end of the library: simulate the paper's experiment, inspect the
 // model, print the configuration. Exit statuses: 0 success, 1 internal error, 2 bad input,
-// 3 run stopped by the safety supervisor (docs/cli.md).
+// 3 run stopped before its end (docs/cli.md).
 
 #include <unistd.h>
 
@@ -121,7 +121,7 @@ int cmd_simulate(const std::string& config_path, const std::vector<std::string>&
     fmt::print("  {:.0f} s at {:.0f} Hz, plant RK4 at {:.0f} Hz\n", cfg.simulation.duration,
                1.0 / cfg.simulation.sample_time,
                cfg.simulation.substeps / cfg.simulation.sample_time);
-    fmt::print("  tracking error RMS      [mrad]  {}   (tail, t >= {:.0f} s: {})\n",
+    fmt::print("  tracking error RMS      [mrad]  {}   (tail, t >= {:.4g} s: {})\n",
                fmt_vec(m.rms_error, 1e3, "{:8.3f}"), m.tail_start,
                fmt_vec(m.rms_error_tail, 1e3, "{:.3f}"));
     fmt::print("  tracking error max |.|  [mrad]  {}   (tail: {})\n",
@@ -200,8 +200,12 @@ int main(int argc, char** argv) {
       "cadapt — composite adaptive control of robot manipulators with online friction "
       "estimation.\nSimulates the digital twin of the experiment of Gamez-Herrera et al., "
       "Actuators 2025, 14(5), 237.\nExit status: 0 success, 1 internal error, 2 bad input, "
-      "3 stopped by the safety supervisor.",
+      "3 run stopped before its end (divergence detected).",
       "cadapt"};
+  app.footer(
+      "Main job: cadapt simulate [CONFIG] [--out DIR] [--set key=value]... [--no-plots] "
+      "[--force]\n(see cadapt simulate --help; configuration keys: cadapt config --keys; docs in "
+      "docs/)");
   app.set_version_flag("--version", std::string("cadapt ") + CADAPT_VERSION);
   app.require_subcommand(1);
 
@@ -221,7 +225,8 @@ int main(int argc, char** argv) {
                   "out/<scenario>/latest)");
   sim->add_option("--set,-s", sets,
                   "Override one configuration key, e.g. --set simulation.duration=10 "
-                  "(repeatable; the value is YAML)");
+                  "(repeatable; the value is YAML)")
+      ->allow_extra_args(false);
   sim->add_flag("--force", force, "Replace the --out folder if it exists and is not empty");
   sim->add_flag("--no-plots", no_plots, "Do not render the figures");
   sim->add_flag("--quiet,-q", quiet, "Print nothing but warnings and errors");
@@ -235,14 +240,16 @@ int main(int argc, char** argv) {
   mdl->add_option("--dq", dq_text, "Joint velocities, comma-separated [rad/s]")->required();
   mdl->add_option("--v", v_text, "Velocity argument v of Y_SL (default: dq) [rad/s]");
   mdl->add_option("--a", a_text, "Acceleration argument a of Y_SL (default: 0) [rad/s^2]");
-  mdl->add_option("--set,-s", sets, "Override one configuration key (repeatable)");
+  mdl->add_option("--set,-s", sets, "Override one configuration key (repeatable)")
+      ->allow_extra_args(false);
 
   auto* cfg = app.add_subcommand(
       "config", "Print the resolved configuration as YAML (the defaults, a file, --set "
                 "overrides), or the list of keys");
   cfg->add_option("config", config_path, "YAML configuration (default: built-in)")
       ->check(CLI::ExistingFile);
-  cfg->add_option("--set,-s", sets, "Override one configuration key (repeatable)");
+  cfg->add_option("--set,-s", sets, "Override one configuration key (repeatable)")
+      ->allow_extra_args(false);
   cfg->add_flag("--keys", keys, "Print every key with its type, unit and meaning (Markdown)");
 
   try {

@@ -12,11 +12,14 @@
 
 namespace cadapt {
 
-/// Bad configuration: the message names the key path, what was found and what was expected.
+/// Bad configuration. what() is one message naming the source (file:line:column or --set), the
+/// key path, what was found and what was expected.
 class ConfigError : public std::runtime_error {
  public:
+  /// `key`: dotted path of the offending value (empty for file-level errors); `message`: the
+  /// whole message.
   ConfigError(std::string key, const std::string& message)
-      : std::runtime_error(key.empty() ? message : key + ": " + message), key_(std::move(key)) {}
+      : std::runtime_error(message), key_(std::move(key)) {}
   /// Dotted key path of the offending value (may be empty for file-level errors).
   const std::string& key() const { return key_; }
 

@@ -28,7 +28,8 @@ class JointSensors {
   /// Throws std::invalid_argument on inconsistent sizes or non-positive values.
   JointSensors(int n, SensorOptions options);
 
-  /// Starts the estimator at the given true state (the filter starts at the true velocity).
+  /// Starts the estimator at the given true state: the first `measure` reports q̇0 (there is no
+  /// previous sample to difference), later ones the filtered backward difference.
   void reset(const VecCRef& q0, const VecCRef& dq0);
 
   /// One sample: writes measured positions q_m (n) [rad] and velocities dq_m (n) [rad/s] from the
@@ -46,6 +47,7 @@ class JointSensors {
   double alpha_;   // low-pass pole exp(−2π f_c T_s)
   Vec q_prev_;     // previous measured position (n)
   Vec v_filt_;     // filtered velocity (n)
+  bool first_ = true;  // no previous sample since reset
 };
 
 }  // namespace cadapt
