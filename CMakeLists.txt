@@ -33,7 +33,8 @@ add_library(cadapt
   src/swapping_filter.cpp
   src/controller.cpp
   src/config.cpp
-  src/simulation.cpp)
+  src/simulation.cpp
+  src/benchmark.cpp)
 add_library(cadapt::cadapt ALIAS cadapt)
 target_include_directories(cadapt PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -1,5 +1,5 @@
 // cadapt — command-line front end of the library: simulate the paper's experiment, inspect the
-// model, print the configuration. Exit statuses: 0 success, 1 internal error, 2 bad input,
+// model, print the configuration, time the hot paths (bench). Exit statuses: 0 success, 1 internal error, 2 bad input,
 // 3 run stopped before its end (docs/cli.md).
 
 #include <unistd.h>
@@ -193,6 +193,29 @@ int cmd_config(const std::string& config_path, const std::vector<std::string>& s
   return kExitOk;
 }
 
+int cmd_bench(const std::string& config_path, const std::vector<std::string>& sets, bool json,
+              bool quick) {
+  BenchmarkOptions o;
+  o.config = load_config(config_path, sets);
+  o.quick = quick;
+  const BenchmarkResult r = run_benchmark(o);
+  if (json) {
+    fmt::print("{}", to_json(r));
+    return kExitOk;
+  }
+  fmt::print("cadapt bench: {}, T_s = {:g} ms, {} RK4 substeps (medians)\n", r.controller,
+             r.sample_time_s * 1e3, o.config.simulation.substeps);
+  fmt::print("  control_step_ns      {:10.1f}   ({} batches, {} steps; {:.2f} % of the period)\n",
+             r.control_step_ns, r.repetitions, r.control_steps, 100.0 * r.control_period_share);
+  fmt::print("  plant_substep_ns     {:10.1f}   ({} batches, {} substeps)\n", r.plant_substep_ns,
+             r.repetitions, r.plant_substeps);
+  fmt::print("  sim_realtime_factor  {:10.0f}   ({:g} s simulated in {:.1f} ms, log.csv {}, {} runs)\n",
+             r.sim_realtime_factor, r.sim_duration_s, r.sim_wall_s * 1e3,
+             r.log_to_csv ? "on" : "off", r.sim_runs);
+  fmt::print("  control_period_share {:10.4f}\n", r.control_period_share);
+  return kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -252,6 +275,16 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false);
   cfg->add_flag("--keys", keys, "Print every key with its type, unit and meaning (Markdown)");
 
+  bool json = false, quick = false;
+  auto* bench = app.add_subcommand(
+      "bench", "Time the control step, one RK4 plant substep and the whole simulation with "
+               "log.csv (medians of repeated batches)");
+  bench->add_option("config", config_path, "YAML configuration (default: built-in)")
+      ->check(CLI::ExistingFile);
+  bench->add_option("--set,-s", sets, "Override one configuration key (repeatable)");
+  bench->add_flag("--json", json, "Print the figures as JSON");
+  bench->add_flag("--quick", quick, "Fewer repetitions and a 10 s simulation (a smoke run)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -263,6 +296,7 @@ int main(int argc, char** argv) {
     if (*sim) return cmd_simulate(config_path, sets, out, force, no_plots, quiet);
     if (*mdl) return cmd_model(config_path, sets, q_text, dq_text, v_text, a_text);
     if (*cfg) return cmd_config(config_path, sets, keys);
+    if (*bench) return cmd_bench(config_path, sets, json, quick);
   } catch (const ConfigError& e) {
     fmt::print(stderr, "cadapt: error: {}\n", e.what());
     return kExitBadInput;
