@@ -13,6 +13,12 @@ endif()
 option(CADAPT_BUILD_TESTS "Build the test suite" ON)
 option(CADAPT_BUILD_BENCHMARKS "Build the benchmarks (Google Benchmark)" ON)
 option(CADAPT_WERROR "Treat warnings as errors" OFF)
+option(CADAPT_BUILD_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+set(CADAPT_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined")
+if(CADAPT_SANITIZE)
+  add_compile_options(-fsanitize=${CADAPT_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${CADAPT_SANITIZE})
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -34,6 +40,7 @@ add_library(cadapt
   src/controller.cpp
   src/config.cpp
   src/simulation.cpp
+  src/safety.cpp
   src/benchmark.cpp)
 add_library(cadapt::cadapt ALIAS cadapt)
 target_include_directories(cadapt PUBLIC
@@ -53,6 +60,9 @@ target_compile_definitions(cadapt_cli PRIVATE
 if(CADAPT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(CADAPT_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 if(CADAPT_BUILD_BENCHMARKS)
   find_package(benchmark QUIET)

@@ -1,12 +1,12 @@
 #include "cadapt/benchmark.hpp"
 
+#include <fmt/format.h>
 #include <stdlib.h>  // mkdtemp (POSIX)
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <fmt/format.h>
 #include <limits>
 #include <stdexcept>
 #include <vector>

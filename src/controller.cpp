@@ -6,6 +6,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "cadapt/two_link_arm.hpp"
+#include "fast_tanh.hpp"
+
 namespace cadapt {
 
 void require_spd(const Mat& m, Eigen::Index rows, const std::string& what) {
@@ -83,6 +86,7 @@ CompositeAdaptiveController::CompositeAdaptiveController(std::shared_ptr<const R
   diag_.theta = o_.theta0;
   diag_.fc = o_.fc0;
   diag_.fv = o_.fv0;
+  two_link_ = dynamic_cast<const TwoLinkArm*>(model_.get());
 }
 
 std::string CompositeAdaptiveController::type() const {
@@ -103,6 +107,10 @@ void CompositeAdaptiveController::reset(double /*t0*/, const VecCRef& /*q0*/,
 
 void CompositeAdaptiveController::update(double /*t*/, const VecCRef& q, const VecCRef& dq,
                                          const TrajectoryPoint& ref, VecRef tau) {
+  if (two_link_) {
+    update_two_link(q, dq, ref, tau);
+    return;
+  }
   const double Ts = o_.sample_time;
   const double k = g_.tanh_slope;
   Vec& theta = diag_.theta;
@@ -138,7 +146,7 @@ void CompositeAdaptiveController::update(double /*t*/, const VecCRef& q, const V
   } else {
     model_->regressor(q, dq_r_, dq_r_, ddq_r_, Y_);
   }
-  for (int i = 0; i < n_; ++i) yc_[i] = std::tanh(k * dq_r_[i]);
+  for (int i = 0; i < n_; ++i) yc_[i] = detail::saturating_tanh(k * dq_r_[i]);
   yv_ = dq_r_;
   tau.noalias() = Y_ * theta;
   tau += yc_.cwiseProduct(fc) + yv_.cwiseProduct(fv);
@@ -181,6 +189,172 @@ void CompositeAdaptiveController::update(double /*t*/, const VecCRef& q, const V
     fc.noalias() -= Ts * (g_.Gamma2 * tmp_n_);
     tmp_n_ = yv_.cwiseProduct(s);
     fv.noalias() -= Ts * (g_.Gamma3 * tmp_n_);
+  }
+}
+
+// The two-link fast path: `update` above on scalars and fixed-size arrays, each sum formed in
+// the order Eigen's dynamic-size kernels form it (products left to right over the inner index,
+// y += A x as y + (A x)), so that the results are bit-identical to the generic path.
+void CompositeAdaptiveController::update_two_link(const VecCRef& q, const VecCRef& dq,
+                                                  const TrajectoryPoint& ref, VecRef tau) {
+  const double Ts = o_.sample_time;
+  const double k = g_.tanh_slope;
+  const Mat& L = g_.Lambda;
+  double* theta = diag_.theta.data();
+  double* fc = diag_.fc.data();
+  double* fv = diag_.fv.data();
+  double* s = diag_.s.data();
+  double* e = diag_.e.data();
+
+  // Tracking errors (27)–(29): q̃ = q − q_d, s = q̃̇ + Λ q̃, q̇_r = q̇_d − Λ q̃, q̈_r = q̈_d − Λ q̃̇.
+  const double qm[2] = {q[0], q[1]}, dqm[2] = {dq[0], dq[1]};
+  double qt[2], dqt[2], dq_r[2], ddq_r[2];
+  for (int i = 0; i < 2; ++i) {
+    qt[i] = qm[i] - ref.q[i];
+    dqt[i] = dqm[i] - ref.dq[i];
+  }
+  for (int i = 0; i < 2; ++i) {
+    const double Lqt = L(i, 0) * qt[0] + L(i, 1) * qt[1];
+    s[i] = dqt[i] + Lqt;
+    dq_r[i] = ref.dq[i] - Lqt;
+    ddq_r[i] = ref.ddq[i] - (L(i, 0) * dqt[0] + L(i, 1) * dqt[1]);
+  }
+
+  // Step 2: the swapping filters with Y_p, Y_h from the one evaluation of the trig of q.
+  const TwoLinkTrig tr = TwoLinkArm::trig(qm[0], qm[1]);
+  TwoLinkRegressor Y, Yp, Yh;
+  two_link_->momentum_regressor(tr, dqm, Yp);
+  two_link_->remainder_regressor(tr, dqm, Yh);
+  if (o_.friction_filter_argument == FrictionFilterArgument::kMeasured) {
+    filter_.update_with_regressors(Yp, Yh, dq, tau_prev_);
+  } else {
+    filter_.update_with_regressors(Yp, Yh, Eigen::Map<const Eigen::Vector2d>(dq_r), tau_prev_);
+  }
+  const Mat& W = filter_.W();
+  const Vec& WC = filter_.W_C();
+  const Vec& Wv = filter_.W_v();
+  const Vec& y = filter_.y();
+  // Prediction error (15): e = W θ̂ + W_C θ̂_C + W_v θ̂_v − y.
+  double ew[2];  // W_C θ̂_C + W_v θ̂_v − y
+  for (int i = 0; i < 2; ++i) {
+    ew[i] = (WC[i] * fc[i] + Wv[i] * fv[i]) - y[i];
+    e[i] = ew[i] +
+           (((W(i, 0) * theta[0] + W(i, 1) * theta[1]) + W(i, 2) * theta[2]) + W(i, 3) * theta[3]);
+  }
+
+  // Step 3's regressor, Y_SL(q, q̇, q̇_r, q̈_r) or the paper's Y_SL(q, q̇_r, q̇_r, q̈_r).
+  if (o_.regressor == RegressorForm::kSlotineLi) {
+    two_link_->regressor(tr, dqm, dq_r, ddq_r, Y);
+  } else {
+    two_link_->regressor(tr, dq_r, dq_r, ddq_r, Y);
+  }
+
+  // Step 5 is started before the torque (it only reads the estimates of period k): the
+  // right-hand side r = Y_SLᵀ s + Wᵀ κ (…) and, for the implicit update, the Cholesky factor of
+  // Γ1⁻¹ + T_s Wᵀ κ W with the forward substitution done column by column as the factor
+  // appears, so that this chain of square roots and divisions overlaps the control law's work.
+  const Mat& kap = g_.kappa;
+  const Mat& Gi = Gamma1_inv_;
+  const bool implicit = o_.use_prediction_error && o_.update == UpdateMethod::kImplicit;
+  double r[4];
+  for (int j = 0; j < 4; ++j) r[j] = Y(0, j) * s[0] + Y(1, j) * s[1];
+  if (o_.use_prediction_error) {
+    // Implicit: Wᵀ κ (W_C θ̂_C + W_v θ̂_v − y); forward Euler: Wᵀ κ e.
+    const double* err = implicit ? ew : e;
+    const double t0 = kap(0, 0) * err[0] + kap(0, 1) * err[1];
+    const double t1 = kap(1, 0) * err[0] + kap(1, 1) * err[1];
+    for (int j = 0; j < 4; ++j) r[j] = r[j] + (W(0, j) * t0 + W(1, j) * t1);
+  }
+  double F[4][4] = {}, b[4] = {};
+  if (implicit) {
+    // (Γ1⁻¹ + T_s Wᵀκ W) θ̂⁺ = Γ1⁻¹ θ̂ − T_s (Y_SLᵀ s + Wᵀ κ (W_C θ̂_C + W_v θ̂_v − y)) = b.
+    double kW[2][4], A[4][4];
+    for (int i = 0; i < 2; ++i) {
+      for (int j = 0; j < 4; ++j) kW[i][j] = kap(i, 0) * W(0, j) + kap(i, 1) * W(1, j);
+    }
+#pragma GCC unroll 4  // fully: the small loops below then unroll too, and F, b stay in registers
+    for (int i = 0; i < 4; ++i) {
+      for (int j = 0; j <= i; ++j) {  // the lower triangle is all the factorization reads
+        A[i][j] = (W(0, i) * kW[0][j] + W(1, i) * kW[1][j]) * Ts + Gi(i, j);
+      }
+      b[i] = (((Gi(i, 0) * theta[0] + Gi(i, 1) * theta[1]) + Gi(i, 2) * theta[2]) +
+              Gi(i, 3) * theta[3]) -
+             Ts * r[i];
+    }
+    // A = F Fᵀ column by column; after column c, step c of F z = b.
+#pragma GCC unroll 4  // fully: the small loops below then unroll too, and F, b stay in registers
+    for (int c = 0; c < 4; ++c) {
+      double x = A[c][c];
+      if (c > 0) {
+        double sq = F[c][0] * F[c][0];
+        for (int j = 1; j < c; ++j) sq = sq + F[c][j] * F[c][j];
+        x = x - sq;
+      }
+      x = std::sqrt(x);
+      F[c][c] = x;
+      for (int i = c + 1; i < 4; ++i) {
+        double a = A[i][c];
+        if (c > 0) {
+          double dot = F[i][0] * F[c][0];
+          for (int j = 1; j < c; ++j) dot = dot + F[i][j] * F[c][j];
+          a = a - dot;
+        }
+        F[i][c] = a / x;
+      }
+      if (b[c] != 0.0) {
+        b[c] /= F[c][c];
+        for (int m = c + 1; m < 4; ++m) b[m] -= b[c] * F[m][c];
+      }
+    }
+  }
+
+  // Step 3: control law (40) with the estimated feed-forward.
+  double yc[2];
+  for (int i = 0; i < 2; ++i) yc[i] = detail::saturating_tanh(k * dq_r[i]);
+  const double* yv = dq_r;
+  double u[2];
+  for (int i = 0; i < 2; ++i) {
+    u[i] = ((Y(i, 0) * theta[0] + Y(i, 1) * theta[1]) + Y(i, 2) * theta[2]) + Y(i, 3) * theta[3];
+    u[i] = u[i] + (yc[i] * fc[i] + yv[i] * fv[i]);
+    u[i] = u[i] - (g_.K_D(i, 0) * s[0] + g_.K_D(i, 1) * s[1]);
+  }
+
+  // Step 4: saturation (std::clamp keeps a NaN a NaN).
+  for (int i = 0; i < 2; ++i) {
+    u[i] = std::clamp(u[i], -o_.torque_limits[i], o_.torque_limits[i]);
+    tau[i] = u[i];
+    tau_prev_[i] = u[i];
+  }
+
+  // Step 5: advance the estimates by one period.
+  if (implicit) {
+    // Fᵀ θ̂⁺ = z, from the last row up.
+    if (b[3] != 0.0) b[3] /= F[3][3];
+#pragma GCC unroll 3  // fully: the small loops below then unroll too, and F, b stay in registers
+    for (int i = 2; i >= 0; --i) {
+      double dot = F[i + 1][i] * b[i + 1];
+      for (int m = i + 2; m < 4; ++m) dot = dot + F[m][i] * b[m];
+      b[i] -= dot;
+      if (b[i] != 0.0) b[i] /= F[i][i];
+    }
+    for (int j = 0; j < 4; ++j) theta[j] = b[j];
+  } else {
+    // Forward Euler of (37), θ̂⁺ = θ̂ − T_s Γ1 (Y_SLᵀ s + Wᵀ κ e); without κ (Slotine–Li),
+    // θ̂⁺ = θ̂ − T_s Γ1 Y_SLᵀ s.
+    const Mat& G1 = g_.Gamma1;
+    for (int i = 0; i < 4; ++i) {
+      theta[i] = theta[i] -
+                 Ts * (((G1(i, 0) * r[0] + G1(i, 1) * r[1]) + G1(i, 2) * r[2]) + G1(i, 3) * r[3]);
+    }
+  }
+  if (o_.estimate_friction) {
+    // (41)–(42), forward Euler: θ̂_C⁺ = θ̂_C − T_s Γ2 Y_C(q̇_r)ᵀ s, θ̂_v⁺ = θ̂_v − T_s Γ3 Y_v(q̇_r)ᵀ s.
+    const double tc[2] = {yc[0] * s[0], yc[1] * s[1]};
+    const double tv[2] = {yv[0] * s[0], yv[1] * s[1]};
+    const Mat& G2 = g_.Gamma2;
+    const Mat& G3 = g_.Gamma3;
+    for (int i = 0; i < 2; ++i) fc[i] = fc[i] - Ts * (G2(i, 0) * tc[0] + G2(i, 1) * tc[1]);
+    for (int i = 0; i < 2; ++i) fv[i] = fv[i] - Ts * (G3(i, 0) * tv[0] + G3(i, 1) * tv[1]);
   }
 }
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "fast_tanh.hpp"
+
 namespace cadapt {
 
 double FrictionVariation::scale(double t) const {
@@ -34,7 +36,7 @@ void PaperFriction::torque(double t, const VecCRef& dq, VecRef f) const {
   for (Eigen::Index i = 0; i < dq.size(); ++i) {
     // (47): the Coulomb level depends on the direction of motion; tanh keeps f continuous at 0.
     const double fc = dq[i] >= 0.0 ? p_.coulomb_pos[i] : p_.coulomb_neg[i];
-    f[i] = scale * (fc * std::tanh(p_.tanh_slope * dq[i]) + p_.viscous[i] * dq[i]);
+    f[i] = scale * (fc * detail::saturating_tanh(p_.tanh_slope * dq[i]) + p_.viscous[i] * dq[i]);
   }
 }
 

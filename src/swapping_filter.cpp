@@ -1,7 +1,10 @@
 #include "cadapt/swapping_filter.hpp"
 
+#include <cassert>
 #include <cmath>
 #include <stdexcept>
+
+#include "fast_tanh.hpp"
 
 namespace cadapt {
 
@@ -26,30 +29,76 @@ SwappingFilter::SwappingFilter(std::shared_ptr<const RobotModel> model, double l
 
 void SwappingFilter::update(const VecCRef& q, const VecCRef& dq, const VecCRef& x,
                             const VecCRef& tau_prev) {
-  // Inputs at t_k: u_Z = Y_h − λ_f Y_p, u_C = tanh(k x), u_v = x.
   model_->momentum_regressor(q, dq, Yp_);
   model_->remainder_regressor(q, dq, Yh_);
-  uZ_ = Yh_ - lambda_f_ * Yp_;
-  for (Eigen::Index i = 0; i < x.size(); ++i) uC_[i] = std::tanh(k_ * x[i]);
-  if (first_) {
-    // Z(0) = −λ_f Y_p(q0, q̇0) makes W θ* + W_C θ_C + W_v θ_v ≡ y from t = 0 for any q̇(0).
-    Z_ = -lambda_f_ * Yp_;
-    WC_.setZero();
-    Wv_.setZero();
-    y_.setZero();
-    first_ = false;
-  } else {
-    // ẋ = λ_f (u − x) over one period: exact for the held torque,
-    // x_k = a x_{k−1} + (1 − a) u_{k−1} + b (u_k − u_{k−1}) for inputs linear between samples.
-    y_ = a_ * y_ + (1.0 - a_) * tau_prev;
-    Z_ = a_ * Z_ + (1.0 - a_) * uZ_prev_ + b_ * (uZ_ - uZ_prev_);
-    WC_ = a_ * WC_ + (1.0 - a_) * uC_prev_ + b_ * (uC_ - uC_prev_);
-    Wv_ = a_ * Wv_ + (1.0 - a_) * uV_prev_ + b_ * (x - uV_prev_);
+  advance(Yp_.data(), Yh_.data(), x, tau_prev);
+}
+
+void SwappingFilter::update_with_regressors(const MatCRef& Yp, const MatCRef& Yh, const VecCRef& x,
+                                            const VecCRef& tau_prev) {
+  assert(Yp.rows() == Yp_.rows() && Yp.cols() == Yp_.cols() && Yh.rows() == Yh_.rows() &&
+         Yh.cols() == Yh_.cols() && "update_with_regressors: Y_p and Y_h must be n x p");
+  if (Yp.outerStride() != Yp.rows() || Yh.outerStride() != Yh.rows()) {
+    // Blocks of larger matrices: copy into the (already n×p) workspace.
+    Yp_ = Yp;
+    Yh_ = Yh;
+    advance(Yp_.data(), Yh_.data(), x, tau_prev);
+    return;
   }
-  uZ_prev_ = uZ_;
-  uC_prev_ = uC_;
-  uV_prev_ = x;
-  W_ = lambda_f_ * Yp_ + Z_;
+  advance(Yp.data(), Yh.data(), x, tau_prev);
+}
+
+void SwappingFilter::advance(const double* Yp, const double* Yh, const VecCRef& x,
+                             const VecCRef& tau_prev) {
+  // Plain loops over the contiguous n×p and n storage: the same element-wise arithmetic as the
+  // matrix expressions in the comments, without their per-expression overhead; for n = 2, p = 4
+  // the trip counts are compile-time constants (unrolled, vectorized).
+  auto run = [&]<int N, int NP>() {
+    const Eigen::Index n = N ? N : uC_.size(), np = NP ? NP : uZ_.size();
+    double* __restrict uZ = uZ_.data();
+    double* __restrict uZp = uZ_prev_.data();
+    double* __restrict Z = Z_.data();
+    double* __restrict W = W_.data();
+    double* __restrict uC = uC_.data();
+    double* __restrict uCp = uC_prev_.data();
+    double* __restrict uVp = uV_prev_.data();
+    double* __restrict WC = WC_.data();
+    double* __restrict Wv = Wv_.data();
+    double* __restrict y = y_.data();
+    const double* xs = x.data();
+    const double* tp = tau_prev.data();
+    // Inputs at t_k: u_Z = Y_h − λ_f Y_p, u_C = tanh(k x), u_v = x.
+    for (Eigen::Index i = 0; i < np; ++i) uZ[i] = Yh[i] - lambda_f_ * Yp[i];
+    for (Eigen::Index i = 0; i < n; ++i) uC[i] = detail::saturating_tanh(k_ * xs[i]);
+    if (first_) {
+      // Z(0) = −λ_f Y_p(q0, q̇0) makes W θ* + W_C θ_C + W_v θ_v ≡ y from t = 0 for any q̇(0).
+      for (Eigen::Index i = 0; i < np; ++i) Z[i] = -lambda_f_ * Yp[i];
+      for (Eigen::Index i = 0; i < n; ++i) WC[i] = Wv[i] = y[i] = 0.0;
+      first_ = false;
+    } else {
+      // ẋ = λ_f (u − x) over one period: exact for the held torque,
+      // x_k = a x_{k−1} + (1 − a) u_{k−1} + b (u_k − u_{k−1}) for inputs linear between samples.
+      const double c = 1.0 - a_;
+      for (Eigen::Index i = 0; i < n; ++i) {
+        y[i] = a_ * y[i] + c * tp[i];                             // y = F[τ]
+        WC[i] = a_ * WC[i] + c * uCp[i] + b_ * (uC[i] - uCp[i]);  // W_C = F[Y_C]
+        Wv[i] = a_ * Wv[i] + c * uVp[i] + b_ * (xs[i] - uVp[i]);  // W_v = F[Y_v]
+      }
+      for (Eigen::Index i = 0; i < np; ++i) Z[i] = a_ * Z[i] + c * uZp[i] + b_ * (uZ[i] - uZp[i]);
+    }
+    for (Eigen::Index i = 0; i < np; ++i) uZp[i] = uZ[i];
+    for (Eigen::Index i = 0; i < n; ++i) {
+      uCp[i] = uC[i];
+      uVp[i] = xs[i];
+    }
+    // W = λ_f Y_p + Z (12).
+    for (Eigen::Index i = 0; i < np; ++i) W[i] = lambda_f_ * Yp[i] + Z[i];
+  };
+  if (uC_.size() == 2 && uZ_.size() == 8) {
+    run.template operator()<2, 8>();
+  } else {
+    run.template operator()<0, 0>();
+  }
 }
 
 }  // namespace cadapt

@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "cadapt/two_link_arm.hpp"
+#include "opaque_arm.hpp"
 #include "test_support.hpp"
 
 namespace cadapt {
@@ -177,6 +178,85 @@ TEST(CompositeAdaptiveController, RejectsBadGainsNamingThem) {
   g = paper_gains();
   g.lambda_f = 0.0;
   expect_message(g, "controller.gains.lambda_f");
+}
+
+// Symmetric positive definite n×n with all entries non-zero: B Bᵀ + n I, B uniform in [-1, 1].
+Mat random_spd(std::mt19937_64& rng, Eigen::Index n, double scale) {
+  Mat B(n, n);
+  for (Eigen::Index j = 0; j < n; ++j) B.col(j) = test::uniform(rng, n, -1.0, 1.0);
+  return scale * (B * B.transpose() + static_cast<double>(n) * Mat::Identity(n, n));
+}
+
+// The two-link fast path against the generic path (the same arm behind test::OpaqueArm): every
+// output of every step must agree to the last bit — the fast path promises the same
+// floating-point operations in the same order, and the closed loop amplifies any difference.
+TEST(CompositeAdaptiveController, TwoLinkFastPathIsBitIdenticalToGenericPath) {
+  std::mt19937_64 rng(test::seed());
+  struct Variant {
+    UpdateMethod update;
+    RegressorForm regressor;
+    FrictionFilterArgument argument;
+    bool prediction, friction, dense_gains, low_limits;
+  };
+  using U = UpdateMethod;
+  using R = RegressorForm;
+  using F = FrictionFilterArgument;
+  const Variant variants[] = {
+      {U::kImplicit, R::kSlotineLi, F::kMeasured, true, true, false, false},  // the paper's law
+      {U::kEuler, R::kSlotineLi, F::kMeasured, true, true, false, false},
+      {U::kImplicit, R::kPaper, F::kMeasured, true, true, false, false},
+      {U::kImplicit, R::kSlotineLi, F::kReference, true, true, false, false},
+      {U::kImplicit, R::kSlotineLi, F::kMeasured, true, false, false, false},  // composite
+      {U::kEuler, R::kSlotineLi, F::kMeasured, false, false, false, false},    // slotine_li
+      {U::kImplicit, R::kSlotineLi, F::kMeasured, true, true, true, false},    // dense gains
+      {U::kEuler, R::kPaper, F::kReference, true, true, true, false},
+      {U::kImplicit, R::kSlotineLi, F::kMeasured, true, true, true, true},  // saturating
+  };
+  for (std::size_t v = 0; v < std::size(variants); ++v) {
+    const Variant& var = variants[v];
+    CompositeGains g = paper_gains();
+    if (var.dense_gains) {
+      g.Lambda = random_spd(rng, 2, 1.5);
+      g.K_D = random_spd(rng, 2, 20.0);
+      g.Gamma1 = random_spd(rng, 4, 0.2);
+      g.kappa = random_spd(rng, 2, 0.5);
+      g.Gamma2 = random_spd(rng, 2, 10.0);
+      g.Gamma3 = random_spd(rng, 2, 5.0);
+    }
+    CompositeOptions o = options(var.update);
+    o.regressor = var.regressor;
+    o.friction_filter_argument = var.argument;
+    o.use_prediction_error = var.prediction;
+    o.estimate_friction = var.friction;
+    if (var.low_limits) o.torque_limits = Eigen::Vector2d(3.0, 0.5);
+    CompositeAdaptiveController fast(std::make_shared<TwoLinkArm>(), g, o);
+    CompositeAdaptiveController generic(std::make_shared<test::OpaqueArm>(), g, o);
+    // A random walk through the state space, 1 ms apart.
+    Step st = random_step(rng);
+    fast.reset(0.0, st.q, st.dq);
+    generic.reset(0.0, st.q, st.dq);
+    Vec tau_f(2), tau_g(2);
+    for (int k = 0; k < 2000; ++k) {
+      const double t = 1e-3 * k;
+      fast.update(t, st.q, st.dq, st.ref, tau_f);
+      generic.update(t, st.q, st.dq, st.ref, tau_g);
+      const ControllerDiagnostics& df = fast.diagnostics();
+      const ControllerDiagnostics& dg = generic.diagnostics();
+      const bool same = tau_f == tau_g && df.theta == dg.theta && df.fc == dg.fc &&
+                        df.fv == dg.fv && df.s == dg.s && df.e == dg.e && fast.W() == generic.W() &&
+                        fast.filter().y() == generic.filter().y();
+      ASSERT_TRUE(same) << "variant " << v << ", step " << k << ": tau " << tau_f.transpose()
+                        << " vs " << tau_g.transpose() << ", theta " << df.theta.transpose()
+                        << " vs " << dg.theta.transpose();
+      ASSERT_TRUE(tau_f.allFinite()) << "variant " << v << ", step " << k;
+      const Step d = random_step(rng);
+      st.q += 2e-3 * d.q;
+      st.dq += 2e-2 * d.dq;
+      st.ref.q += 2e-3 * d.ref.q;
+      st.ref.dq += 2e-2 * d.ref.dq;
+      st.ref.ddq = 0.9 * st.ref.ddq + 0.1 * d.ref.ddq;
+    }
+  }
 }
 
 }  // namespace

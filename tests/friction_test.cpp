@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <vector>
 
 namespace cadapt {
 namespace {
@@ -30,6 +32,31 @@ TEST(PaperFriction, AnisotropicCoulombAndViscous) {
   EXPECT_DOUBLE_EQ(fc[0], 6.5);
   EXPECT_DOUBLE_EQ(fc[1], 1.55);
   EXPECT_DOUBLE_EQ(fv[0], 2.3);
+}
+
+TEST(PaperFriction, TorqueIsBitIdenticalToTheFormulaWithLibmTanh) {
+  // (47) written out with std::tanh: the model's inline ±1 for |k_p q̇| >= 22 must not change a
+  // bit (the closed loop amplifies any difference). Velocities sweep 0 … ±5 rad/s, densely
+  // around the switch at |q̇| = 0.22 rad/s; infinities and NaN included.
+  const auto p = paper_friction_parameters();
+  const PaperFriction f(p);
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> dqs{0.0, -0.0, 0.22, -0.22, std::nextafter(0.22, 0.0), 1e300, inf, -inf};
+  for (int i = -50000; i <= 50000; ++i) dqs.push_back(5.0 * i / 50000.0);
+  for (int i = -2000; i <= 2000; ++i) dqs.push_back(0.22 + 1e-6 * i);
+  Vec out(2);
+  for (const double dq : dqs) {
+    f.torque(0.0, Eigen::Vector2d(dq, -dq), out);
+    for (int j = 0; j < 2; ++j) {
+      const double x = j == 0 ? dq : -dq;
+      const double fc = x >= 0.0 ? p.coulomb_pos[j] : p.coulomb_neg[j];
+      const double want = 1.0 * (fc * std::tanh(p.tanh_slope * x) + p.viscous[j] * x);
+      ASSERT_TRUE(out[j] == want || (std::isnan(out[j]) && std::isnan(want)))
+          << "dq = " << x << ": " << out[j] << " vs " << want;
+    }
+  }
+  f.torque(0.0, Eigen::Vector2d(std::numeric_limits<double>::quiet_NaN(), 1.0), out);
+  EXPECT_TRUE(std::isnan(out[0]));
 }
 
 TEST(PaperFriction, TimeVariation) {

@@ -5,9 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "cadapt/two_link_arm.hpp"
+#include "opaque_arm.hpp"
 #include "test_support.hpp"
 
 namespace cadapt {
@@ -76,6 +79,38 @@ TEST(SimulatedPlant, FrictionDissipatesEnergy) {
   }
   // Friction has brought the arm (nearly) to rest.
   EXPECT_LT(plant.dq().norm(), 0.05);
+}
+
+TEST(SimulatedPlant, TwoLinkFastPathIsBitIdenticalToGenericPath) {
+  // Random torques held for 1 ms each, 2 s of motion through fast swings and velocity reversals
+  // (where the friction's tanh is steep), with and without friction. The fast path performs the
+  // same floating-point operations in the same order, so the states agree exactly. Exactly, not
+  // closely: the closed loop of the paper scenario amplifies a one-ulp difference in the plant
+  // state to differences of ~10⁻⁴ in the final metrics (encoder quantization turns it into a
+  // different noise sequence), so only bit-identical arithmetic keeps its results unchanged.
+  for (const bool with_friction : {false, true}) {
+    std::shared_ptr<const FrictionModel> friction =
+        with_friction ? std::shared_ptr<const FrictionModel>(
+                            std::make_shared<PaperFriction>(paper_friction_parameters()))
+                      : std::make_shared<NoFriction>(2);
+    SimulatedPlant fast(arm(), friction, Eigen::Vector2d(200.0, 30.0));
+    SimulatedPlant generic(std::make_shared<test::OpaqueArm>(), friction,
+                           Eigen::Vector2d(200.0, 30.0));
+    std::mt19937_64 rng(test::seed());
+    const Vec q0 = test::uniform(rng, 2, -2.0, 2.0), dq0 = test::uniform(rng, 2, -3.0, 3.0);
+    fast.reset(q0, dq0);
+    generic.reset(q0, dq0);
+    double worst = 0.0;
+    for (int k = 0; k < 2000; ++k) {
+      const Vec tau = test::uniform(rng, 2, -20.0, 20.0);
+      fast.step(tau, 1e-3, 10);
+      generic.step(tau, 1e-3, 10);
+      worst = std::max({worst, test::max_abs_diff(fast.q(), generic.q()),
+                        test::max_abs_diff(fast.dq(), generic.dq()) * 1e-2});
+    }
+    EXPECT_EQ(worst, 0.0) << (with_friction ? "paper friction" : "no friction");
+    EXPECT_EQ(fast.time(), generic.time());
+  }
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
-// Real-time claims as tests: the control step and the plant step allocate nothing.
+// Real-time claims as tests: the control step and the plant step allocate nothing (the
+// two-link fast paths and the generic paths), and neither does writing a log row.
 //
 // Every heap allocation of the process is counted by interposing the C allocator (malloc,
 // calloc, realloc, posix_memalign, aligned_alloc, memalign) over glibc's: Eigen allocates with
@@ -11,10 +12,13 @@
 #include <cstddef>
 #include <cerrno>
 #include <cstdlib>
+#include <limits>
 #include <memory>
 #include <new>
 
 #include "cadapt/simulation.hpp"
+#include "cadapt/two_link_arm.hpp"
+#include "opaque_arm.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -85,6 +89,45 @@ TEST_P(NoAllocation, ControlAndPlantSteps) {
     auto p = std::make_unique<int>(3);
     EXPECT_EQ(g_allocations.load(), after + 2);
   }
+}
+
+// The generic paths (any model but the two-link arm, here the arm behind test::OpaqueArm) are
+// allocation-free too: plant RK4 with the virtual M, C, g and an LLT solve; the controller with
+// dynamic-size Eigen.
+TEST(NoAllocationGenericPath, ControlAndPlantSteps) {
+  const Config cfg;
+  auto model = std::make_shared<test::OpaqueArm>();
+  std::unique_ptr<Controller> ctrl = make_controller(cfg, model);
+  SimulatedPlant plant(model, std::make_shared<PaperFriction>(paper_friction_parameters()),
+                       cfg.robot.torque_limits);
+  const SmoothMultisineTrajectory traj(paper_trajectory_parameters());
+  TrajectoryPoint ref(2);
+  Vec tau = Vec::Zero(2);
+  plant.reset(Vec::Zero(2), Vec::Zero(2));
+  ctrl->reset(0.0, Vec::Zero(2), Vec::Zero(2));
+  const long before = g_allocations.load();
+  for (int k = 0; k < 10000; ++k) {
+    const double t = k * 1e-3;
+    traj.evaluate(t, ref);
+    ctrl->update(t, plant.q(), plant.dq(), ref, tau);
+    plant.step(tau, 1e-3, 10);
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0) << "allocations in 10^4 generic steps";
+  EXPECT_TRUE(plant.q().allFinite());
+}
+
+// Logging streams through the writer's fixed buffer: a row (including the values formatted by
+// fmt's fallback: NaN, infinities, tiny and huge magnitudes) allocates nothing.
+TEST(NoAllocationLog, CsvRows) {
+  CsvLogWriter log("/dev/null");
+  log.begin({"a", "b", "c", "d", "e", "f"});
+  using limits = std::numeric_limits<double>;
+  const double row[] = {1.234567891, -1e-20, limits::quiet_NaN(), -limits::infinity(), 3e300,
+                        123456789.25};
+  const long before = g_allocations.load();
+  for (int k = 0; k < 100000; ++k) log.row(row, 6);  // 100 000 rows: several buffer flushes
+  EXPECT_EQ(g_allocations.load() - before, 0) << "allocations in 10^5 log rows";
+  log.end();
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -4,8 +4,17 @@
 
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "test_support.hpp"
 
 namespace cadapt {
 namespace {
@@ -109,6 +118,52 @@ TEST(Simulation, ReferenceFrictionFilterArgumentRuns) {
   const Metrics m = simulate(c);
   EXPECT_EQ(m.status, "completed");
   EXPECT_LT(m.rms_error_tail[0], 5e-3);
+}
+
+TEST(CsvLogWriter, WritesTenSignificantDigitsExactlyAsPrintfG) {
+  // The writer's own number formatting against fmt's "{:.10g}" (printf's %.10g), field by field:
+  // random magnitudes over 10⁻¹⁶ … 10³³, both signs, near-ties of the 11th digit, powers of ten
+  // and their neighbours, integers, zeros, NaN and infinities.
+  std::mt19937_64 rng(test::seed());
+  std::uniform_real_distribution<double> mant(1.0, 10.0), expo(-16.0, 33.0);
+  using limits = std::numeric_limits<double>;
+  std::vector<double> values{0.0, -0.0, 1.0, -1.0, 0.5, 1e-5, 1e-4, 9.9999999995e-5, 123456789.25,
+                             9999999999.5, 99999.999995, 1e10, 1e9, 123456789012.0, 1e-13, 1e31,
+                             std::nextafter(1e-13, 0.0), std::nextafter(1e31, 0.0), 5e-324,
+                             limits::max(), limits::quiet_NaN(), limits::infinity(),
+                             -limits::infinity()};
+  for (int e = -15; e <= 32; ++e) {
+    const double p10 = std::pow(10.0, e);
+    values.insert(values.end(), {p10, std::nextafter(p10, 0.0), std::nextafter(p10, 1e300),
+                                 -p10 * 9.999999999, p10 * 1.0000000005, p10 * 2.5});
+  }
+  for (int i = 0; i < 200000; ++i) {
+    const double v = mant(rng) * std::pow(10.0, std::floor(expo(rng)));
+    values.push_back(i % 2 ? v : -v);
+    if (i % 50 == 0) values.push_back(std::round(v * 1e4) / 1e4);  // short decimals
+  }
+  const std::string path = testing::TempDir() + "cadapt_csv_format_test.csv";
+  {
+    CsvLogWriter log(path);
+    log.begin({"x"});
+    for (const double v : values) log.row(&v, 1);
+    log.end();
+  }
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "x");
+  std::size_t i = 0, mismatches = 0;
+  for (; i < values.size() && std::getline(in, line); ++i) {
+    const std::string want = fmt::format("{:.10g}", values[i]);
+    if (line != want && ++mismatches <= 10) {
+      ADD_FAILURE() << "value " << fmt::format("{:a}", values[i]) << ": wrote " << line
+                    << ", expected " << want;
+    }
+  }
+  EXPECT_EQ(i, values.size());
+  EXPECT_EQ(mismatches, 0u);
+  std::remove(path.c_str());
 }
 
 }  // namespace

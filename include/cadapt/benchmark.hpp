@@ -13,28 +13,28 @@ namespace cadapt {
 
 /// What `run_benchmark` measures and how long it tries.
 struct BenchmarkOptions {
-  Config config;            ///< Scenario measured (default: the paper experiment, SPEC §9).
-  bool quick = false;       ///< Fewer repetitions and a 10 s simulation instead of the full run.
-  int repetitions = 0;      ///< Timed batches of 10⁴ steps each (0: 20, quick 10; at least 10).
-  int sim_runs = 0;         ///< Timed simulation runs (0: 5, quick 3).
-  bool log_to_csv = true;   ///< Simulation writes log.csv to a temporary folder (deleted after).
+  Config config;           ///< Scenario measured (default: the paper experiment, SPEC §9).
+  bool quick = false;      ///< Fewer repetitions and a 10 s simulation instead of the full run.
+  int repetitions = 0;     ///< Timed batches of 10⁴ steps each (0: 20, quick 10; at least 10).
+  int sim_runs = 0;        ///< Timed simulation runs (0: 5, quick 3).
+  bool log_to_csv = true;  ///< Simulation writes log.csv to a temporary folder (deleted after).
 };
 
 /// Medians measured by `run_benchmark`.
 struct BenchmarkResult {
-  double control_step_ns = 0.0;      ///< Median time of one control step (`Controller::update`) [ns].
-  double plant_substep_ns = 0.0;     ///< Median time of one RK4 plant substep [ns].
+  double control_step_ns = 0.0;   ///< Median time of one control step (`Controller::update`) [ns].
+  double plant_substep_ns = 0.0;  ///< Median time of one RK4 plant substep [ns].
   double sim_realtime_factor = 0.0;  ///< Simulated seconds per wall-clock second of `simulate` [-].
-  double control_period_share = 0.0; ///< control_step_ns / T_s: share of the period used [-].
-  double sim_wall_s = 0.0;           ///< Median wall time of one simulation run [s].
-  double sim_duration_s = 0.0;       ///< Simulated time of one run (less if it stopped) [s].
-  double sample_time_s = 0.0;        ///< Control period T_s of the scenario [s].
-  long control_steps = 0;            ///< Timed control steps (all batches, warm-up excluded).
-  long plant_substeps = 0;           ///< Timed plant substeps (all batches, warm-up excluded).
-  int repetitions = 0;               ///< Batches of the step timings.
-  int sim_runs = 0;                  ///< Timed simulation runs.
-  bool log_to_csv = true;            ///< Whether the simulation runs wrote a CSV log.
-  std::string controller;            ///< Controller type, update and regressor measured.
+  double control_period_share = 0.0;  ///< control_step_ns / T_s: share of the period used [-].
+  double sim_wall_s = 0.0;            ///< Median wall time of one simulation run [s].
+  double sim_duration_s = 0.0;        ///< Simulated time of one run (less if it stopped) [s].
+  double sample_time_s = 0.0;         ///< Control period T_s of the scenario [s].
+  long control_steps = 0;             ///< Timed control steps (all batches, warm-up excluded).
+  long plant_substeps = 0;            ///< Timed plant substeps (all batches, warm-up excluded).
+  int repetitions = 0;                ///< Batches of the step timings.
+  int sim_runs = 0;                   ///< Timed simulation runs.
+  bool log_to_csv = true;             ///< Whether the simulation runs wrote a CSV log.
+  std::string controller;             ///< Controller type, update and regressor measured.
 };
 
 /// Measures the scenario of `options.config`: records one closed-loop run's measurements and

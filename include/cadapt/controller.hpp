@@ -15,6 +15,8 @@
 
 namespace cadapt {
 
+class TwoLinkArm;
+
 /// Signals a controller exposes for logging, each sized at construction; a signal that does not
 /// apply to a controller type is left empty (size 0).
 struct ControllerDiagnostics {
@@ -96,6 +98,11 @@ struct CompositeOptions {
 /// composite update of θ̂ from tracking and prediction errors (37) with the swapping filter
 /// (12)–(15), and two independent friction estimators (41)–(42). Executes the step order of SPEC
 /// §6 in `update`.
+///
+/// For the two-link arm `update` takes a fixed-size path (2 joints, 4 parameters, no virtual
+/// call, one evaluation of the sines and cosines of q for Y_SL, Y_p and Y_h) that performs the
+/// generic path's floating-point operations in the same order: the results are bit-identical
+/// (tests/controller_test.cpp); any other model takes the generic path.
 class CompositeAdaptiveController final : public Controller {
  public:
   /// Throws std::invalid_argument naming the offending gain or option on size mismatches,
@@ -138,6 +145,9 @@ class CompositeAdaptiveController final : public Controller {
   Vec q_tilde_, dq_tilde_, dq_r_, ddq_r_, yc_, yv_, tmp_n_, tmp_n2_, r_p_, rhs_p_;
   Eigen::LLT<Mat> llt_;
   mutable Vec lyap_n_, lyap_n2_, lyap_p_, lyap_p2_;  // workspace of lyapunov()
+  // Fast path for the two-link arm (null for any other model).
+  const TwoLinkArm* two_link_ = nullptr;
+  void update_two_link(const VecCRef& q, const VecCRef& dq, const TrajectoryPoint& ref, VecRef tau);
 };
 
 /// SPEC §9 gains for the two-link twin: Λ = diag(3, 3), K_D = diag(100, 10), λ_f = 130,

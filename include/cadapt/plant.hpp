@@ -12,7 +12,14 @@
 
 namespace cadapt {
 
+class TwoLinkArm;
+
 /// M(q) q̈ + C(q, q̇) q̇ + g(q) + f(q̇, t) = sat(τ), integrated by RK4.
+///
+/// For the two-link arm (SPEC §2) `step` runs a fixed-size RK4 on scalars, with no virtual call
+/// but the friction's, performing the generic path's floating-point operations in the same
+/// order (results bit-identical, tests/plant_test.cpp); any other model takes the generic path
+/// through the RobotModel interface.
 class SimulatedPlant {
  public:
   /// `torque_limits` (n) [N·m], > 0: the actuators clip the commanded torque to ±limit.
@@ -58,6 +65,10 @@ class SimulatedPlant {
   Vec g_, f_, rhs_;
   Eigen::LLT<Mat> llt_;
   Vec k1q_, k1v_, k2q_, k2v_, k3q_, k3v_, k4q_, k4v_, qs_, vs_;
+
+  // Fast path for the two-link arm (null for any other model).
+  const TwoLinkArm* two_link_ = nullptr;
+  void step_two_link(double dt, int substeps);
 };
 
 }  // namespace cadapt

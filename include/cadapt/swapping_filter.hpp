@@ -28,6 +28,12 @@ class SwappingFilter {
   /// over [t_{k−1}, t_k) [N·m] (ignored on the first call). Real-time safe.
   void update(const VecCRef& q, const VecCRef& dq, const VecCRef& x, const VecCRef& tau_prev);
 
+  /// The same step with the regressors at t_k already evaluated by the caller: `Yp` = Y_p(q, q̇)
+  /// and `Yh` = Y_h(q, q̇) (n×p), e.g. sharing the sines and cosines of q with the control law's
+  /// regressor. Real-time safe.
+  void update_with_regressors(const MatCRef& Yp, const MatCRef& Yh, const VecCRef& x,
+                              const VecCRef& tau_prev);
+
   /// Filtered regressor W (n×p).
   const Mat& W() const { return W_; }
   /// Diagonal of the filtered Coulomb regressor W_C (n).
@@ -44,6 +50,8 @@ class SwappingFilter {
   double lambda_f_, k_, Ts_;
   double a_, b_;  // a = exp(−λ_f T_s), b = 1 − (1 − a)/(λ_f T_s) (first-order-hold weight)
   bool first_ = true;
+  // The filters, from Y_p and Y_h (n×p, contiguous column-major).
+  void advance(const double* Yp, const double* Yh, const VecCRef& x, const VecCRef& tau_prev);
   Mat Yp_, Yh_, uZ_, uZ_prev_, Z_, W_;
   Vec uC_, uC_prev_, uV_prev_, WC_, Wv_, y_;
 };

@@ -2,6 +2,9 @@
 /// @file two_link_arm.hpp
 /// The paper's 2-DOF planar arm in a vertical plane (SPEC §2), angles from the downward vertical.
 
+#include <Eigen/Core>
+#include <cmath>
+
 #include "cadapt/robot_model.hpp"
 
 namespace cadapt {
@@ -23,6 +26,24 @@ struct TwoLinkParameters {
 /// [I1 + m1 lc1² + I2 + m2 lc2² + m2 l1²  [kg·m²],  m2 lc2  [kg·m],  I2 + m2 lc2²  [kg·m²],
 ///  m1 lc1 + m2 l1  [kg·m]].
 Vec two_link_theta(const TwoLinkParameters& p);
+
+/// Sines and cosines of the joint angles that the two-link dynamics need.
+struct TwoLinkTrig {
+  double s1 = 0.0;   ///< sin q1 [-].
+  double s2 = 0.0;   ///< sin q2 [-].
+  double c2 = 1.0;   ///< cos q2 [-].
+  double s12 = 0.0;  ///< sin(q1 + q2) [-].
+};
+
+/// Rigid-body terms of the two-link arm at one state (SPEC §2).
+struct TwoLinkTerms {
+  double m11 = 0.0, m12 = 0.0, m22 = 0.0;  ///< Entries of the symmetric M(q) [kg·m²].
+  double c11 = 0.0, c12 = 0.0, c21 = 0.0;  ///< Entries of C(q, q̇) (C22 = 0) [kg·m²/s].
+  double g1 = 0.0, g2 = 0.0;               ///< Gravity torque g(q) (2) [N·m].
+};
+
+/// A 2×4 regressor of the two-link arm (n × p, fixed size).
+using TwoLinkRegressor = Eigen::Matrix<double, 2, 4>;
 
 /// The two-link arm of SPEC §2 (n = 2, p = 4).
 ///
@@ -47,8 +68,114 @@ class TwoLinkArm final : public RobotModel {
   void momentum_regressor(const VecCRef& q, const VecCRef& dq, MatRef Yp) const override;
   void remainder_regressor(const VecCRef& q, const VecCRef& dq, MatRef Yh) const override;
 
+  /// Sines and cosines of q = (q1, q2) [rad] that `terms` and the fixed-size regressors need
+  /// (libm, as the virtual methods evaluate them). Real-time safe.
+  static TwoLinkTrig trig(double q1, double q2) {
+    TwoLinkTrig tr;
+    tr.s1 = std::sin(q1);
+    tr.s2 = std::sin(q2);
+    tr.c2 = std::cos(q2);
+    tr.s12 = std::sin(q1 + q2);
+    return tr;
+  }
+
+  /// M(q), C(q, q̇) and g(q) from the sines and cosines of q and the velocities (dq1, dq2)
+  /// [rad/s]: the fixed-size kernel of the plant's RK4 (no virtual call, no Eigen), with the
+  /// very formulas of mass_matrix, coriolis_matrix and gravity (bit-identical results).
+  /// Real-time safe.
+  TwoLinkTerms terms(const TwoLinkTrig& tr, double dq1, double dq2) const {
+    TwoLinkTerms t;
+    t.m11 = m11(tr.c2);
+    t.m12 = m12(tr.c2);
+    t.m22 = m22_;
+    const double h = h_coef_ * tr.s2;
+    t.c11 = -h * dq2;
+    t.c12 = -h * (dq1 + dq2);
+    t.c21 = h * dq1;
+    t.g1 = g1(tr.s1, tr.s12);
+    t.g2 = g2(tr.s12);
+    return t;
+  }
+
+  // Fixed-size regressors from precomputed sines and cosines, for callers that evaluate several
+  // of them at one q (the controller's fast path): the virtual methods above call these, so the
+  // entries are bit-identical. Velocities [rad/s], accelerations [rad/s²]. Real-time safe.
+
+  /// Y_SL(q, q̇, v, a) (SPEC §3.1): Y_SL θ* = M a + C(q, q̇) v + g.
+  void regressor(const TwoLinkTrig& tr, const double dq[2], const double v[2], const double a[2],
+                 TwoLinkRegressor& Y) const {
+    regressor_kernel(tr, dq, v, a, Y);
+  }
+  /// Y_p(q, q̇) (SPEC §3.2): Y_p θ* = M q̇; needs only tr.c2.
+  void momentum_regressor(const TwoLinkTrig& tr, const double dq[2], TwoLinkRegressor& Yp) const {
+    momentum_kernel(tr, dq, Yp);
+  }
+  /// Y_h(q, q̇) (SPEC §3.2): Y_h θ* = g − Cᵀ q̇ (the paper's (13) loses the sign and the
+  /// transpose); needs tr.s1, tr.s2, tr.s12.
+  void remainder_regressor(const TwoLinkTrig& tr, const double dq[2], TwoLinkRegressor& Yh) const {
+    remainder_kernel(tr, dq, Yh);
+  }
+
  private:
+  // The regressors' entries, written once for the fixed-size and the virtual (MatRef) outputs;
+  // DQ, V, A index like arrays of 2.
+  template <class DQ, class V, class A, class Out>
+  void regressor_kernel(const TwoLinkTrig& tr, const DQ& dq, const V& v, const A& a,
+                        Out& Y) const {
+    const double l1 = params_.l1, g = params_.gravity;
+    const double g12 = g * tr.s12;
+    Y(0, 0) = a[0];
+    Y(0, 1) = l1 * tr.c2 * (2.0 * a[0] + a[1]) -
+              l1 * tr.s2 * (dq[1] * v[0] + (dq[0] + dq[1]) * v[1]) + g12;
+    Y(0, 2) = a[1];
+    Y(0, 3) = g * tr.s1;
+    Y(1, 0) = 0.0;
+    Y(1, 1) = l1 * tr.c2 * a[0] + l1 * tr.s2 * dq[0] * v[0] + g12;
+    Y(1, 2) = a[0] + a[1];
+    Y(1, 3) = 0.0;
+  }
+  template <class DQ, class Out>
+  void momentum_kernel(const TwoLinkTrig& tr, const DQ& dq, Out& Yp) const {
+    const double l1c2 = params_.l1 * tr.c2;
+    Yp(0, 0) = dq[0];
+    Yp(0, 1) = l1c2 * (2.0 * dq[0] + dq[1]);
+    Yp(0, 2) = dq[1];
+    Yp(0, 3) = 0.0;
+    Yp(1, 0) = 0.0;
+    Yp(1, 1) = l1c2 * dq[0];
+    Yp(1, 2) = dq[0] + dq[1];
+    Yp(1, 3) = 0.0;
+  }
+  template <class DQ, class Out>
+  void remainder_kernel(const TwoLinkTrig& tr, const DQ& dq, Out& Yh) const {
+    const double g = params_.gravity;
+    const double g12 = g * tr.s12;
+    Yh(0, 0) = 0.0;
+    Yh(0, 1) = g12;
+    Yh(0, 2) = 0.0;
+    Yh(0, 3) = g * tr.s1;
+    Yh(1, 0) = 0.0;
+    Yh(1, 1) = g12 + params_.l1 * tr.s2 * (dq[0] * dq[0] + dq[0] * dq[1]);
+    Yh(1, 2) = 0.0;
+    Yh(1, 3) = 0.0;
+  }
+
+  // SPEC §2 entries (the paper's lc1² inside m2(...) corrected to lc2²), written once for the
+  // virtual methods and terms(); the constants are factored so the values are bit-identical to
+  // the expressions written out in full.
+  double m11(double c2) const {
+    return m11_0_ + params_.m2 * (m11_a_ + m11_b_ * c2) + params_.I1 + params_.I2;
+  }
+  double m12(double c2) const { return params_.m2 * (m12_a_ + m12_b_ * c2) + params_.I2; }
+  double g1(double s1, double s12) const { return g1_a_ * s1 + g2_a_ * s12; }
+  double g2(double s12) const { return g2_a_ * s12; }
+
   TwoLinkParameters params_;
+  double m11_0_ = 0.0, m11_a_ = 0.0, m11_b_ = 0.0;  // m1 lc1², l1² + lc2², 2 l1 lc2
+  double m12_a_ = 0.0, m12_b_ = 0.0;                // lc2², l1 lc2
+  double m22_ = 0.0;                                // m2 lc2² + I2 = M22
+  double h_coef_ = 0.0;                             // m2 l1 lc2 (h = h_coef sin q2)
+  double g1_a_ = 0.0, g2_a_ = 0.0;                  // (m1 lc1 + m2 l1) g, m2 lc2 g
 };
 
 }  // namespace cadapt

@@ -1,0 +1,2 @@
+sensors:
+  encoder_counts: [0, -1]
