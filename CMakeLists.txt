@@ -41,6 +41,7 @@ add_library(cadapt
   src/config.cpp
   src/simulation.cpp
   src/safety.cpp
+  src/faults.cpp
   src/benchmark.cpp)
 add_library(cadapt::cadapt ALIAS cadapt)
 target_include_directories(cadapt PUBLIC

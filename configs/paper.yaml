@@ -57,6 +57,14 @@ controller:
     kappa: [1, 1]  # Weight of the prediction error in the composite law (n x n SPD).
     Gamma2: [48, 18.48]  # Adaptation gain of the Coulomb estimates (n x n SPD).
     Gamma3: [36, 6.15]  # Adaptation gain of the viscous estimates (n x n SPD).
+  projection:
+    enabled: false  # Project every estimate onto its box after each update (SPEC 5 option).
+    theta_min: [0, 0, 0, 0]  # Lower bounds of theta (p); physical: theta > 0.
+    theta_max: [1000, 1000, 1000, 1000]  # Upper bounds of theta (p).
+    fc_min: [0, 0]  # Lower bounds of the Coulomb estimates (n). [N m]
+    fc_max: [1000, 1000]  # Upper bounds of the Coulomb estimates (n). [N m]
+    fv_min: [0, 0]  # Lower bounds of the viscous estimates (n). [N m s/rad]
+    fv_max: [1000, 1000]  # Upper bounds of the viscous estimates (n). [N m s/rad]
   initial:
     theta: [0, 0, 0, 0]  # Initial estimate of theta (p).
     fc: [0, 0]  # Initial Coulomb estimates (n). [N m]
@@ -71,3 +79,23 @@ trajectory:
 
 log:
   decimation: 1  # Keep every N-th control period in log.csv (metrics use every period).
+
+safety:
+  enabled: true  # Run the safety supervisor between controller and actuators (docs/safety.md).
+  position_min: [-3.14159, -3.14159]  # Lower joint position limits. [rad]
+  position_max: [3.14159, 3.14159]  # Upper joint position limits. [rad]
+  velocity_max: [10, 10]  # Joint speed limits |dq|. [rad/s]
+  max_position_step: [0.05, 0.05]  # Largest plausible encoder change in one period. [rad]
+  max_tracking_error: [0.5, 0.5]  # Largest tolerated |q - q_d|. [rad]
+  theta_min: [-1000, -1000, -1000, -1000]  # Lower bounds of theta-hat (p) before the supervisor trips.
+  theta_max: [1000, 1000, 1000, 1000]  # Upper bounds of theta-hat (p).
+  fc_min: [-1000, -1000]  # Lower bounds of the Coulomb estimates. [N m]
+  fc_max: [1000, 1000]  # Upper bounds of the Coulomb estimates. [N m]
+  fv_min: [-1000, -1000]  # Lower bounds of the viscous estimates. [N m s/rad]
+  fv_max: [1000, 1000]  # Upper bounds of the viscous estimates. [N m s/rad]
+  max_saturation_time: 0.5  # Longest time a joint may sit at its torque limit; <= 0 disables. [s]
+  action: damping  # Safe action after a fault: tau = -damping dq (clipped), or tau = 0. (damping | zero_torque)
+  damping: [20, 2]  # Damping gains of the damping action. [N m s/rad]
+  hold_time: 0.5  # Simulation: how long the safe action runs after a fault before the run ends. [s]
+
+faults: []  # Injected faults, e.g. [{type: nan, joint: 1, at: 2.0}] (docs/safety.md).

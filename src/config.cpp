@@ -11,6 +11,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 namespace cadapt {
 namespace {
@@ -68,6 +69,13 @@ void visit_config(Config& c, V& v) {
   v.field("controller.gains.kappa", c.controller.gains.kappa, "", "Weight of the prediction error in the composite law (n x n SPD).");
   v.field("controller.gains.Gamma2", c.controller.gains.Gamma2, "", "Adaptation gain of the Coulomb estimates (n x n SPD).");
   v.field("controller.gains.Gamma3", c.controller.gains.Gamma3, "", "Adaptation gain of the viscous estimates (n x n SPD).");
+  v.field("controller.projection.enabled", c.controller.projection.enabled, "", "Project every estimate onto its box after each update (SPEC 5 option).");
+  v.field("controller.projection.theta_min", c.controller.projection.theta_min, "", "Lower bounds of theta (p); physical: theta > 0.");
+  v.field("controller.projection.theta_max", c.controller.projection.theta_max, "", "Upper bounds of theta (p).");
+  v.field("controller.projection.fc_min", c.controller.projection.fc_min, "N m", "Lower bounds of the Coulomb estimates (n).");
+  v.field("controller.projection.fc_max", c.controller.projection.fc_max, "N m", "Upper bounds of the Coulomb estimates (n).");
+  v.field("controller.projection.fv_min", c.controller.projection.fv_min, "N m s/rad", "Lower bounds of the viscous estimates (n).");
+  v.field("controller.projection.fv_max", c.controller.projection.fv_max, "N m s/rad", "Upper bounds of the viscous estimates (n).");
   v.field("controller.initial.theta", c.controller.initial.theta, "", "Initial estimate of theta (p).");
   v.field("controller.initial.fc", c.controller.initial.fc, "N m", "Initial Coulomb estimates (n).");
   v.field("controller.initial.fv", c.controller.initial.fv, "N m s/rad", "Initial viscous estimates (n).");
@@ -79,6 +87,25 @@ void visit_config(Config& c, V& v) {
   v.field("trajectory.omega", c.trajectory.omega, "rad/s", "Base frequency w_i.");
 
   v.field("log.decimation", c.log.decimation, "", "Keep every N-th control period in log.csv (metrics use every period).");
+
+  v.field("safety.enabled", c.safety.enabled, "", "Run the safety supervisor between controller and actuators (docs/safety.md).");
+  v.field("safety.position_min", c.safety.position_min, "rad", "Lower joint position limits.");
+  v.field("safety.position_max", c.safety.position_max, "rad", "Upper joint position limits.");
+  v.field("safety.velocity_max", c.safety.velocity_max, "rad/s", "Joint speed limits |dq|.");
+  v.field("safety.max_position_step", c.safety.max_position_step, "rad", "Largest plausible encoder change in one period.");
+  v.field("safety.max_tracking_error", c.safety.max_tracking_error, "rad", "Largest tolerated |q - q_d|.");
+  v.field("safety.theta_min", c.safety.theta_min, "", "Lower bounds of theta-hat (p) before the supervisor trips.");
+  v.field("safety.theta_max", c.safety.theta_max, "", "Upper bounds of theta-hat (p).");
+  v.field("safety.fc_min", c.safety.fc_min, "N m", "Lower bounds of the Coulomb estimates.");
+  v.field("safety.fc_max", c.safety.fc_max, "N m", "Upper bounds of the Coulomb estimates.");
+  v.field("safety.fv_min", c.safety.fv_min, "N m s/rad", "Lower bounds of the viscous estimates.");
+  v.field("safety.fv_max", c.safety.fv_max, "N m s/rad", "Upper bounds of the viscous estimates.");
+  v.field("safety.max_saturation_time", c.safety.max_saturation_time, "s", "Longest time a joint may sit at its torque limit; <= 0 disables.");
+  v.choice("safety.action", c.safety.action, {"damping", "zero_torque"}, "Safe action after a fault: tau = -damping dq (clipped), or tau = 0.");
+  v.field("safety.damping", c.safety.damping, "N m s/rad", "Damping gains of the damping action.");
+  v.field("safety.hold_time", c.safety.hold_time, "s", "Simulation: how long the safe action runs after a fault before the run ends.");
+
+  v.field("faults", c.faults, "", "Injected faults, e.g. [{type: nan, joint: 1, at: 2.0}] (docs/safety.md).");
 }
 
 // --- helpers ---------------------------------------------------------------------------------
@@ -143,6 +170,10 @@ struct KeyLister {
   }
   void field(const std::string& p, Mat&, const char* unit, const char* doc) {
     add(p, "matrix", "", unit, doc);
+  }
+  void field(const std::string& p, std::vector<Config::Fault>&, const char* unit,
+             const char* doc) {
+    add(p, "list", "", unit, doc);
   }
   void choice(const std::string& p, std::string&, std::initializer_list<const char*> allowed,
               const char* doc) {
@@ -266,6 +297,52 @@ struct Reader {
       x = d.asDiagonal();
     }
   }
+  void field(const std::string& p, std::vector<Config::Fault>& x, const char*, const char*) {
+    YAML::Node n;
+    std::string from;
+    if (!find(p, n, from)) return;
+    if (n.IsNull()) {
+      x.clear();
+      return;
+    }
+    if (!n.IsSequence()) fail(from, p, "a list of faults, e.g. [{type: nan, joint: 1, at: 2.0}]", n);
+    std::vector<Config::Fault> out;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const YAML::Node f = n[i];
+      const std::string fp = fmt::format("{}[{}]", p, i);
+      if (!f.IsMap()) fail(from, fp, "a mapping {type: ..., joint: ..., at: ...}", f);
+      Config::Fault fault;
+      for (auto it = f.begin(); it != f.end(); ++it) {
+        const std::string key = it->first.IsScalar() ? it->first.Scalar() : "?";
+        const std::string kp = fp + "." + key;
+        const YAML::Node v = it->second;
+        if (key == "type") {
+          if (!v.IsScalar()) fail(from, kp, "nan | glitch | dropout | torque_loss | noise", v);
+          fault.type = v.Scalar();
+        } else if (key == "joint" || key == "seed") {
+          const double d = number(v, from, kp, "an integer");
+          if (d != std::floor(d) || std::abs(d) > 1e9) fail(from, kp, "an integer", v);
+          (key == "joint" ? fault.joint : fault.seed) = static_cast<int>(d);
+        } else if (key == "at") {
+          fault.at = number(v, from, kp, "a time in seconds");
+        } else if (key == "duration") {
+          fault.duration = number(v, from, kp, "a duration in seconds");
+        } else if (key == "magnitude") {
+          fault.magnitude = number(v, from, kp, "a number [rad]");
+        } else if (key == "std") {
+          fault.stddev = number(v, from, kp, "a number [rad]");
+        } else {
+          throw ConfigError(kp, fmt::format("{}: {}: unknown fault key (expected type, joint, at, "
+                                            "duration, magnitude, std, seed)",
+                                            from, kp));
+        }
+      }
+      if (!f["type"]) fail(from, fp + ".type", "nan | glitch | dropout | torque_loss | noise", f);
+      if (!f["at"]) fail(from, fp + ".at", "the start time in seconds", f);
+      out.push_back(fault);
+    }
+    x = out;
+  }
   void choice(const std::string& p, std::string& x, std::initializer_list<const char*> allowed,
               const char*) {
     YAML::Node n;
@@ -337,6 +414,17 @@ struct Writer {
   }
   void field(const std::string& p, Vec& x, const char* u, const char* d) { emit(p, vec(x), u, d); }
   void field(const std::string& p, Mat& x, const char* u, const char* d) { emit(p, mat(x), u, d); }
+  void field(const std::string& p, std::vector<Config::Fault>& x, const char* u, const char* d) {
+    std::string s = "[";
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const auto& f = x[i];
+      s += fmt::format("{}{{type: {}, joint: {}, at: {}, duration: {}, magnitude: {}, std: {}, "
+                       "seed: {}}}",
+                       i ? ", " : "", str(f.type), f.joint, num(f.at), num(f.duration),
+                       num(f.magnitude), num(f.stddev), f.seed);
+    }
+    emit(p, s + "]", u, d);
+  }
   void choice(const std::string& p, std::string& x, std::initializer_list<const char*> allowed,
               const char* d) {
     std::string list;
@@ -592,6 +680,72 @@ void validate(const Config& c) {
   size_is(c.trajectory.d, n, "trajectory.d");
   size_is(c.trajectory.omega, n, "trajectory.omega");
   all_nonnegative(c.trajectory.d, "trajectory.d");
+  const auto& pr = c.controller.projection;
+  size_is(pr.theta_min, p, "controller.projection.theta_min");
+  size_is(pr.theta_max, p, "controller.projection.theta_max");
+  size_is(pr.fc_min, n, "controller.projection.fc_min");
+  size_is(pr.fc_max, n, "controller.projection.fc_max");
+  size_is(pr.fv_min, n, "controller.projection.fv_min");
+  size_is(pr.fv_max, n, "controller.projection.fv_max");
+  for (const auto& [lo, hi, key] :
+       {std::tuple{&pr.theta_min, &pr.theta_max, "controller.projection.theta_max"},
+        {&pr.fc_min, &pr.fc_max, "controller.projection.fc_max"},
+        {&pr.fv_min, &pr.fv_max, "controller.projection.fv_max"}}) {
+    for (Eigen::Index i = 0; i < lo->size(); ++i) {
+      if (!((*hi)[i] >= (*lo)[i])) {
+        throw ConfigError(key, fmt::format("{}[{}]: expected a bound >= the lower bound {}, found {}",
+                                           key, i, (*lo)[i], (*hi)[i]));
+      }
+    }
+  }
+  const auto& sf = c.safety;
+  size_is(sf.position_min, n, "safety.position_min");
+  size_is(sf.position_max, n, "safety.position_max");
+  size_is(sf.velocity_max, n, "safety.velocity_max");
+  size_is(sf.max_position_step, n, "safety.max_position_step");
+  size_is(sf.max_tracking_error, n, "safety.max_tracking_error");
+  size_is(sf.theta_min, p, "safety.theta_min");
+  size_is(sf.theta_max, p, "safety.theta_max");
+  size_is(sf.fc_min, n, "safety.fc_min");
+  size_is(sf.fc_max, n, "safety.fc_max");
+  size_is(sf.fv_min, n, "safety.fv_min");
+  size_is(sf.fv_max, n, "safety.fv_max");
+  size_is(sf.damping, n, "safety.damping");
+  all_positive(sf.velocity_max, "safety.velocity_max");
+  all_positive(sf.max_position_step, "safety.max_position_step");
+  all_positive(sf.max_tracking_error, "safety.max_tracking_error");
+  all_nonnegative(sf.damping, "safety.damping");
+  if (!(sf.hold_time >= 0.0)) {
+    throw ConfigError("safety.hold_time",
+                      fmt::format("safety.hold_time: expected a number >= 0, found {}", sf.hold_time));
+  }
+  for (std::size_t i = 0; i < c.faults.size(); ++i) {
+    const auto& f = c.faults[i];
+    const std::string key = fmt::format("faults[{}]", i);
+    static const std::set<std::string> types{"nan", "glitch", "dropout", "torque_loss", "noise"};
+    if (!types.count(f.type)) {
+      throw ConfigError(key + ".type",
+                        fmt::format("{}.type: expected nan | glitch | dropout | torque_loss | noise, "
+                                    "found '{}'",
+                                    key, f.type));
+    }
+    if (f.joint < 1 || f.joint > n) {
+      throw ConfigError(key + ".joint", fmt::format("{}.joint: expected a joint 1..{}, found {}",
+                                                    key, n, f.joint));
+    }
+    if (!(f.at >= 0.0)) {
+      throw ConfigError(key + ".at", fmt::format("{}.at: expected a time >= 0, found {}", key, f.at));
+    }
+    if (f.type == "noise" && !(f.stddev > 0.0)) {
+      throw ConfigError(key + ".std", fmt::format("{}.std: expected a standard deviation > 0 for a "
+                                                  "noise fault, found {}",
+                                                  key, f.stddev));
+    }
+    if (f.type == "glitch" && f.magnitude == 0.0) {
+      throw ConfigError(key + ".magnitude",
+                        fmt::format("{}.magnitude: expected a non-zero jump [rad] for a glitch", key));
+    }
+  }
   if (c.log.decimation < 1) {
     throw ConfigError("log.decimation", fmt::format("log.decimation: expected an integer >= 1, "
                                                     "found {}",

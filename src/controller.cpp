@@ -66,6 +66,14 @@ CompositeAdaptiveController::CompositeAdaptiveController(std::shared_ptr<const R
   o_.theta0 = or_zero(o_.theta0, p_);
   o_.fc0 = or_zero(o_.fc0, n_);
   o_.fv0 = or_zero(o_.fv0, n_);
+  if (o_.project) {
+    require_size(o_.theta_min, p_, "controller.projection.theta_min");
+    require_size(o_.theta_max, p_, "controller.projection.theta_max");
+    require_size(o_.fc_min, n_, "controller.projection.fc_min");
+    require_size(o_.fc_max, n_, "controller.projection.fc_max");
+    require_size(o_.fv_min, n_, "controller.projection.fv_min");
+    require_size(o_.fv_max, n_, "controller.projection.fv_max");
+  }
   require_size(o_.theta0, p_, "controller.initial.theta");
   require_size(o_.fc0, n_, "controller.initial.fc");
   require_size(o_.fv0, n_, "controller.initial.fv");
@@ -109,6 +117,7 @@ void CompositeAdaptiveController::update(double /*t*/, const VecCRef& q, const V
                                          const TrajectoryPoint& ref, VecRef tau) {
   if (two_link_) {
     update_two_link(q, dq, ref, tau);
+    if (o_.project) project_estimates();
     return;
   }
   const double Ts = o_.sample_time;
@@ -190,6 +199,14 @@ void CompositeAdaptiveController::update(double /*t*/, const VecCRef& q, const V
     tmp_n_ = yv_.cwiseProduct(s);
     fv.noalias() -= Ts * (g_.Gamma3 * tmp_n_);
   }
+  if (o_.project) project_estimates();
+}
+
+void CompositeAdaptiveController::project_estimates() {
+  // Box projection (SPEC §5 option): each estimate is clipped to its configured interval.
+  diag_.theta = diag_.theta.cwiseMax(o_.theta_min).cwiseMin(o_.theta_max);
+  diag_.fc = diag_.fc.cwiseMax(o_.fc_min).cwiseMin(o_.fc_max);
+  diag_.fv = diag_.fv.cwiseMax(o_.fv_min).cwiseMin(o_.fv_max);
 }
 
 // The two-link fast path: `update` above on scalars and fixed-size arrays, each sum formed in

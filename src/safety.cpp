@@ -15,6 +15,7 @@ std::string_view to_string(SafetyReason r) {
     case SafetyReason::kEncoderJump: return "encoder_jump";
     case SafetyReason::kPositionLimit: return "position_limit";
     case SafetyReason::kVelocityLimit: return "velocity_limit";
+    case SafetyReason::kTrackingError: return "tracking_error";
     case SafetyReason::kEstimateNonFinite: return "estimate_non_finite";
     case SafetyReason::kEstimateOutOfBounds: return "estimate_out_of_bounds";
     case SafetyReason::kSaturationTimeout: return "saturation_timeout";
@@ -41,6 +42,7 @@ SafetySupervisor::SafetySupervisor(int n, int p, SafetyLimits limits, Vec torque
   size_ok(lim_.position_max, n, "safety.position_max");
   size_ok(lim_.velocity_max, n, "safety.velocity_max");
   size_ok(lim_.max_position_step, n, "safety.max_position_step");
+  size_ok(lim_.max_tracking_error, n, "safety.max_tracking_error");
   size_ok(lim_.theta_min, p, "safety.theta_min");
   size_ok(lim_.theta_max, p, "safety.theta_max");
   size_ok(lim_.fc_min, n, "safety.fc_min");
@@ -81,7 +83,8 @@ void SafetySupervisor::safe_action(const VecCRef& dq, VecRef tau) const {
 }
 
 bool SafetySupervisor::check(double t, const VecCRef& q, const VecCRef& dq,
-                             const ControllerDiagnostics& d, VecRef tau) {
+                             const VecCRef& q_desired, const ControllerDiagnostics& d,
+                             VecRef tau) {
   if (lim_.enabled && !tripped()) {
     // Checks in order of severity; the first one found is the one recorded.
     auto run = [&]() -> bool {
@@ -109,6 +112,10 @@ bool SafetySupervisor::check(double t, const VecCRef& q, const VecCRef& dq,
         }
         if (lim_.velocity_max.size() && std::abs(dq[i]) > lim_.velocity_max[i]) {
           return fault(t, SafetyReason::kVelocityLimit, i, dq[i]);
+        }
+        if (lim_.max_tracking_error.size() &&
+            std::abs(q[i] - q_desired[i]) > lim_.max_tracking_error[i]) {
+          return fault(t, SafetyReason::kTrackingError, i, q[i] - q_desired[i]);
         }
       }
       auto within = [&](const Vec& v, const Vec& lo, const Vec& hi) -> int {

@@ -206,6 +206,12 @@ std::string to_json(const Metrics& m) {
     s += fmt::format("  \"stop_reason\": \"{}\",\n  \"stop_time\": {},\n", m.stop_reason,
                      json_number(m.stop_time));
   }
+  if (!m.safety_reason.empty()) {
+    s += fmt::format("  \"safety_event\": {{\"reason\": \"{}\", \"time\": {}, \"joint\": {}, "
+                     "\"value\": {}}},\n",
+                     m.safety_reason, json_number(m.safety_time), m.safety_joint,
+                     json_number(m.safety_value));
+  }
   num("joints", m.joints);
   num("parameters", m.parameters);
   num("duration", m.duration);
@@ -293,6 +299,13 @@ std::unique_ptr<Controller> make_controller(const Config& c,
   o.estimate_friction = cc.type == "composite_friction";
   o.sample_time = c.simulation.sample_time;
   o.torque_limits = c.robot.torque_limits;
+  o.project = cc.projection.enabled;
+  o.theta_min = cc.projection.theta_min;
+  o.theta_max = cc.projection.theta_max;
+  o.fc_min = cc.projection.fc_min;
+  o.fc_max = cc.projection.fc_max;
+  o.fv_min = cc.projection.fv_min;
+  o.fv_max = cc.projection.fv_max;
   o.theta0 = cc.initial.theta;
   o.fc0 = cc.initial.fc;
   o.fv0 = cc.initial.fv;
@@ -323,17 +336,56 @@ Scenario build_scenario(const Config& config) {
   so.velocity_cutoff = config.sensors.velocity_cutoff;
   so.sample_time = config.simulation.sample_time;
   sc.sensors = std::make_unique<JointSensors>(n, so);
+  const auto& sf = config.safety;
+  SafetyLimits lim;
+  lim.enabled = sf.enabled;
+  lim.position_min = sf.position_min;
+  lim.position_max = sf.position_max;
+  lim.velocity_max = sf.velocity_max;
+  lim.max_position_step = sf.max_position_step;
+  lim.max_tracking_error = sf.max_tracking_error;
+  lim.theta_min = sf.theta_min;
+  lim.theta_max = sf.theta_max;
+  lim.fc_min = sf.fc_min;
+  lim.fc_max = sf.fc_max;
+  lim.fv_min = sf.fv_min;
+  lim.fv_max = sf.fv_max;
+  lim.max_saturation_time = sf.max_saturation_time;
+  lim.action = sf.action == "zero_torque" ? SafeAction::kZeroTorque : SafeAction::kDamping;
+  lim.damping = sf.damping;
+  sc.supervisor = std::make_unique<SafetySupervisor>(n, sc.model->num_parameters(), lim,
+                                                     config.robot.torque_limits,
+                                                     config.simulation.sample_time);
+  std::vector<Fault> faults;
+  for (const auto& f : config.faults) {
+    Fault x;
+    x.type = f.type == "nan"           ? FaultType::kNan
+             : f.type == "glitch"      ? FaultType::kGlitch
+             : f.type == "dropout"     ? FaultType::kDropout
+             : f.type == "torque_loss" ? FaultType::kTorqueLoss
+                                       : FaultType::kNoise;
+    x.joint = f.joint - 1;
+    x.at = f.at;
+    x.duration = f.duration;
+    x.magnitude = f.magnitude;
+    x.stddev = f.stddev;
+    x.seed = static_cast<unsigned>(f.seed);
+    faults.push_back(x);
+  }
+  sc.faults = std::make_unique<FaultInjector>(n, faults, config.simulation.sample_time);
   return sc;
 }
 
 // --- the loop ---------------------------------------------------------------------------------
 
-Metrics simulate(const Config& config, LogSink* sink, const ProgressFn& progress) {
+Metrics simulate(const Config& config, LogSink* sink, const ProgressFn& progress,
+                 const std::atomic<bool>* stop_request) {
   Scenario sc = build_scenario(config);
-  return simulate(sc, sink, progress);
+  return simulate(sc, sink, progress, stop_request);
 }
 
-Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress) {
+Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress,
+                 const std::atomic<bool>* stop_request) {
   const Config& cfg = sc.config;
   const RobotModel& model = *sc.model;
   Controller& ctrl = *sc.controller;
@@ -352,10 +404,16 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress) {
   plant.reset(cfg.plant.initial_q, cfg.plant.initial_dq, 0.0);
   sc.sensors->reset(cfg.plant.initial_q, cfg.plant.initial_dq);
   ctrl.reset(0.0, cfg.plant.initial_q, cfg.plant.initial_dq);
+  SafetySupervisor& supervisor = *sc.supervisor;
+  FaultInjector& faults = *sc.faults;
+  faults.reset();
+  bool supervisor_armed = false;  // re-armed at the first (possibly faulty) measurement
+  double stop_at = std::numeric_limits<double>::infinity();  // end of the post-fault hold
 
   // Everything the loop writes is sized here.
   TrajectoryPoint ref(n);
-  Vec q_m = Vec::Zero(n), dq_m = Vec::Zero(n), tau = Vec::Zero(n);
+  Vec q_m = Vec::Zero(n), dq_m = Vec::Zero(n), tau = Vec::Zero(n), tau_applied = Vec::Zero(n);
+  Vec q_in = Vec::Zero(n), dq_in = Vec::Zero(n);  // what reaches the encoders (after faults)
   Vec fc_true = Vec::Zero(n), fv_true = Vec::Zero(n), s_true = Vec::Zero(n), err = Vec::Zero(n);
   Mat M = Mat::Zero(n, n);
   const ControllerDiagnostics& d0 = ctrl.diagnostics();
@@ -396,8 +454,16 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress) {
 
   for (long k = 0; k <= N; ++k) {
     const double t = static_cast<double>(k) * Ts;
-    // §6 step 1: sample the sensors; steps 2–5 happen inside the controller.
-    sc.sensors->measure(plant.q(), plant.dq(), q_m, dq_m);
+    // §6 step 1: sample the sensors (through any injected sensor fault, so that a glitch or a
+    // frozen reading also corrupts the velocity estimate); steps 2–5 happen in the controller.
+    q_in = plant.q();
+    dq_in = plant.dq();
+    faults.apply_sensors(t, q_in, dq_in);
+    sc.sensors->measure(q_in, dq_in, q_m, dq_m);
+    if (!supervisor_armed) {
+      supervisor.reset(q_m);
+      supervisor_armed = true;
+    }
     sc.trajectory->evaluate(t, ref);
 
     // Truth-side diagnostics at t_k with the estimates θ̂_k that produce τ_k: tracking error and
@@ -421,15 +487,23 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress) {
 
     // §6 steps 2–5 happen inside the controller: filters, law, saturation, estimate update.
     ctrl.update(t, q_m, dq_m, ref, tau);
+    // The supervisor sits between the controller and the actuators: on a fault it latches and
+    // replaces τ with the safe action in this same period.
+    const bool was_tripped = supervisor.tripped();
+    supervisor.check(t, q_m, dq_m, ref.q, d, tau);
+    if (supervisor.tripped() && !was_tripped) stop_at = t + cfg.safety.hold_time;
+    // What really reaches the joints (an injected actuator fault may remove a joint's torque).
+    tau_applied = tau;
+    faults.apply_actuators(t, tau_applied);
     const bool estimates_finite =
         d.theta.allFinite() && d.fc.allFinite() && d.fv.allFinite() && d.e.allFinite();
-    if (!tau.allFinite() || !estimates_finite || !plant.q().allFinite() ||
-        !plant.dq().allFinite()) {
-      // The loop has diverged (e.g. forward Euler beyond its stability limit): stop here and say
-      // so, rather than integrate NaNs to the end.
-      stop_reason = !estimates_finite ? "non-finite parameter estimate or prediction error"
-                    : !tau.allFinite() ? "non-finite torque command"
-                                       : "non-finite plant state";
+    if (!plant.q().allFinite() || !plant.dq().allFinite() ||
+        (!supervisor.tripped() && (!tau.allFinite() || !estimates_finite))) {
+      // The loop has diverged (with the supervisor off, e.g. forward Euler beyond its stability
+      // limit): stop here and say so, rather than integrate NaNs to the end.
+      stop_reason = !plant.q().allFinite() || !plant.dq().allFinite() ? "non-finite plant state"
+                    : !estimates_finite ? "non-finite parameter estimate or prediction error"
+                                        : "non-finite torque command";
       stop_time = t;
       break;
     }
@@ -444,10 +518,10 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress) {
           sum_e2_tail[i] += e2;
           max_e_tail[i] = std::max(max_e_tail[i], std::abs(err[i]));
         }
-        sum_tau2[i] += tau[i] * tau[i];
-        max_tau[i] = std::max(max_tau[i], std::abs(tau[i]));
-        if (std::abs(tau[i]) >= limits[i] * (1.0 - 1e-12)) sat[i] += Ts;
-        energy[i] += std::abs(tau[i] * plant.dq()[i]) * Ts;
+        sum_tau2[i] += tau_applied[i] * tau_applied[i];
+        max_tau[i] = std::max(max_tau[i], std::abs(tau_applied[i]));
+        if (std::abs(tau_applied[i]) >= limits[i] * (1.0 - 1e-12)) sat[i] += Ts;
+        energy[i] += std::abs(tau_applied[i] * plant.dq()[i]) * Ts;
       }
       if (t >= tail_start) ++count_tail;
       ++steps_done;
@@ -465,7 +539,7 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress) {
       put(ref.dq, n);
       put(q_m, n);
       put(dq_m, n);
-      put(tau, n);
+      put(tau_applied, n);
       put(theta_k, p);
       put(fc_k, n);
       put(fv_k, n);
@@ -479,8 +553,20 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress) {
     }
     if (progress && k % 1000 == 0) progress(static_cast<double>(k) / static_cast<double>(N));
 
+    // The run ends after the post-fault hold, or when asked to (the row of t is kept).
+    if (supervisor.tripped() && t >= stop_at - 0.5 * Ts) {
+      stop_reason = std::string(to_string(supervisor.event().reason));
+      stop_time = supervisor.event().time;
+      break;
+    }
+    if (stop_request && stop_request->load(std::memory_order_relaxed)) {
+      stop_reason = "interrupted";
+      stop_time = t;
+      break;
+    }
+
     // §6 step 4: the saturated torque is held over [t_k, t_{k+1}).
-    if (k < N) plant.step(tau, Ts, cfg.simulation.substeps);
+    if (k < N) plant.step(tau_applied, Ts, cfg.simulation.substeps);
   }
   if (sink) sink->end();
   if (progress) progress(1.0);
@@ -495,6 +581,15 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress) {
   m.status = stop_reason.empty() ? "completed" : "stopped";
   m.stop_reason = stop_reason;
   m.stop_time = stop_time;
+  if (supervisor.tripped()) {
+    const SafetyEvent& ev = supervisor.event();
+    m.safety_reason = std::string(to_string(ev.reason));
+    m.safety_time = ev.time;
+    m.safety_joint = ev.joint + 1;
+    m.safety_value = ev.value;
+  } else {
+    m.safety_time = std::numeric_limits<double>::quiet_NaN();
+  }
   auto vec = [](const Vec& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
   const double inv_n = steps_done > 0 ? 1.0 / static_cast<double>(steps_done) : 0.0;
   // A run stopped before the tail has no tail statistics (NaN, written as null).

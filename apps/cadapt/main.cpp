@@ -5,6 +5,8 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
 #include <chrono>
 #include <cstdio>
 #include <fmt/format.h>
@@ -23,7 +25,24 @@ namespace {
 constexpr int kExitOk = 0;
 constexpr int kExitInternal = 1;
 constexpr int kExitBadInput = 2;
-constexpr int kExitStopped = 3;  // the run ended before its duration (divergence, supervisor)
+constexpr int kExitStopped = 3;  // the run ended early: supervisor, divergence, SIGINT/SIGTERM
+
+// SIGINT/SIGTERM ask the running simulation to stop; it then ends like a supervisor stop: the
+// log up to that period, metrics.json with "status": "stopped", exit status 3.
+std::atomic<bool> g_stop_requested{false};
+extern "C" void request_stop(int) { g_stop_requested.store(true); }
+
+struct StopOnSignals {
+  StopOnSignals() {
+    g_stop_requested = false;
+    std::signal(SIGINT, request_stop);
+    std::signal(SIGTERM, request_stop);
+  }
+  ~StopOnSignals() {
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+  }
+};
 
 // "0.1,0.2" -> vector; UsageError naming the option otherwise.
 Vec parse_list(const std::string& text, const std::string& option, Eigen::Index n) {
@@ -102,7 +121,9 @@ int cmd_simulate(const std::string& config_path, const std::vector<std::string>&
   Metrics m;
   {
     CsvLogWriter log((stage / "log.csv").string());
-    m = simulate(cfg, &log, quiet ? ProgressFn{} : terminal_progress("simulating"));
+    const StopOnSignals stop_on_signals;
+    m = simulate(cfg, &log, quiet ? ProgressFn{} : terminal_progress("simulating"),
+                 &g_stop_requested);
   }
   {
     std::ofstream f(stage / "metrics.json");
@@ -147,6 +168,10 @@ int cmd_simulate(const std::string& config_path, const std::vector<std::string>&
     fmt::print(stderr, "cadapt: run stopped at t = {:.3f} s: {} (results up to the stop are kept)\n",
                m.stop_time, m.stop_reason);
     return kExitStopped;
+  }
+  if (!m.safety_reason.empty()) {
+    fmt::print(stderr, "cadapt: safety supervisor tripped at t = {:.3f} s: {} (joint {})\n",
+               m.safety_time, m.safety_reason, m.safety_joint);
   }
   return kExitOk;
 }
@@ -223,7 +248,7 @@ int main(int argc, char** argv) {
       "cadapt — composite adaptive control of robot manipulators with online friction "
       "estimation.\nSimulates the digital twin of the experiment of Gamez-Herrera et al., "
       "Actuators 2025, 14(5), 237.\nExit status: 0 success, 1 internal error, 2 bad input, "
-      "3 run stopped before its end (divergence detected).",
+      "3 run stopped before its end (safety supervisor, divergence, or a signal).",
       "cadapt"};
   app.footer(
       "Main job: cadapt simulate [CONFIG] [--out DIR] [--set key=value]... [--no-plots] "

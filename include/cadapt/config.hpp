@@ -89,6 +89,12 @@ struct Config {
       Mat Gamma2 = Eigen::Vector2d(48.0, 18.48).asDiagonal();
       Mat Gamma3 = Eigen::Vector2d(36.0, 6.15).asDiagonal();
     } gains;
+    struct Projection {
+      bool enabled = false;  ///< Box projection of every estimate (SPEC §5 option).
+      Vec theta_min = Vec::Zero(4), theta_max = Vec::Constant(4, 1e3);
+      Vec fc_min = Vec::Zero(2), fc_max = Vec::Constant(2, 1e3);  ///< [N·m]
+      Vec fv_min = Vec::Zero(2), fv_max = Vec::Constant(2, 1e3);  ///< [N·m·s/rad]
+    } projection;
     struct Initial {
       Vec theta = Vec::Zero(4);  ///< θ̂(0).
       Vec fc = Vec::Zero(2);     ///< θ̂_C(0) [N·m].
@@ -107,6 +113,35 @@ struct Config {
   struct Log {
     int decimation = 1;  ///< Keep every N-th control period in log.csv.
   } log;
+
+  /// The safety supervisor (include/cadapt/safety.hpp); limits fit the twin.
+  struct Safety {
+    bool enabled = true;
+    Vec position_min = Vec::Constant(2, -3.14159);   ///< [rad]
+    Vec position_max = Vec::Constant(2, 3.14159);    ///< [rad]
+    Vec velocity_max = Vec::Constant(2, 10.0);       ///< [rad/s]
+    Vec max_position_step = Vec::Constant(2, 0.05);  ///< per period [rad]
+    Vec max_tracking_error = Vec::Constant(2, 0.5);  ///< [rad]
+    Vec theta_min = Vec::Constant(4, -1e3), theta_max = Vec::Constant(4, 1e3);
+    Vec fc_min = Vec::Constant(2, -1e3), fc_max = Vec::Constant(2, 1e3);  ///< [N·m]
+    Vec fv_min = Vec::Constant(2, -1e3), fv_max = Vec::Constant(2, 1e3);  ///< [N·m·s/rad]
+    double max_saturation_time = 0.5;  ///< [s]
+    std::string action = "damping";    ///< damping | zero_torque.
+    Vec damping = (Vec(2) << 20.0, 2.0).finished();  ///< [N·m·s/rad]
+    double hold_time = 0.5;  ///< Safe action kept this long after a fault before the run ends [s].
+  } safety;
+
+  /// One injected fault (joints numbered from 1, as in the paper; times in seconds).
+  struct Fault {
+    std::string type;        ///< nan | glitch | dropout | torque_loss | noise.
+    int joint = 1;           ///< Joint, 1..n.
+    double at = 0.0;         ///< Start [s].
+    double duration = -1.0;  ///< Length [s]; < 0: to the end (glitch: 0 = one sample).
+    double magnitude = 0.0;  ///< glitch: position jump [rad].
+    double stddev = 0.0;     ///< noise: standard deviation of the position noise [rad].
+    int seed = 1;            ///< noise: seed of its generator.
+  };
+  std::vector<Fault> faults;  ///< Faults injected in the simulated sensors and actuators.
 };
 
 /// One documented configuration key.

@@ -89,6 +89,10 @@ struct CompositeOptions {
   bool estimate_friction = true;     ///< Run the estimators (41)–(42); false freezes θ̂_C, θ̂_v.
   double sample_time = 1e-3;         ///< Control period T_s [s], > 0.
   Vec torque_limits;                 ///< Actuator limits (n) [N·m], > 0.
+  bool project = false;              ///< Box projection of every estimate after each update.
+  Vec theta_min, theta_max;          ///< Projection box of θ̂ (p), used when `project`.
+  Vec fc_min, fc_max;                ///< Projection box of θ̂_C (n) [N·m].
+  Vec fv_min, fv_max;                ///< Projection box of θ̂_v (n) [N·m·s/rad].
   Vec theta0;                        ///< Initial θ̂ (p).
   Vec fc0;                           ///< Initial θ̂_C (n) [N·m].
   Vec fv0;                           ///< Initial θ̂_v (n) [N·m·s/rad].
@@ -147,6 +151,7 @@ class CompositeAdaptiveController final : public Controller {
   mutable Vec lyap_n_, lyap_n2_, lyap_p_, lyap_p2_;  // workspace of lyapunov()
   // Fast path for the two-link arm (null for any other model).
   const TwoLinkArm* two_link_ = nullptr;
+  void project_estimates();  // SPEC §5 box projection, real-time safe
   void update_two_link(const VecCRef& q, const VecCRef& dq, const TrajectoryPoint& ref, VecRef tau);
 };
 

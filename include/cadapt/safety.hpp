@@ -19,6 +19,7 @@ enum class SafetyReason {
   kEncoderJump,           ///< A position changed more in one period than physically possible.
   kPositionLimit,         ///< A joint left its position range.
   kVelocityLimit,         ///< A joint exceeded its speed limit.
+  kTrackingError,         ///< |q − q_d| exceeded its bound.
   kEstimateNonFinite,     ///< An estimate (θ̂, θ̂_C, θ̂_v) is NaN or infinite.
   kEstimateOutOfBounds,   ///< An estimate left its configured bounds.
   kSaturationTimeout,     ///< A joint's torque stayed at its limit longer than allowed.
@@ -41,6 +42,7 @@ struct SafetyLimits {
   Vec position_max;                     ///< Upper joint limits (n) [rad].
   Vec velocity_max;                     ///< Speed limits |q̇| (n) [rad/s].
   Vec max_position_step;                ///< Largest plausible |q_k − q_{k−1}| (n) [rad].
+  Vec max_tracking_error;               ///< Largest tolerated |q − q_d| (n) [rad].
   Vec theta_min, theta_max;             ///< Bounds on θ̂ (p).
   Vec fc_min, fc_max;                   ///< Bounds on θ̂_C (n) [N·m].
   Vec fv_min, fv_max;                   ///< Bounds on θ̂_v (n) [N·m·s/rad].
@@ -66,11 +68,11 @@ class SafetySupervisor {
   /// Re-arms the supervisor (clears the latched event) at the initial measured position.
   void reset(const VecCRef& q0);
 
-  /// One period: measured q, q̇ (n), the controller's diagnostics and its command `tau` (n),
-  /// which is replaced by the safe action if the supervisor is (or becomes) tripped. Returns
-  /// true while everything is fine. Real-time safe.
-  bool check(double t, const VecCRef& q, const VecCRef& dq, const ControllerDiagnostics& diag,
-             VecRef tau);
+  /// One period: measured q, q̇ (n), desired q_d (n), the controller's diagnostics and its
+  /// command `tau` (n), which is replaced by the safe action if the supervisor is (or becomes)
+  /// tripped. Returns true while everything is fine. Real-time safe.
+  bool check(double t, const VecCRef& q, const VecCRef& dq, const VecCRef& q_desired,
+             const ControllerDiagnostics& diag, VecRef tau);
 
   /// Trips from outside (e.g. a lost connection): the safe action from now on. Real-time safe.
   void trip(double t, SafetyReason reason, int joint = -1, double value = 0.0);

@@ -3,6 +3,7 @@
 /// The digital twin's closed loop (SPEC §6): sensors → controller → zero-order-held torque →
 /// RK4 plant, once per control period, with streaming logs and metrics (SPEC §10).
 
+#include <atomic>
 #include <cstdio>
 #include <functional>
 #include <memory>
@@ -12,6 +13,8 @@
 #include "cadapt/config.hpp"
 #include "cadapt/controller.hpp"
 #include "cadapt/plant.hpp"
+#include "cadapt/faults.hpp"
+#include "cadapt/safety.hpp"
 #include "cadapt/sensors.hpp"
 #include "cadapt/trajectory.hpp"
 
@@ -82,6 +85,10 @@ struct Metrics {
   std::string status = "completed";    ///< "completed", or "stopped" if the run ended early.
   std::string stop_reason;             ///< Why the run stopped (empty if completed).
   double stop_time = 0.0;              ///< When the run stopped [s] (NaN if completed).
+  std::string safety_reason;           ///< Supervisor's fault (to_string(SafetyReason)), or empty.
+  double safety_time = 0.0;            ///< When the supervisor tripped [s] (NaN if it did not).
+  int safety_joint = 0;                ///< Joint of the fault, 1-based (0: not joint-specific).
+  double safety_value = 0.0;           ///< The offending value [SI].
   std::vector<double> rms_error;       ///< RMS of q̃ = q − q_d over the run [rad].
   std::vector<double> max_abs_error;   ///< max |q̃| over the run [rad].
   std::vector<double> rms_error_tail;  ///< RMS of q̃ over the tail [rad].
@@ -116,6 +123,8 @@ struct Scenario {
   std::unique_ptr<Controller> controller;        ///< The controller under test.
   std::unique_ptr<SimulatedPlant> plant;         ///< The simulated arm.
   std::unique_ptr<JointSensors> sensors;         ///< Encoders and velocity estimation.
+  std::unique_ptr<SafetySupervisor> supervisor;  ///< Between controller and actuators.
+  std::unique_ptr<FaultInjector> faults;         ///< Injected sensor and actuator faults.
   Config config;                                 ///< The configuration it was built from.
 };
 
@@ -130,10 +139,14 @@ std::unique_ptr<Controller> make_controller(const Config& config,
 using ProgressFn = std::function<void(double fraction)>;
 
 /// Runs the closed loop of a configuration from t = 0 to `simulation.duration`; streams rows to
-/// `sink` (if not null) and returns the metrics.
-Metrics simulate(const Config& config, LogSink* sink = nullptr, const ProgressFn& progress = {});
+/// `sink` (if not null) and returns the metrics. The run ends early, keeping what it logged, when
+/// the safety supervisor trips (after `safety.hold_time` of safe action), when the loop diverges,
+/// or when `*stop_request` becomes true (e.g. from a SIGINT handler).
+Metrics simulate(const Config& config, LogSink* sink = nullptr, const ProgressFn& progress = {},
+                 const std::atomic<bool>* stop_request = nullptr);
 
 /// Runs an already built scenario (as `simulate` does).
-Metrics simulate(Scenario& scenario, LogSink* sink = nullptr, const ProgressFn& progress = {});
+Metrics simulate(Scenario& scenario, LogSink* sink = nullptr, const ProgressFn& progress = {},
+                 const std::atomic<bool>* stop_request = nullptr);
 
 }  // namespace cadapt
