@@ -214,7 +214,7 @@ void BM_Sensors(benchmark::State& state) {
 void BM_PlantSubstep(benchmark::State& state, const char* friction) {
   const Recording& rec = steady();
   Scenario sc = build_scenario(parse_config("", {std::string("plant.friction.model=") + friction}));
-  SimulatedPlant& plant = *sc.plant;
+  Plant& plant = *sc.plant;
   const double Ts = sc.config.simulation.sample_time;
   const int substeps = sc.config.simulation.substeps;
   const double h = Ts / substeps;

@@ -165,7 +165,7 @@ BenchmarkResult run_benchmark(const BenchmarkOptions& options) {
   res.control_period_share = res.control_step_ns * 1e-9 / Ts;
 
   // --- plant substep: replay the recorded torques from the recorded start state -------------
-  SimulatedPlant& plant = *sc.plant;
+  Plant& plant = *sc.plant;
   const long periods_per_batch = std::max(1L, kBatch / std::max(1, substeps));
   k = window;
   auto plant_batch = [&]() {

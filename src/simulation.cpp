@@ -337,7 +337,7 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress) {
   const Config& cfg = sc.config;
   const RobotModel& model = *sc.model;
   Controller& ctrl = *sc.controller;
-  SimulatedPlant& plant = *sc.plant;
+  Plant& plant = *sc.plant;
   const int n = model.num_joints();
   const int p = model.num_parameters();
   const double Ts = cfg.simulation.sample_time;

@@ -1,9 +1,12 @@
 #pragma once
 /// @file plant.hpp
-/// The simulated arm: exact rigid-body dynamics plus a friction truth model, integrated with
-/// fixed-step RK4 between control samples, torque held constant (zero-order hold).
+/// The simulated arm: the `Plant` interface every physics backend implements, and the analytic
+/// backend — exact rigid-body dynamics plus a friction truth model, integrated with fixed-step
+/// RK4 between control samples, torque held constant (zero-order hold). The MuJoCo backend is
+/// in mujoco_plant.hpp.
 
 #include <memory>
+#include <string>
 
 #include <Eigen/Cholesky>
 
@@ -14,13 +17,40 @@ namespace cadapt {
 
 class TwoLinkArm;
 
+/// A simulated arm as the closed loop sees it (SPEC §6): torque in, true state out. Implemented
+/// by SimulatedPlant (analytic model, `plant.backend: analytic`) and MujocoPlant
+/// (`plant.backend: mujoco`).
+class Plant {
+ public:
+  virtual ~Plant() = default;
+  /// Sets the state (q0, q̇0) (n) [rad, rad/s] at time t0 [s].
+  virtual void reset(const VecCRef& q0, const VecCRef& dq0, double t0 = 0.0) = 0;
+  /// Applies τ (n) [N·m] (clipped to the limits) for `dt` [s] in `substeps` physics steps.
+  /// Real-time safe.
+  virtual void step(const VecCRef& tau, double dt, int substeps) = 0;
+  /// Current time [s].
+  virtual double time() const = 0;
+  /// Current joint positions (n) [rad].
+  virtual const Vec& q() const = 0;
+  /// Current joint velocities (n) [rad/s].
+  virtual const Vec& dq() const = 0;
+  /// Torque applied during the last step (n) [N·m], after clipping.
+  virtual const Vec& applied_torque() const = 0;
+  /// Actuator torque limits (n) [N·m].
+  virtual const Vec& torque_limits() const = 0;
+  /// Number of joints n.
+  virtual int num_joints() const = 0;
+  /// Backend name as in the configuration (`plant.backend`), e.g. "analytic".
+  virtual std::string name() const = 0;
+};
+
 /// M(q) q̈ + C(q, q̇) q̇ + g(q) + f(q̇, t) = sat(τ), integrated by RK4.
 ///
 /// For the two-link arm (SPEC §2) `step` runs a fixed-size RK4 on scalars, with no virtual call
 /// but the friction's, performing the generic path's floating-point operations in the same
 /// order (results bit-identical, tests/plant_test.cpp); any other model takes the generic path
 /// through the RobotModel interface.
-class SimulatedPlant {
+class SimulatedPlant final : public Plant {
  public:
   /// `torque_limits` (n) [N·m], > 0: the actuators clip the commanded torque to ±limit.
   /// Throws std::invalid_argument on size mismatches.
@@ -28,11 +58,11 @@ class SimulatedPlant {
                  std::shared_ptr<const FrictionModel> friction, Vec torque_limits);
 
   /// Sets the state (q0, q̇0) at time t0 [s].
-  void reset(const VecCRef& q0, const VecCRef& dq0, double t0 = 0.0);
+  void reset(const VecCRef& q0, const VecCRef& dq0, double t0 = 0.0) override;
 
   /// Applies τ (n) [N·m] (clipped to the limits) for `dt` [s] in `substeps` RK4 steps.
   /// Real-time safe.
-  void step(const VecCRef& tau, double dt, int substeps);
+  void step(const VecCRef& tau, double dt, int substeps) override;
 
   /// Joint acceleration q̈ (n) [rad/s²] at (t, q, q̇) under torque τ (already clipped).
   /// Real-time safe.
@@ -40,19 +70,23 @@ class SimulatedPlant {
                     VecRef ddq);
 
   /// Current time [s].
-  double time() const { return t_; }
+  double time() const override { return t_; }
   /// Current joint positions (n) [rad].
-  const Vec& q() const { return q_; }
+  const Vec& q() const override { return q_; }
   /// Current joint velocities (n) [rad/s].
-  const Vec& dq() const { return dq_; }
+  const Vec& dq() const override { return dq_; }
   /// Torque applied during the last step (n) [N·m], after clipping.
-  const Vec& applied_torque() const { return tau_applied_; }
+  const Vec& applied_torque() const override { return tau_applied_; }
   /// The rigid-body model.
   const RobotModel& model() const { return *model_; }
   /// The friction truth model.
   const FrictionModel& friction() const { return *friction_; }
   /// Actuator torque limits (n) [N·m].
-  const Vec& torque_limits() const { return limits_; }
+  const Vec& torque_limits() const override { return limits_; }
+  /// Number of joints n.
+  int num_joints() const override { return static_cast<int>(q_.size()); }
+  /// "analytic".
+  std::string name() const override { return "analytic"; }
 
  private:
   std::shared_ptr<const RobotModel> model_;

@@ -114,7 +114,7 @@ struct Scenario {
   std::shared_ptr<const FrictionModel> friction; ///< The friction truth model.
   std::unique_ptr<Trajectory> trajectory;        ///< Desired motion.
   std::unique_ptr<Controller> controller;        ///< The controller under test.
-  std::unique_ptr<SimulatedPlant> plant;         ///< The simulated arm.
+  std::unique_ptr<Plant> plant;                  ///< The simulated arm (`plant.backend`).
   std::unique_ptr<JointSensors> sensors;         ///< Encoders and velocity estimation.
   Config config;                                 ///< The configuration it was built from.
 };
