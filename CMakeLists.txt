@@ -13,6 +13,7 @@ endif()
 option(CADAPT_BUILD_TESTS "Build the test suite" ON)
 option(CADAPT_BUILD_BENCHMARKS "Build the benchmarks (Google Benchmark)" ON)
 option(CADAPT_WERROR "Treat warnings as errors" OFF)
+option(CADAPT_WITH_MUJOCO "Build the MuJoCo plant backend if find_package(mujoco) finds it" ON)
 option(CADAPT_BUILD_FUZZ "Build the libFuzzer targets (clang only)" OFF)
 set(CADAPT_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined")
 if(CADAPT_SANITIZE)
@@ -41,13 +42,39 @@ add_library(cadapt
   src/config.cpp
   src/simulation.cpp
   src/safety.cpp
-  src/benchmark.cpp)
+  src/benchmark.cpp
+  src/mjcf.cpp)
 add_library(cadapt::cadapt ALIAS cadapt)
 target_include_directories(cadapt PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(cadapt PUBLIC Eigen3::Eigen PRIVATE yaml-cpp fmt::fmt cadapt_warnings)
 set_target_properties(cadapt PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The MuJoCo plant backend (plant.backend: mujoco), or a stub that says it is missing.
+set(CADAPT_HAS_MUJOCO OFF)
+if(CADAPT_WITH_MUJOCO)
+  find_package(mujoco QUIET)
+endif()
+if(TARGET mujoco::mujoco)
+  # Debian's mujocoTargets.cmake lists /usr/include/libqhull_r/ (from libqhull-dev), which
+  # cadapt does not need: keep only the include folders that exist.
+  get_target_property(_mujoco_inc mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
+  set(_mujoco_inc_found "")
+  foreach(_dir IN LISTS _mujoco_inc)
+    if(EXISTS "${_dir}")
+      list(APPEND _mujoco_inc_found "${_dir}")
+    endif()
+  endforeach()
+  set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_mujoco_inc_found}")
+  set(CADAPT_HAS_MUJOCO ON)
+  target_sources(cadapt PRIVATE src/mujoco_plant.cpp)
+  target_link_libraries(cadapt PRIVATE mujoco::mujoco)
+  message(STATUS "MuJoCo ${mujoco_VERSION} found: plant.backend: mujoco is available")
+else()
+  target_sources(cadapt PRIVATE src/mujoco_plant_stub.cpp)
+  message(STATUS "MuJoCo not found: plant.backend: mujoco will report that it is missing")
+endif()
 
 # The command-line program (uses the library like any user).
 add_executable(cadapt_cli apps/cadapt/main.cpp apps/cadapt/figures.cpp apps/cadapt/output.cpp)

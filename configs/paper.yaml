@@ -22,7 +22,8 @@ robot:
   torque_limits: [200, 30]  # Actuator limits per joint; the controller saturates to them and the plant clips to them. [N m]
 
 plant:
-  backend: analytic  # Physics of the simulated plant. (analytic)
+  backend: analytic  # Physics of the simulated plant: our RK4 on the analytic model, or MuJoCo (docs/mujoco.md). (analytic | mujoco)
+  model_file: ""  # mujoco: MJCF file of the plant (2 hinge joints); empty: generated from robot.* (models/two_link.xml).
   initial_q: [0, 0]  # Initial joint positions q(0). [rad]
   initial_dq: [0, 0]  # Initial joint velocities dq(0). [rad/s]
   friction:

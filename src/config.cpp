@@ -38,7 +38,8 @@ void visit_config(Config& c, V& v) {
   v.field("robot.gravity", c.robot.gravity, "m/s^2", "Gravitational acceleration.");
   v.field("robot.torque_limits", c.robot.torque_limits, "N m", "Actuator limits per joint; the controller saturates to them and the plant clips to them.");
 
-  v.choice("plant.backend", c.plant.backend, {"analytic"}, "Physics of the simulated plant.");
+  v.choice("plant.backend", c.plant.backend, {"analytic", "mujoco"}, "Physics of the simulated plant: our RK4 on the analytic model, or MuJoCo (docs/mujoco.md).");
+  v.field("plant.model_file", c.plant.model_file, "", "mujoco: MJCF file of the plant (2 hinge joints); empty: generated from robot.* (models/two_link.xml).");
   v.field("plant.initial_q", c.plant.initial_q, "rad", "Initial joint positions q(0).");
   v.field("plant.initial_dq", c.plant.initial_dq, "rad/s", "Initial joint velocities dq(0).");
   v.choice("plant.friction.model", c.plant.friction.model, {"none", "paper"}, "Friction truth model of the plant (SPEC 8).");
@@ -556,6 +557,11 @@ void validate(const Config& c) {
   }
   size_is(c.robot.torque_limits, n, "robot.torque_limits");
   all_positive(c.robot.torque_limits, "robot.torque_limits");
+  if (!c.plant.model_file.empty() && c.plant.backend != "mujoco") {
+    throw ConfigError("plant.model_file",
+                      "plant.model_file: only used with plant.backend: mujoco (found backend '" +
+                          c.plant.backend + "')");
+  }
   size_is(c.plant.initial_q, n, "plant.initial_q");
   size_is(c.plant.initial_dq, n, "plant.initial_dq");
   const auto& f = c.plant.friction;

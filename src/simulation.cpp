@@ -11,6 +11,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "cadapt/mujoco_plant.hpp"
 #include "cadapt/two_link_arm.hpp"
 
 namespace cadapt {
@@ -315,7 +316,15 @@ Scenario build_scenario(const Config& config) {
   tp.omega = config.trajectory.omega;
   sc.trajectory = std::make_unique<SmoothMultisineTrajectory>(tp);
   sc.controller = make_controller(config, sc.model);
-  sc.plant = std::make_unique<SimulatedPlant>(sc.model, sc.friction, config.robot.torque_limits);
+  if (config.plant.backend == "mujoco") {
+    // MuJoCo physics, on the MJCF twin generated from robot.* or on the user's model.
+    const std::string& file = config.plant.model_file;
+    sc.plant = file.empty() ? std::make_unique<MujocoPlant>(mjcf_two_link(two_link_parameters(config)),
+                                                            sc.friction, config.robot.torque_limits)
+                            : MujocoPlant::from_file(file, sc.friction, config.robot.torque_limits);
+  } else {
+    sc.plant = std::make_unique<SimulatedPlant>(sc.model, sc.friction, config.robot.torque_limits);
+  }
   SensorOptions so;
   so.quantize = config.sensors.quantize;
   so.encoder_counts = config.sensors.encoder_counts;

@@ -118,8 +118,9 @@ int cmd_simulate(const std::string& config_path, const std::vector<std::string>&
     fmt::print("cadapt simulate: scenario '{}', controller {} (update {}, regressor {}), "
                "friction truth '{}'\n",
                cfg.scenario.name, c.type, c.update, c.regressor, cfg.plant.friction.model);
-    fmt::print("  {:.0f} s at {:.0f} Hz, plant RK4 at {:.0f} Hz\n", cfg.simulation.duration,
+    fmt::print("  {:.0f} s at {:.0f} Hz, plant {} at {:.0f} Hz\n", cfg.simulation.duration,
                1.0 / cfg.simulation.sample_time,
+               cfg.plant.backend == "mujoco" ? "MuJoCo RK4" : "RK4",
                cfg.simulation.substeps / cfg.simulation.sample_time);
     fmt::print("  tracking error RMS      [mrad]  {}   (tail, t >= {:.4g} s: {})\n",
                fmt_vec(m.rms_error, 1e3, "{:8.3f}"), m.tail_start,
@@ -306,6 +307,9 @@ int main(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {
     fmt::print(stderr, "cadapt: error: {}\n", e.what());
     return kExitBadInput;
+  } catch (const BackendUnavailable& e) {
+    fmt::print(stderr, "cadapt: error: {}\n", e.what());
+    return kExitInternal;
   } catch (const std::exception& e) {
     fmt::print(stderr, "cadapt: internal error: {}\n", e.what());
     return kExitInternal;

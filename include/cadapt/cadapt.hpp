@@ -6,6 +6,7 @@
 #include "cadapt/config.hpp"
 #include "cadapt/controller.hpp"
 #include "cadapt/friction.hpp"
+#include "cadapt/mujoco_plant.hpp"
 #include "cadapt/plant.hpp"
 #include "cadapt/robot_model.hpp"
 #include "cadapt/sensors.hpp"

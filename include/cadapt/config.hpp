@@ -49,7 +49,8 @@ struct Config {
   } robot;
 
   struct Plant {
-    std::string backend = "analytic";  ///< Physics of the plant (analytic).
+    std::string backend = "analytic";  ///< Physics of the plant: analytic | mujoco.
+    std::string model_file;            ///< mujoco: MJCF of the plant; empty: generated from robot.
     Vec initial_q = Vec::Zero(2);      ///< q(0) [rad].
     Vec initial_dq = Vec::Zero(2);     ///< q̇(0) [rad/s].
     struct Friction {

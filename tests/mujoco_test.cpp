@@ -1,0 +1,248 @@
+// The analytic model against MuJoCo, the independent witness (docs/mujoco.md): rigid-body terms
+// at random states, open-loop forward dynamics, and the paper scenario on both backends.
+
+#include "cadapt/mujoco_plant.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "cadapt/simulation.hpp"
+#include "test_support.hpp"
+
+namespace cadapt {
+namespace {
+
+const std::string kShippedModel = std::string(CADAPT_SOURCE_DIR) + "/models/two_link.xml";
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+#define SKIP_WITHOUT_MUJOCO() \
+  if (!mujoco_available()) GTEST_SKIP() << "this build of cadapt has no MuJoCo"
+
+TEST(Mjcf, ShippedModelIsTheGeneratorsOutput) {
+  // CADAPT_REGENERATE_MODELS=1 rewrites models/two_link.xml from the generator.
+  if (std::getenv("CADAPT_REGENERATE_MODELS")) {
+    std::ofstream(kShippedModel, std::ios::binary) << mjcf_two_link();
+  }
+  EXPECT_EQ(read_file(kShippedModel), mjcf_two_link())
+      << "models/two_link.xml is stale: run CADAPT_REGENERATE_MODELS=1 build/mujoco_test";
+}
+
+TEST(MujocoBackend, BuildWithoutMujocoSaysSo) {
+  if (mujoco_available()) GTEST_SKIP() << "this build has MuJoCo";
+  try {
+    build_scenario(parse_config("", {"plant.backend=mujoco"}));
+    FAIL() << "expected BackendUnavailable";
+  } catch (const BackendUnavailable& e) {
+    EXPECT_NE(std::string(e.what()).find("has no MuJoCo"), std::string::npos) << e.what();
+  }
+}
+
+// The command line on the MuJoCo backend: a short run with MuJoCo, a clear error without it.
+TEST(MujocoBackend, CommandLine) {
+  namespace fs = std::filesystem;
+  const fs::path dir =
+      fs::temp_directory_path() / ("cadapt_mujoco_test_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string cmd = std::string("'") + CADAPT_CLI +
+                          "' simulate --set plant.backend=mujoco --set simulation.duration=0.5 "
+                          "--no-plots -q --out '" + (dir / "run").string() + "' 2> '" +
+                          (dir / "stderr").string() + "'";
+  const int raw = std::system(cmd.c_str());
+  const int status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  const std::string err = read_file((dir / "stderr").string());
+  if (mujoco_available()) {
+    EXPECT_EQ(status, 0) << err;
+    EXPECT_TRUE(fs::exists(dir / "run" / "metrics.json"));
+    EXPECT_NE(read_file((dir / "run" / "config.yaml").string()).find("backend: mujoco"),
+              std::string::npos);
+  } else {
+    EXPECT_EQ(status, 1);
+    EXPECT_EQ(err,
+              "cadapt: error: plant.backend: mujoco: this build of cadapt has no MuJoCo (install "
+              "libmujoco-dev and rebuild)\n");
+  }
+  fs::remove_all(dir);
+}
+
+// M(q) and C(q, q̇) q̇ + g(q) of TwoLinkArm against mj_fullM and qfrc_bias, at seeded random
+// states, for the paper's parameters and for random ones.
+TEST(MujocoBackend, RigidBodyTermsAgreeWithAnalyticModel) {
+  SKIP_WITHOUT_MUJOCO();
+  std::mt19937_64 rng(test::seed());
+  std::uniform_real_distribution<double> u(0.5, 2.0);
+  double max_dM = 0.0, max_db = 0.0;
+  for (int set = 0; set < 5; ++set) {
+    TwoLinkParameters p;
+    if (set > 0) {  // random parameters around the paper's
+      p.l1 *= u(rng);
+      p.l2 *= u(rng);
+      p.lc1 *= u(rng);
+      p.lc2 *= u(rng);
+      p.m1 *= u(rng);
+      p.m2 *= u(rng);
+      p.I1 *= u(rng);
+      p.I2 *= u(rng);
+    }
+    const TwoLinkArm arm(p);
+    MujocoPlant mj(mjcf_two_link(p), std::make_shared<NoFriction>(2), Vec::Constant(2, 1e3));
+    Mat M(2, 2), C(2, 2), M_mj(2, 2);
+    Vec g(2), b_mj(2);
+    for (int i = 0; i < test::cases(); ++i) {
+      const Vec q = test::uniform(rng, 2, -M_PI, M_PI);
+      const Vec dq = test::uniform(rng, 2, -5.0, 5.0);
+      arm.mass_matrix(q, M);
+      arm.coriolis_matrix(q, dq, C);
+      arm.gravity(q, g);
+      mj.dynamics(q, dq, M_mj, b_mj);
+      const Vec bias = C * dq + g;
+      max_dM = std::max(max_dM, test::max_abs_diff(M, M_mj));
+      max_db = std::max(max_db, test::max_abs_diff(bias, b_mj));
+      ASSERT_LE(test::max_abs_diff(M, M_mj), 1e-9) << "set " << set << " q = " << q.transpose();
+      ASSERT_LE(test::max_abs_diff(bias, b_mj), 1e-9) << "set " << set << " q = " << q.transpose()
+                                                       << " dq = " << dq.transpose();
+    }
+  }
+  std::printf("max |M - M_mujoco| = %.3g kg m^2, max |Cdq + g - qfrc_bias| = %.3g N m\n", max_dM,
+              max_db);
+}
+
+// One second of open-loop torque (zero-order held at 1 kHz) from a swinging start on both
+// backends; returns the max-norm of the difference of the final states (q, q̇).
+double open_loop_difference(const std::string& friction, int substeps) {
+  Config c = parse_config("", {"plant.friction.model=" + friction});
+  c.plant.initial_q = Eigen::Vector2d(0.3, -0.5);
+  c.plant.initial_dq = Eigen::Vector2d(0.5, 1.0);
+  Config cm = c;
+  cm.plant.backend = "mujoco";
+  Scenario a = build_scenario(c), m = build_scenario(cm);
+  a.plant->reset(c.plant.initial_q, c.plant.initial_dq);
+  m.plant->reset(c.plant.initial_q, c.plant.initial_dq);
+  const double Ts = 1e-3;
+  Vec tau(2);
+  for (int k = 0; k < 1000; ++k) {
+    const double t = k * Ts;
+    tau << 25.0 * std::sin(3.0 * t) + 8.0, 4.0 * std::cos(5.0 * t);
+    a.plant->step(tau, Ts, substeps);
+    m.plant->step(tau, Ts, substeps);
+  }
+  EXPECT_NEAR(a.plant->time(), m.plant->time(), 1e-12);
+  return std::max(test::max_abs_diff(a.plant->q(), m.plant->q()),
+                  test::max_abs_diff(a.plant->dq(), m.plant->dq()));
+}
+
+TEST(MujocoBackend, OpenLoopWithoutFrictionMatchesAnalyticPlant) {
+  SKIP_WITHOUT_MUJOCO();
+  // Both integrate the same ODE with classical RK4 at the same step: only rounding differs.
+  for (int substeps : {1, 10}) {
+    const double d = open_loop_difference("none", substeps);
+    std::printf("no friction, h = %g s: max state difference %.3g\n", 1e-3 / substeps, d);
+    EXPECT_LE(d, 1e-9);
+  }
+}
+
+TEST(MujocoBackend, OpenLoopWithFrictionConvergesWithTheStep) {
+  SKIP_WITHOUT_MUJOCO();
+  // MuJoCo holds the friction torque over each step's RK4 stages, our RK4 re-evaluates it: the
+  // difference is first order in h (measured: about 2.5 h [rad, rad/s]). Tolerance: 5 h.
+  double prev = 0.0;
+  for (int substeps : {5, 10, 20, 40}) {
+    const double h = 1e-3 / substeps;
+    const double d = open_loop_difference("paper", substeps);
+    std::printf("paper friction, h = %g s: max state difference %.3g (tolerance %.3g)\n", h, d,
+                5.0 * h);
+    EXPECT_LE(d, 5.0 * h);
+    if (prev > 0.0) {
+      EXPECT_LT(d, 0.75 * prev) << "the difference must shrink with the step";
+    }
+    prev = d;
+  }
+}
+
+TEST(MujocoBackend, UserModelFileIsLoaded) {
+  SKIP_WITHOUT_MUJOCO();
+  Config c = parse_config("", {"plant.backend=mujoco", "plant.model_file=" + kShippedModel,
+                               "simulation.duration=1"});
+  const Metrics from_file = simulate(c);
+  c.plant.model_file.clear();
+  const Metrics generated = simulate(c);
+  EXPECT_EQ(from_file.rms_error, generated.rms_error);
+  EXPECT_EQ(from_file.theta_final, generated.theta_final);
+}
+
+TEST(MujocoBackend, BadModelFilesAreRejectedClearly) {
+  SKIP_WITHOUT_MUJOCO();
+  auto message = [](const std::vector<std::string>& sets) -> std::string {
+    try {
+      build_scenario(parse_config("", sets));
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "(no std::invalid_argument)";
+  };
+  EXPECT_NE(message({"plant.backend=mujoco", "plant.model_file=/nonexistent/arm.xml"})
+                .find("plant.model_file: /nonexistent/arm.xml: no such file"),
+            std::string::npos);
+  const std::string three = R"(<mujoco><worldbody><body><joint/><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>
+    <body><joint/><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>
+    <body><joint/><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/></body></body></body></worldbody></mujoco>)";
+  try {
+    MujocoPlant(three, std::make_shared<NoFriction>(2), Vec::Constant(2, 1.0), "three.xml");
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("three.xml: expected 2 hinge joints"), std::string::npos)
+        << e.what();
+  }
+  try {
+    MujocoPlant("<mujoco><bad", std::make_shared<NoFriction>(2), Vec::Constant(2, 1.0), "bad.xml");
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.xml: MuJoCo: "), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(parse_config("", {"plant.model_file=" + kShippedModel}), ConfigError);
+}
+
+// The paper scenario (SPEC §9) on both backends: the same tracking and estimates within bands.
+TEST(MujocoBackend, PaperScenarioMatchesAnalyticBackend) {
+  SKIP_WITHOUT_MUJOCO();
+  const Metrics a = simulate(Config{});
+  const Metrics m = simulate(parse_config("", {"plant.backend=mujoco"}));
+  ASSERT_EQ(m.status, "completed");
+  for (int i = 0; i < 2; ++i) {
+    std::printf("joint %d tail RMS error: analytic %.4f mrad, mujoco %.4f mrad\n", i + 1,
+                1e3 * a.rms_error_tail[i], 1e3 * m.rms_error_tail[i]);
+    EXPECT_NEAR(m.rms_error_tail[i], a.rms_error_tail[i], 0.05 * a.rms_error_tail[i]);
+    std::printf("joint %d fc: %.4f / %.4f, fv: %.4f / %.4f\n", i + 1, a.fc_final[i],
+                m.fc_final[i], a.fv_final[i], m.fv_final[i]);
+    EXPECT_NEAR(m.fc_final[i], a.fc_final[i], 0.02 * a.fc_final[i]);
+    EXPECT_NEAR(m.fv_final[i], a.fv_final[i], 0.05 * a.fv_final[i]);
+  }
+  // θ̂ bands relative to θ*: the well-excited θ1, θ4 tightly, the weakly identified θ2, θ3
+  // (SPEC §9: 11 % and 30 % from the truth on the analytic plant) loosely.
+  const double band[4] = {0.005, 0.03, 0.10, 0.005};
+  for (int j = 0; j < 4; ++j) {
+    std::printf("theta%d: analytic %.5f, mujoco %.5f (true %.5f)\n", j + 1, a.theta_final[j],
+                m.theta_final[j], a.theta_true[j]);
+    EXPECT_NEAR(m.theta_final[j], a.theta_final[j], band[j] * a.theta_true[j]);
+  }
+}
+
+}  // namespace
+}  // namespace cadapt
