@@ -34,3 +34,7 @@ add_dependencies(bench_cli_test cadapt_cli)
 cadapt_test(fuzz_corpus_test)
 cadapt_test(mujoco_test)
 add_dependencies(mujoco_test cadapt_cli)
+if(CADAPT_HAS_MUJOCO)  # the frame-convention test reads MuJoCo's kinematics directly
+  target_link_libraries(mujoco_test PRIVATE mujoco::mujoco)
+  target_compile_definitions(mujoco_test PRIVATE CADAPT_TEST_HAS_MUJOCO=1)
+endif()

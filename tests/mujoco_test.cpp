@@ -20,6 +20,10 @@
 #include "cadapt/simulation.hpp"
 #include "test_support.hpp"
 
+#ifdef CADAPT_TEST_HAS_MUJOCO
+#include <mujoco/mujoco.h>
+#endif
+
 namespace cadapt {
 namespace {
 
@@ -53,6 +57,43 @@ TEST(MujocoBackend, BuildWithoutMujocoSaysSo) {
     EXPECT_NE(std::string(e.what()).find("has no MuJoCo"), std::string::npos) << e.what();
   }
 }
+
+#ifdef CADAPT_TEST_HAS_MUJOCO
+// SPEC §1 frames in the shipped model, which M and the bias cannot tell from their mirror image:
+// at q = 0 both links hang straight down; q1 > 0 swings link 1 counter-clockwise seen from the
+// front (from −y, x to the right, z up), i.e. its tip to +x; q2 is relative to link 1.
+TEST(Mjcf, FramesFollowSpec) {
+  char error[1000] = "";
+  mjModel* m = mj_loadXML(kShippedModel.c_str(), nullptr, error, sizeof error);
+  ASSERT_NE(m, nullptr) << error;
+  mjData* d = mj_makeData(m);
+  const TwoLinkParameters p;
+  const int link1 = mj_name2id(m, mjOBJ_BODY, "link1"), link2 = mj_name2id(m, mjOBJ_BODY, "link2");
+  auto check = [&](double q1, double q2) {
+    d->qpos[0] = q1;
+    d->qpos[1] = q2;
+    mj_kinematics(m, d);
+    // Joint 2 (origin of link2) at the end of link 1; centres of mass along each link.
+    const double x2 = p.l1 * std::sin(q1), z2 = -p.l1 * std::cos(q1);
+    EXPECT_NEAR(d->xpos[3 * link2 + 0], x2, 1e-15);
+    EXPECT_NEAR(d->xpos[3 * link2 + 2], z2, 1e-15);
+    EXPECT_NEAR(d->xipos[3 * link1 + 0], p.lc1 * std::sin(q1), 1e-15);
+    EXPECT_NEAR(d->xipos[3 * link1 + 2], -p.lc1 * std::cos(q1), 1e-15);
+    EXPECT_NEAR(d->xipos[3 * link2 + 0], x2 + p.lc2 * std::sin(q1 + q2), 1e-15);
+    EXPECT_NEAR(d->xipos[3 * link2 + 2], z2 - p.lc2 * std::cos(q1 + q2), 1e-15);
+    EXPECT_NEAR(d->xipos[3 * link2 + 1], 0.0, 1e-15);  // planar: y = 0
+  };
+  check(0.0, 0.0);
+  check(0.3, 0.0);
+  check(0.3, -0.7);
+  check(-2.0, 1.1);
+  // Gravity straight down, g = robot.gravity.
+  EXPECT_EQ(m->opt.gravity[0], 0.0);
+  EXPECT_EQ(m->opt.gravity[2], -p.gravity);
+  mj_deleteData(d);
+  mj_deleteModel(m);
+}
+#endif
 
 // The command line on the MuJoCo backend: a short run with MuJoCo, a clear error without it.
 TEST(MujocoBackend, CommandLine) {
