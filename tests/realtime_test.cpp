@@ -11,11 +11,13 @@
 #include <atomic>
 #include <cstddef>
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <limits>
 #include <memory>
 #include <new>
 
+#include "cadapt/mujoco_plant.hpp"
 #include "cadapt/simulation.hpp"
 #include "cadapt/two_link_arm.hpp"
 #include "opaque_arm.hpp"
@@ -113,6 +115,25 @@ TEST(NoAllocationGenericPath, ControlAndPlantSteps) {
     plant.step(tau, 1e-3, 10);
   }
   EXPECT_EQ(g_allocations.load() - before, 0) << "allocations in 10^4 generic steps";
+  EXPECT_TRUE(plant.q().allFinite());
+}
+
+// The MuJoCo plant's step (in a build with MuJoCo): mj_step works in mjData's preallocated
+// arena, the friction and the clipping in workspace sized at construction.
+TEST(NoAllocationMujoco, PlantSteps) {
+  if (!mujoco_available()) GTEST_SKIP() << "this build of cadapt has no MuJoCo";
+  const Config cfg;
+  MujocoPlant plant(mjcf_two_link(), std::make_shared<PaperFriction>(paper_friction_parameters()),
+                    cfg.robot.torque_limits);
+  Vec tau = Vec::Zero(2);
+  plant.reset(Vec::Zero(2), Vec::Zero(2));
+  const long before = g_allocations.load();
+  for (int k = 0; k < 10000; ++k) {
+    tau[0] = 20.0 * std::sin(1e-3 * k);
+    tau[1] = 3.0 * std::cos(2e-3 * k);
+    plant.step(tau, 1e-3, 10);
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0) << "allocations in 10^4 MuJoCo plant steps";
   EXPECT_TRUE(plant.q().allFinite());
 }
 
