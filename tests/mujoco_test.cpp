@@ -93,6 +93,25 @@ TEST(Mjcf, FramesFollowSpec) {
   mj_deleteData(d);
   mj_deleteModel(m);
 }
+
+// MuJoCo resets its data when it meets a huge acceleration; the plant must report divergence
+// (a NaN state, which stops the run) instead of carrying on from the reset state.
+TEST(MujocoBackend, InstabilityBecomesNonFiniteState) {
+  static int warnings = 0;
+  void (*previous)(const char*) = mju_user_warning;
+  mju_user_warning = [](const char*) { ++warnings; };  // silence MuJoCo's printout and log file
+  MujocoPlant plant(mjcf_two_link(), std::make_shared<NoFriction>(2), Vec::Constant(2, 1e300));
+  plant.reset(Vec::Zero(2), Vec::Zero(2));
+  plant.step(Eigen::Vector2d(1e300, -1e300), 1e-3, 10);
+  mju_user_warning = previous;
+  EXPECT_GT(warnings, 0);
+  EXPECT_FALSE(plant.q().allFinite());
+  EXPECT_FALSE(plant.dq().allFinite());
+  // A reset makes it usable again.
+  plant.reset(Vec::Zero(2), Vec::Zero(2));
+  plant.step(Eigen::Vector2d(1.0, 0.0), 1e-3, 10);
+  EXPECT_TRUE(plant.q().allFinite());
+}
 #endif
 
 // The command line on the MuJoCo backend: a short run with MuJoCo, a clear error without it.
