@@ -11,6 +11,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "cadapt/mujoco_plant.hpp"
 #include "cadapt/two_link_arm.hpp"
 
 namespace cadapt {
@@ -328,7 +329,15 @@ Scenario build_scenario(const Config& config) {
   tp.omega = config.trajectory.omega;
   sc.trajectory = std::make_unique<SmoothMultisineTrajectory>(tp);
   sc.controller = make_controller(config, sc.model);
-  sc.plant = std::make_unique<SimulatedPlant>(sc.model, sc.friction, config.robot.torque_limits);
+  if (config.plant.backend == "mujoco") {
+    // MuJoCo physics, on the MJCF twin generated from robot.* or on the user's model.
+    const std::string& file = config.plant.model_file;
+    sc.plant = file.empty() ? std::make_unique<MujocoPlant>(mjcf_two_link(two_link_parameters(config)),
+                                                            sc.friction, config.robot.torque_limits)
+                            : MujocoPlant::from_file(file, sc.friction, config.robot.torque_limits);
+  } else {
+    sc.plant = std::make_unique<SimulatedPlant>(sc.model, sc.friction, config.robot.torque_limits);
+  }
   SensorOptions so;
   so.quantize = config.sensors.quantize;
   so.encoder_counts = config.sensors.encoder_counts;
@@ -389,7 +398,7 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress,
   const Config& cfg = sc.config;
   const RobotModel& model = *sc.model;
   Controller& ctrl = *sc.controller;
-  SimulatedPlant& plant = *sc.plant;
+  Plant& plant = *sc.plant;
   const int n = model.num_joints();
   const int p = model.num_parameters();
   const double Ts = cfg.simulation.sample_time;

@@ -121,7 +121,7 @@ struct Scenario {
   std::shared_ptr<const FrictionModel> friction; ///< The friction truth model.
   std::unique_ptr<Trajectory> trajectory;        ///< Desired motion.
   std::unique_ptr<Controller> controller;        ///< The controller under test.
-  std::unique_ptr<SimulatedPlant> plant;         ///< The simulated arm.
+  std::unique_ptr<Plant> plant;                  ///< The simulated arm (`plant.backend`).
   std::unique_ptr<JointSensors> sensors;         ///< Encoders and velocity estimation.
   std::unique_ptr<SafetySupervisor> supervisor;  ///< Between controller and actuators.
   std::unique_ptr<FaultInjector> faults;         ///< Injected sensor and actuator faults.
