@@ -41,16 +41,38 @@ add_library(cadapt
   src/config.cpp
   src/simulation.cpp
   src/safety.cpp
-  src/benchmark.cpp)
+  src/benchmark.cpp
+  src/realtime.cpp
+  src/udp_protocol.cpp
+  src/hardware_udp.cpp
+  src/hardware_run.cpp
+  src/comedi_interface.cpp)
 add_library(cadapt::cadapt ALIAS cadapt)
 target_include_directories(cadapt PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(cadapt PUBLIC Eigen3::Eigen PRIVATE yaml-cpp fmt::fmt cadapt_warnings)
 set_target_properties(cadapt PROPERTIES POSITION_INDEPENDENT_CODE ON)
+find_package(Threads REQUIRED)
+target_link_libraries(cadapt PUBLIC Threads::Threads)
+# Comedi (the paper's DAQ): the real seam only when comedilib is found.
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(COMEDI QUIET comedilib)
+endif()
+if(COMEDI_FOUND)
+  target_sources(cadapt PRIVATE src/comedi_lib.cpp)
+  target_include_directories(cadapt PRIVATE ${COMEDI_INCLUDE_DIRS})
+  target_link_libraries(cadapt PRIVATE ${COMEDI_LINK_LIBRARIES})
+  message(STATUS "comedilib ${COMEDI_VERSION}: cadapt run --hardware comedi enabled")
+else()
+  target_sources(cadapt PRIVATE src/comedi_none.cpp)
+  message(STATUS "comedilib not found: cadapt run --hardware comedi disabled")
+endif()
 
 # The command-line program (uses the library like any user).
-add_executable(cadapt_cli apps/cadapt/main.cpp apps/cadapt/figures.cpp apps/cadapt/output.cpp)
+add_executable(cadapt_cli apps/cadapt/main.cpp apps/cadapt/figures.cpp apps/cadapt/output.cpp
+  apps/cadapt/run_cmd.cpp)
 set_target_properties(cadapt_cli PROPERTIES OUTPUT_NAME cadapt)
 target_link_libraries(cadapt_cli PRIVATE cadapt fmt::fmt CLI11::CLI11 cadapt_warnings)
 target_compile_definitions(cadapt_cli PRIVATE

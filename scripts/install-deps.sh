@@ -3,7 +3,7 @@
 # Idempotent: does nothing (and needs no network) when everything is there.
 set -euo pipefail
 packages=(build-essential cmake pkg-config libeigen3-dev libyaml-cpp-dev libcli11-dev libfmt-dev
-          libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox)
+          libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox libcomedi-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -79,6 +79,27 @@ void visit_config(Config& c, V& v) {
   v.field("trajectory.omega", c.trajectory.omega, "rad/s", "Base frequency w_i.");
 
   v.field("log.decimation", c.log.decimation, "", "Keep every N-th control period in log.csv (metrics use every period).");
+
+  v.field("realtime.period", c.realtime.period, "s", "Period of the real-time loop of cadapt run (must equal simulation.sample_time).");
+  v.field("realtime.priority", c.realtime.priority, "", "SCHED_FIFO priority of the loop thread (1..99); 0 keeps the default scheduler.");
+  v.field("realtime.lock_memory", c.realtime.lock_memory, "", "mlockall the process before the loop (needs CAP_IPC_LOCK or a memlock limit).");
+  v.field("realtime.cpu", c.realtime.cpu, "", "CPU to pin the loop thread to; -1 does not pin.");
+  v.field("realtime.log_ring", c.realtime.log_ring, "rows", "Capacity of the ring carrying log rows from the loop to the writer thread.");
+
+  v.field("hardware.udp.host", c.hardware.udp.host, "", "IPv4 address of the robot or simulator (udp hardware).");
+  v.field("hardware.udp.port", c.hardware.udp.port, "", "Its UDP port (cadapt run --port overrides).");
+  v.field("hardware.udp.timeout", c.hardware.udp.timeout, "s", "Longest wait for the state reply at the start of a period; a missed reply is a fault.");
+  v.field("hardware.udp.max_missed", c.hardware.udp.max_missed, "", "Consecutive missed replies tolerated (the measurement is held); one more trips the supervisor.");
+  v.field("hardware.comedi.device", c.hardware.comedi.device, "", "Comedi device file of the DAQ card.");
+  v.field("hardware.comedi.ao_subdevice", c.hardware.comedi.ao_subdevice, "", "Analog-output sub-device (torque commands).");
+  v.field("hardware.comedi.ao_range", c.hardware.comedi.ao_range, "", "Analog-output range index (comedi_get_range).");
+  v.field("hardware.comedi.counter_subdevice", c.hardware.comedi.counter_subdevice, "", "Encoder-counter sub-device (joint positions).");
+  v.field("hardware.comedi.ao_channels", c.hardware.comedi.ao_channels, "", "Analog-output channel of each joint.");
+  v.field("hardware.comedi.counter_channels", c.hardware.comedi.counter_channels, "", "Counter channel of each joint.");
+  v.field("hardware.comedi.volts_per_nm", c.hardware.comedi.volts_per_nm, "V/(N m)", "Amplifier scaling: output volts per commanded N m (sign included).");
+  v.field("hardware.comedi.counts_per_rev", c.hardware.comedi.counts_per_rev, "counts/rev", "Encoder counts per joint revolution as the counter counts them (after quadrature decoding).");
+  v.field("hardware.comedi.encoder_sign", c.hardware.comedi.encoder_sign, "", "+1 or -1 per joint: direction of the counter relative to q.");
+  v.field("hardware.comedi.counter_bits", c.hardware.comedi.counter_bits, "bits", "Width of the hardware counters (wrap-around is unwrapped).");
 }
 
 // --- helpers ---------------------------------------------------------------------------------
@@ -597,6 +618,28 @@ void validate(const Config& c) {
                                                     "found {}",
                                                     c.log.decimation));
   }
+  // Real-time loop and hardware (cadapt run).
+  positive(c.realtime.period, "realtime.period");
+  auto int_in = [](int v, int lo, int hi, const char* key) {
+    if (v < lo || v > hi) {
+      throw ConfigError(key, fmt::format("{}: expected an integer in [{}, {}], found {}", key, lo,
+                                         hi, v));
+    }
+  };
+  int_in(c.realtime.priority, 0, 99, "realtime.priority");
+  int_in(c.realtime.cpu, -1, 4095, "realtime.cpu");
+  int_in(c.realtime.log_ring, 16, 1 << 24, "realtime.log_ring");
+  int_in(c.hardware.udp.port, 0, 65535, "hardware.udp.port");
+  positive(c.hardware.udp.timeout, "hardware.udp.timeout");
+  int_in(c.hardware.udp.max_missed, 0, 1000000, "hardware.udp.max_missed");
+  const auto& cm = c.hardware.comedi;
+  size_is(cm.ao_channels, n, "hardware.comedi.ao_channels");
+  size_is(cm.counter_channels, n, "hardware.comedi.counter_channels");
+  size_is(cm.volts_per_nm, n, "hardware.comedi.volts_per_nm");
+  size_is(cm.counts_per_rev, n, "hardware.comedi.counts_per_rev");
+  all_positive(cm.counts_per_rev, "hardware.comedi.counts_per_rev");
+  size_is(cm.encoder_sign, n, "hardware.comedi.encoder_sign");
+  int_in(cm.counter_bits, 8, 32, "hardware.comedi.counter_bits");
 }
 
 }  // namespace cadapt

@@ -14,6 +14,7 @@
 #include "cadapt/cadapt.hpp"
 #include "figures.hpp"
 #include "output.hpp"
+#include "run_cmd.hpp"
 
 namespace fs = std::filesystem;
 using namespace cadapt;
@@ -285,6 +286,8 @@ int main(int argc, char** argv) {
   bench->add_flag("--json", json, "Print the figures as JSON");
   bench->add_flag("--quick", quick, "Fewer repetitions and a 10 s simulation (a smoke run)");
 
+  app::HardwareCommands hardware_cmds(app);  // run, plant-server
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -297,6 +300,7 @@ int main(int argc, char** argv) {
     if (*mdl) return cmd_model(config_path, sets, q_text, dq_text, v_text, a_text);
     if (*cfg) return cmd_config(config_path, sets, keys);
     if (*bench) return cmd_bench(config_path, sets, json, quick);
+    if (const auto rc = hardware_cmds.dispatch()) return *rc;
   } catch (const ConfigError& e) {
     fmt::print(stderr, "cadapt: error: {}\n", e.what());
     return kExitBadInput;

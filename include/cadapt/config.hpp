@@ -107,6 +107,35 @@ struct Config {
   struct Log {
     int decimation = 1;  ///< Keep every N-th control period in log.csv.
   } log;
+
+  struct Realtime {
+    double period = 1e-3;      ///< Loop period of `cadapt run` [s] (= simulation.sample_time).
+    int priority = 0;          ///< SCHED_FIFO priority 1..99; 0 = default scheduler.
+    bool lock_memory = false;  ///< mlockall before the loop.
+    int cpu = -1;              ///< CPU to pin the loop thread to; -1 = no pinning.
+    int log_ring = 16384;      ///< Capacity of the log ring between loop and writer [rows].
+  } realtime;
+
+  struct Hardware {
+    struct Udp {
+      std::string host = "127.0.0.1";  ///< Robot or simulator address (IPv4).
+      int port = 47000;                ///< Its UDP port.
+      double timeout = 5e-4;           ///< Longest wait for a reply in a period [s].
+      int max_missed = 0;              ///< Consecutive missed replies tolerated.
+    } udp;
+    struct Comedi {
+      std::string device = "/dev/comedi0";  ///< Comedi device file.
+      int ao_subdevice = 1;                 ///< Analog-output sub-device.
+      int ao_range = 0;                     ///< Analog-output range index.
+      int counter_subdevice = 5;            ///< Encoder-counter sub-device.
+      Vec ao_channels = (Vec(2) << 0.0, 1.0).finished();       ///< AO channel per joint.
+      Vec counter_channels = (Vec(2) << 0.0, 1.0).finished();  ///< Counter channel per joint.
+      Vec volts_per_nm = (Vec(2) << 0.05, 0.3).finished();     ///< Torque scaling [V/(N m)].
+      Vec counts_per_rev = (Vec(2) << 1024000.0, 655360.0).finished();  ///< Encoder counts/rev.
+      Vec encoder_sign = (Vec(2) << 1.0, 1.0).finished();      ///< +1 or -1 per joint.
+      int counter_bits = 24;                ///< Width of the hardware counters [bits].
+    } comedi;
+  } hardware;
 };
 
 /// One documented configuration key.
