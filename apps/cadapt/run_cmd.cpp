@@ -145,6 +145,11 @@ int cmd_plant_server(const std::string& config_path, const std::vector<std::stri
   UdpPlantServer server(*sc.plant, cfg.plant.initial_q, cfg.plant.initial_dq,
                         cfg.simulation.sample_time, cfg.simulation.substeps, po);
   install_signal_handlers();
+  RealtimeOptions rt;
+  rt.priority = cfg.realtime.priority;
+  rt.lock_memory = cfg.realtime.lock_memory;
+  rt.cpu = cfg.realtime.cpu;
+  for (const auto& w : apply_realtime_settings(rt)) fmt::print(stderr, "warning: {}\n", w);
   // The first line is the address (scripts and tests read it to learn the port).
   fmt::print("plant-server: listening on 127.0.0.1:{} (analytic twin, {:g} ms period, {} RK4 "
              "substeps; idle timeout {:g} s)\n",
@@ -184,7 +189,8 @@ HardwareCommands::HardwareCommands(CLI::App& app) {
 
   server_ = app.add_subcommand(
       "plant-server", "Serve the simulated twin over the UDP protocol on 127.0.0.1, one period "
-                      "of physics per command (for cadapt run --hardware udp)");
+                      "of physics per command (for cadapt run --hardware udp); applies "
+                      "realtime.priority, lock_memory and cpu as run does");
   server_->add_option("config", config_path_, "YAML configuration (default: built-in)")
       ->check(CLI::ExistingFile);
   server_->add_option("--port", port_, "UDP port on 127.0.0.1; 0 picks a free one")

@@ -1,0 +1,205 @@
+// Hardware in the loop, as two processes on loopback: `cadapt plant-server` serves the analytic
+// twin over UDP and `cadapt run --hardware udp` closes the 1 kHz loop on it.
+//  - a 3 s run completes, writes timing.json with the statistics, and its RMS tracking error per
+//    joint equals the offline simulation's of the same scenario when no reply was missed (same
+//    discrete-time loop, doubles sent exactly: bit-identical), and is within 25 % of it when
+//    some were (each missed reply holds a stale measurement for one period);
+//  - killing the plant server mid-run: the supervisor stops within max_missed + 1 periods of
+//    the last reply, the log up to the stop is kept, exit status 3.
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include "cadapt/simulation.hpp"
+
+namespace fs = std::filesystem;
+
+namespace cadapt {
+namespace {
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// A JSON number or array of numbers after "key": (enough for our own files).
+std::vector<double> json_numbers(const std::string& text, const std::string& key) {
+  const auto at = text.find("\"" + key + "\":");
+  if (at == std::string::npos) return {};
+  std::string rest = text.substr(at + key.size() + 3);
+  rest = rest.substr(0, rest.find_first_of(rest[rest.find_first_not_of(' ')] == '[' ? "]" : ",\n}"));
+  std::vector<double> v;
+  std::regex num(R"([-+]?[0-9]*\.?[0-9]+([eE][-+]?[0-9]+)?)");
+  for (auto it = std::sregex_iterator(rest.begin(), rest.end(), num); it != std::sregex_iterator();
+       ++it) {
+    v.push_back(std::stod(it->str()));
+  }
+  return v;
+}
+
+// SCHED_FIFO where allowed (fewer missed replies on a loaded machine); a warning otherwise.
+constexpr const char* kPriority = "realtime.priority=20";
+
+// `cadapt plant-server --port 0` in the background; learns the port from its first line.
+struct PlantServer {
+  pid_t pid = -1;
+  int port = 0;
+  explicit PlantServer(double idle = 8.0) {
+    int fds[2];
+    if (pipe(fds) != 0) return;
+    pid = fork();
+    if (pid == 0) {
+      dup2(fds[1], STDOUT_FILENO);
+      close(fds[0]);
+      const std::string idle_s = std::to_string(idle);
+      execl(CADAPT_CLI, CADAPT_CLI, "plant-server", "--port", "0", "--idle", idle_s.c_str(),
+            "--quiet", "--set", kPriority, static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    close(fds[1]);
+    std::string line;
+    pollfd p{fds[0], POLLIN, 0};
+    char c;
+    while (line.find('\n') == std::string::npos && poll(&p, 1, 10000) > 0 &&
+           read(fds[0], &c, 1) == 1) {
+      line += c;
+    }
+    close(fds[0]);
+    std::smatch m;
+    if (std::regex_search(line, m, std::regex(R"(127\.0\.0\.1:([0-9]+))"))) {
+      port = std::stoi(m[1]);
+    }
+  }
+  void kill_now() {
+    if (pid > 0) {
+      ::kill(pid, SIGKILL);
+      waitpid(pid, nullptr, 0);
+      pid = -1;
+    }
+  }
+  int wait_exit() {
+    int st = 0;
+    if (pid > 0) waitpid(pid, &st, 0);
+    pid = -1;
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  }
+  ~PlantServer() { kill_now(); }
+};
+
+// `cadapt run --hardware udp` in the background.
+pid_t start_run(int port, double duration, const fs::path& out, int max_missed) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int devnull = open("/dev/null", O_WRONLY);
+    dup2(devnull, STDOUT_FILENO);
+    const std::string port_s = std::to_string(port), dur_s = std::to_string(duration),
+                      miss_s = "hardware.udp.max_missed=" + std::to_string(max_missed);
+    execl(CADAPT_CLI, CADAPT_CLI, "run", "--hardware", "udp", "--port", port_s.c_str(),
+          "--duration", dur_s.c_str(), "--out", out.c_str(), "--set", miss_s.c_str(), "--set",
+          kPriority, "--set", "hardware.udp.timeout=0.0009", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
+int wait_status(pid_t pid) {
+  int st = 0;
+  waitpid(pid, &st, 0);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("cadapt_hil_" + name + "_" +
+                                                  std::to_string(getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+TEST(HardwareInTheLoop, TwoProcessesAtOneKilohertzTrackLikeTheOfflineSimulation) {
+  PlantServer server;
+  ASSERT_GT(server.port, 0) << "plant-server did not report its port";
+  const fs::path out = fresh_dir("track");
+  // A tolerant max_missed: a loaded CI machine may deschedule the server for a few ms.
+  const int status = wait_status(start_run(server.port, 3.0, out, 50));
+  ASSERT_EQ(status, 0);
+  EXPECT_EQ(server.wait_exit(), 0);  // the kStop at the end ends its session
+
+  const std::string timing = read_file(out / "timing.json");
+  for (const char* k : {"\"period\"", "\"jitter\"", "\"latency\"", "\"compute\"", "\"overruns\"",
+                        "\"p99\"", "\"protocol\""}) {
+    EXPECT_NE(timing.find(k), std::string::npos) << k << " missing in timing.json";
+  }
+  EXPECT_EQ(json_numbers(timing, "periods").at(0), 3001);
+  const std::string metrics = read_file(out / "metrics.json");
+  EXPECT_NE(metrics.find("\"status\": \"completed\""), std::string::npos);
+
+  // The offline simulation of the same scenario.
+  Config cfg;
+  cfg.simulation.duration = 3.0;
+  const Metrics offline = simulate(cfg);
+  const auto rms = json_numbers(metrics, "rms_error");
+  ASSERT_EQ(rms.size(), 2u);
+  // Without a missed reply the loop is the offline one exactly; each missed reply holds a stale
+  // measurement for a period (a velocity-estimate transient), hence the band otherwise.
+  const double missed = json_numbers(timing, "missed_replies").at(0);
+  const double band = missed == 0 ? 1e-9 : 0.25;
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_NEAR(rms[i], offline.rms_error[i], band * offline.rms_error[i])
+        << "joint " << i + 1 << ", " << missed << " missed replies";
+  }
+  // Every period is in log.csv (header + 3001 rows).
+  std::ifstream log(out / "log.csv");
+  long lines = 0;
+  for (std::string l; std::getline(log, l);) ++lines;
+  EXPECT_EQ(lines, 3002);
+  fs::remove_all(out);
+}
+
+TEST(HardwareInTheLoop, KillingThePlantServerStopsTheRunWithinMaxMissedPlusOnePeriods) {
+  PlantServer server;
+  ASSERT_GT(server.port, 0);
+  const fs::path out = fresh_dir("kill");
+  constexpr int kMaxMissed = 5;
+  const pid_t run = start_run(server.port, 10.0, out, kMaxMissed);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  server.kill_now();
+  const auto t0 = std::chrono::steady_clock::now();
+  const int status = wait_status(run);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(3));
+  EXPECT_EQ(status, 3);
+
+  const std::string timing = read_file(out / "timing.json");
+  const double stop = json_numbers(timing, "stop_period").at(0);
+  const double last = json_numbers(timing, "last_fresh_period").at(0);
+  EXPECT_GT(last, 500);  // it ran before the kill
+  EXPECT_GE(stop - last, kMaxMissed + 1 - 1e-9);
+  EXPECT_LE(stop - last, kMaxMissed + 1) << "supervisor took too long to stop";
+  EXPECT_NE(timing.find("\"stop_reason\": \"external_stop\""), std::string::npos);
+  const std::string metrics = read_file(out / "metrics.json");
+  EXPECT_NE(metrics.find("\"status\": \"stopped\""), std::string::npos);
+  // The log is kept up to and including the stop period.
+  std::ifstream log(out / "log.csv");
+  long lines = 0;
+  for (std::string l; std::getline(log, l);) ++lines;
+  EXPECT_EQ(lines, static_cast<long>(stop) + 2);
+  fs::remove_all(out);
+}
+
+}  // namespace
+}  // namespace cadapt
