@@ -137,10 +137,11 @@ TEST(HardwareInTheLoop, TwoProcessesAtOneKilohertzTrackLikeTheOfflineSimulation)
   const fs::path out = fresh_dir("track");
   // A tolerant max_missed: a loaded CI machine may deschedule the server for a few ms.
   const int status = wait_status(start_run(server.port, 3.0, out, 50));
+  const std::string timing = read_file(out / "timing.json");
+  SCOPED_TRACE("timing.json:\n" + timing);  // on failure: the statistics and the stop reason
   ASSERT_EQ(status, 0);
   EXPECT_EQ(server.wait_exit(), 0);  // the kStop at the end ends its session
 
-  const std::string timing = read_file(out / "timing.json");
   for (const char* k : {"\"period\"", "\"jitter\"", "\"latency\"", "\"compute\"", "\"overruns\"",
                         "\"p99\"", "\"protocol\""}) {
     EXPECT_NE(timing.find(k), std::string::npos) << k << " missing in timing.json";
@@ -185,6 +186,7 @@ TEST(HardwareInTheLoop, KillingThePlantServerStopsTheRunWithinMaxMissedPlusOnePe
   EXPECT_EQ(status, 3);
 
   const std::string timing = read_file(out / "timing.json");
+  SCOPED_TRACE("timing.json:\n" + timing);
   const double stop = json_numbers(timing, "stop_period").at(0);
   const double last = json_numbers(timing, "last_fresh_period").at(0);
   EXPECT_GT(last, 500);  // it ran before the kill
@@ -199,6 +201,40 @@ TEST(HardwareInTheLoop, KillingThePlantServerStopsTheRunWithinMaxMissedPlusOnePe
   for (std::string l; std::getline(log, l);) ++lines;
   EXPECT_EQ(lines, static_cast<long>(stop) + 2);
   fs::remove_all(out);
+}
+
+TEST(HardwareInTheLoop, CtrlCStopsWithASafeTorqueAndAFlushedLog) {
+  PlantServer server;
+  ASSERT_GT(server.port, 0);
+  const fs::path out = fresh_dir("sigint");
+  const pid_t run = start_run(server.port, 10.0, out, 50);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  ::kill(run, SIGINT);
+  EXPECT_EQ(wait_status(run), 3);
+  EXPECT_EQ(server.wait_exit(), 0);  // the run still sent kStop
+  const std::string timing = read_file(out / "timing.json");
+  EXPECT_NE(timing.find("interrupted"), std::string::npos) << timing;
+  const double stop = json_numbers(timing, "stop_period").at(0);
+  EXPECT_GT(stop, 100);
+  std::ifstream log(out / "log.csv");
+  long lines = 0;
+  for (std::string l; std::getline(log, l);) ++lines;
+  EXPECT_EQ(lines, static_cast<long>(stop) + 2);  // every row up to the stop was written
+  fs::remove_all(out);
+}
+
+TEST(HardwareInTheLoop, NoServerIsBadInputNotACrash) {
+  // A port nobody listens on (the plant server's, once it has ended).
+  int port = 0;
+  {
+    PlantServer server(0.2);
+    port = server.port;
+    ASSERT_GT(port, 0);
+    server.wait_exit();
+  }
+  const fs::path out = fresh_dir("noserver");
+  EXPECT_EQ(wait_status(start_run(port, 1.0, out, 0)), 2);
+  EXPECT_FALSE(fs::exists(out / "metrics.json"));
 }
 
 }  // namespace

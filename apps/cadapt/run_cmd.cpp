@@ -91,7 +91,12 @@ int cmd_run(const std::string& config_path, const std::vector<std::string>& sets
                  1.0 / ro.realtime.period);
       std::fflush(stdout);
     }
-    r = run_on_hardware(sc, *hw, ro, &log, &g_stop);
+    try {
+      r = run_on_hardware(sc, *hw, ro, &log, &g_stop);
+    } catch (const std::runtime_error& e) {
+      // The hardware did not start (no answer, no device): not a bug, exit status 2.
+      throw UsageError(e.what());
+    }
   }
   {
     std::ofstream f(stage / "metrics.json");
