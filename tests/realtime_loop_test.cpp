@@ -67,9 +67,14 @@ TEST(RunPeriodic, OneKilohertzForHalfASecond) {
   EXPECT_EQ(calls, 500);
   EXPECT_EQ(s.periods, 500);
   EXPECT_EQ(s.period.count, 499);
-  // Absolute-time sleeps: the mean period is the nominal one however late single wake-ups are
-  // (the schedule does not drift), unless the machine is so loaded that it re-anchors.
-  EXPECT_NEAR(s.period.mean, 1e-3, 0.3e-3);
+  // Absolute-time sleeps never wake early: every wake-up is at or after its scheduled time, so
+  // the mean period is at least the nominal one (less the first wake-up's latency spread over
+  // the run); without overruns the schedule does not drift and the mean is the nominal period.
+  EXPECT_GE(s.latency.min, 0.0);
+  EXPECT_GE(s.period.mean, 0.99e-3);
+  if (s.overruns == 0) {
+    EXPECT_NEAR(s.period.mean, 1e-3, 0.05e-3);
+  }
   EXPECT_GE(s.period.max, s.period.p99);
   EXPECT_GE(s.compute.min, 0.0);
   EXPECT_NE(to_json(s).find("\"overruns\""), std::string::npos);

@@ -1,0 +1,154 @@
+// run_on_hardware in process, on a fake arm (the twin behind the HardwareInterface): the period's
+// work allocates nothing (malloc interposition, as tests/realtime_test.cpp), the log reaches the
+// sink through the ring, the result equals the offline simulation, and a fault trips the
+// supervisor, which writes the safe torque in the same period.
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cerrno>
+#include <cstdlib>
+
+#include "cadapt/hardware.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+void* malloc(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t n, std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_realloc(p, size);
+}
+void* memalign(std::size_t alignment, std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_memalign(alignment, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) { return memalign(alignment, size); }
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
+  void* p = memalign(alignment, size);
+  if (!p) return ENOMEM;
+  *out = p;
+  return 0;
+}
+}
+
+namespace cadapt {
+namespace {
+
+// The twin as hardware: write steps it one period, read returns its state. Counts the
+// allocations made from the read of period `from` to the last write.
+class TwinHardware final : public HardwareInterface {
+ public:
+  TwinHardware(SimulatedPlant& plant, const Config& cfg) : plant_(plant), cfg_(cfg) {}
+  int num_joints() const override { return 2; }
+  std::string name() const override { return "twin"; }
+  bool provides_velocity() const override { return true; }
+  void start(VecRef q0, VecRef dq0) override {
+    plant_.reset(cfg_.plant.initial_q, cfg_.plant.initial_dq);
+    q0 = plant_.q();
+    dq0 = plant_.dq();
+  }
+  bool read(VecRef q, VecRef dq) override {
+    if (++reads_ == from) start_count_ = g_allocations.load();
+    if (fail_after > 0 && reads_ >= fail_after) {
+      q[0] = 1e3;  // an encoder jump
+    } else {
+      q = plant_.q();
+    }
+    dq = plant_.dq();
+    return true;
+  }
+  bool write(const VecCRef& tau) override {
+    last_tau = tau;
+    plant_.step(tau, cfg_.simulation.sample_time, cfg_.simulation.substeps);
+    end_count_ = g_allocations.load();
+    return true;
+  }
+  void stop() override {}
+  long allocations() const { return end_count_ - start_count_; }
+  long from = 10, fail_after = 0;
+  Vec last_tau = Vec::Zero(2);
+
+ private:
+  SimulatedPlant& plant_;
+  const Config& cfg_;
+  long reads_ = 0, start_count_ = 0, end_count_ = 0;
+};
+
+// A sink that keeps counts only (writing allocates nothing).
+class CountingSink final : public LogSink {
+ public:
+  void begin(const std::vector<std::string>& c) override { columns = c.size(); }
+  void row(const double* v, std::size_t n) override {
+    ++rows;
+    last_t = v[0];
+    EXPECT_EQ(n, columns);
+  }
+  std::size_t columns = 0;
+  long rows = 0;
+  double last_t = -1;
+};
+
+HardwareRunOptions options(const Config& cfg) {
+  HardwareRunOptions o;
+  o.realtime.period = cfg.simulation.sample_time;
+  o.duration = cfg.simulation.duration;
+  o.safety = default_safety_limits(cfg);
+  return o;
+}
+
+TEST(RunOnHardware, NoAllocationInsideThePeriodAndTheOfflineResult) {
+  Config cfg;
+  cfg.simulation.duration = 1.0;
+  Scenario sc = build_scenario(cfg);
+  Scenario twin = build_scenario(cfg);  // its plant is the "arm"
+  TwinHardware hw(*twin.plant, cfg);
+  CountingSink sink;
+  const HardwareRunResult r = run_on_hardware(sc, hw, options(cfg), &sink);
+  EXPECT_EQ(hw.allocations(), 0) << "allocations inside the periods";
+  EXPECT_EQ(r.metrics.status, "completed");
+  EXPECT_EQ(r.timing.periods, 1001);
+  EXPECT_EQ(sink.rows, 1001);
+  EXPECT_DOUBLE_EQ(sink.last_t, 1.0);
+  EXPECT_EQ(r.log_dropped, 0);
+  const Metrics offline = simulate(cfg);
+  EXPECT_EQ(r.metrics.rms_error, offline.rms_error);  // the same loop, bit for bit
+  EXPECT_EQ(r.metrics.theta_final, offline.theta_final);
+}
+
+TEST(RunOnHardware, AFaultWritesTheSafeTorqueInTheSamePeriodAndStops) {
+  Config cfg;
+  cfg.simulation.duration = 1.0;
+  Scenario sc = build_scenario(cfg);
+  Scenario twin = build_scenario(cfg);
+  TwinHardware hw(*twin.plant, cfg);
+  hw.fail_after = 300;
+  CountingSink sink;
+  const HardwareRunResult r = run_on_hardware(sc, hw, options(cfg), &sink);
+  EXPECT_EQ(r.metrics.status, "stopped");
+  EXPECT_EQ(r.safety.reason, SafetyReason::kEncoderJump);
+  EXPECT_EQ(r.stop_period, 300);  // period k makes read number k (period 0 uses start's state)
+  EXPECT_EQ(sink.rows, 301);      // the log is kept up to and including the stop period
+  // The last torque written is the damping action −K_D q̇_m, clipped: the jump of joint 1 makes
+  // its estimated velocity huge and positive, so −200 N·m, the limit.
+  EXPECT_EQ(hw.last_tau[0], -cfg.robot.torque_limits[0]);
+  EXPECT_LE(std::abs(hw.last_tau[1]), cfg.robot.torque_limits[1]);
+  EXPECT_TRUE(hw.last_tau.allFinite());
+}
+
+}  // namespace
+}  // namespace cadapt
