@@ -138,23 +138,24 @@ fs::path fresh_dir(const std::string& name) {
 TEST(HardwareInTheLoop, TwoProcessesAtOneKilohertzTrackLikeTheOfflineSimulation) {
   // A tolerant max_missed: a loaded CI machine (a shared VM) may stall the server for tens of
   // ms; every attempt that is not taken is reported on stderr.
-  const fs::path out = fresh_dir("track");
+  fs::path out;
   int status = -1;
   std::string timing;
-  // Up to three attempts: the first run without a missed reply is taken (the usual case);
-  // otherwise the last one that completed.
+  // Up to three attempts, each in its own folder: the first run without a missed reply is taken
+  // (the usual case); otherwise the last one that completed.
   for (int attempt = 0; attempt < 3; ++attempt) {
     PlantServer server;
     ASSERT_GT(server.port, 0) << "plant-server did not report its port";
-    fs::remove_all(out);
-    const int st = wait_status(start_run(server.port, 3.0, out, 200));
-    const std::string t = read_file(out / "timing.json");
+    const fs::path dir = fresh_dir("track" + std::to_string(attempt));
+    const int st = wait_status(start_run(server.port, 3.0, dir, 200));
+    const std::string t = read_file(dir / "timing.json");
     if (st == 0) {
       EXPECT_EQ(server.wait_exit(), 0);  // the kStop at the end ends its session
     }
     if (st == 0 || status != 0) {
       status = st;
       timing = t;
+      out = dir;
     }
     const auto missed = json_numbers(t, "missed_replies");
     if (st == 0 && !missed.empty() && missed[0] == 0) break;
@@ -191,7 +192,9 @@ TEST(HardwareInTheLoop, TwoProcessesAtOneKilohertzTrackLikeTheOfflineSimulation)
   long lines = 0;
   for (std::string l; std::getline(log, l);) ++lines;
   EXPECT_EQ(lines, 3002);
-  fs::remove_all(out);
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    fs::remove_all(fresh_dir("track" + std::to_string(attempt)));
+  }
 }
 
 TEST(HardwareInTheLoop, KillingThePlantServerStopsTheRunWithinMaxMissedPlusOnePeriods) {
