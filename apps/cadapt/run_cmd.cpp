@@ -1,5 +1,6 @@
 #include "run_cmd.hpp"
 
+#include <cmath>
 #include <csignal>
 #include <fmt/format.h>
 #include <fstream>
@@ -44,6 +45,11 @@ int cmd_run(const std::string& config_path, const std::vector<std::string>& sets
   const Config cfg = load_config(config_path, all);
   if (hardware != "udp" && hardware != "comedi") {
     throw UsageError(fmt::format("--hardware '{}': expected udp or comedi", hardware));
+  }
+  if (std::abs(cfg.realtime.period - cfg.simulation.sample_time) > 1e-12) {
+    throw UsageError(fmt::format("realtime.period: expected simulation.sample_time ({} s), the "
+                                 "period the controller is discretized for, found {} s",
+                                 cfg.simulation.sample_time, cfg.realtime.period));
   }
   Scenario sc = build_scenario(cfg);
   const int n = sc.model->num_joints();
