@@ -313,6 +313,27 @@ std::unique_ptr<Controller> make_controller(const Config& c,
   return std::make_unique<CompositeAdaptiveController>(std::move(model), g, o);
 }
 
+SafetyLimits safety_limits(const Config& config) {
+  const auto& sf = config.safety;
+  SafetyLimits lim;
+  lim.enabled = sf.enabled;
+  lim.position_min = sf.position_min;
+  lim.position_max = sf.position_max;
+  lim.velocity_max = sf.velocity_max;
+  lim.max_position_step = sf.max_position_step;
+  lim.max_tracking_error = sf.max_tracking_error;
+  lim.theta_min = sf.theta_min;
+  lim.theta_max = sf.theta_max;
+  lim.fc_min = sf.fc_min;
+  lim.fc_max = sf.fc_max;
+  lim.fv_min = sf.fv_min;
+  lim.fv_max = sf.fv_max;
+  lim.max_saturation_time = sf.max_saturation_time;
+  lim.action = sf.action == "zero_torque" ? SafeAction::kZeroTorque : SafeAction::kDamping;
+  lim.damping = sf.damping;
+  return lim;
+}
+
 Scenario build_scenario(const Config& config) {
   validate(config);
   Scenario sc;
@@ -345,23 +366,7 @@ Scenario build_scenario(const Config& config) {
   so.velocity_cutoff = config.sensors.velocity_cutoff;
   so.sample_time = config.simulation.sample_time;
   sc.sensors = std::make_unique<JointSensors>(n, so);
-  const auto& sf = config.safety;
-  SafetyLimits lim;
-  lim.enabled = sf.enabled;
-  lim.position_min = sf.position_min;
-  lim.position_max = sf.position_max;
-  lim.velocity_max = sf.velocity_max;
-  lim.max_position_step = sf.max_position_step;
-  lim.max_tracking_error = sf.max_tracking_error;
-  lim.theta_min = sf.theta_min;
-  lim.theta_max = sf.theta_max;
-  lim.fc_min = sf.fc_min;
-  lim.fc_max = sf.fc_max;
-  lim.fv_min = sf.fv_min;
-  lim.fv_max = sf.fv_max;
-  lim.max_saturation_time = sf.max_saturation_time;
-  lim.action = sf.action == "zero_torque" ? SafeAction::kZeroTorque : SafeAction::kDamping;
-  lim.damping = sf.damping;
+  const SafetyLimits lim = safety_limits(config);
   sc.supervisor = std::make_unique<SafetySupervisor>(n, sc.model->num_parameters(), lim,
                                                      config.robot.torque_limits,
                                                      config.simulation.sample_time);

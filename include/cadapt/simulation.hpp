@@ -128,6 +128,9 @@ struct Scenario {
   Config config;                                 ///< The configuration it was built from.
 };
 
+/// The supervisor limits of `config.safety` (used by simulate and by `cadapt run` alike).
+SafetyLimits safety_limits(const Config& config);
+
 /// Builds every object of a run; throws ConfigError / std::invalid_argument on bad settings.
 Scenario build_scenario(const Config& config);
 
