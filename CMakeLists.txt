@@ -38,6 +38,7 @@ add_library(cadapt
   src/plant.cpp
   src/swapping_filter.cpp
   src/controller.cpp
+  src/baselines.cpp
   src/config.cpp
   src/simulation.cpp
   src/safety.cpp

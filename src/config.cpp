@@ -56,11 +56,13 @@ void visit_config(Config& c, V& v) {
   v.choice("sensors.velocity", c.sensors.velocity, {"filtered", "ideal"}, "filtered: backward difference + first-order low-pass; ideal: true velocity.");
   v.field("sensors.velocity_cutoff", c.sensors.velocity_cutoff, "Hz", "Cut-off of the velocity low-pass.");
 
-  v.choice("controller.type", c.controller.type, {"composite_friction", "composite", "slotine_li"}, "composite_friction: the paper's scheme; composite: without friction estimation; slotine_li: kappa = 0, no friction estimation.");
+  v.choice("controller.type", c.controller.type, {"composite_friction", "composite", "slotine_li", "pd_gravity", "computed_torque", "composite_friction_lumped"}, "composite_friction: the paper's scheme; composite: without friction estimation; slotine_li: kappa = 0, no friction estimation; pd_gravity, computed_torque, composite_friction_lumped: baselines (docs/baselines.md).");
   v.choice("controller.update", c.controller.update, {"implicit", "euler"}, "Discretization of the composite update law (docs/theory.md).");
   v.choice("controller.regressor", c.controller.regressor, {"slotine_li", "paper"}, "slotine_li: Y(q, dq, dq_r, ddq_r); paper: the literal Y(q, dq_r, ddq_r).");
   v.choice("controller.friction_filter_argument", c.controller.friction_filter_argument, {"measured", "reference"}, "Velocity fed to the friction swapping filters W_C, W_v.");
   v.field("controller.tanh_slope", c.controller.tanh_slope, "s/rad", "Slope k of the controller's tanh(k x) regressor.");
+  v.field("controller.composite_friction_terms", c.controller.composite_friction_terms, "", "composite_friction: add the composite terms -Gamma2 W_C^T kappa e, -Gamma3 W_v^T kappa e to the friction estimators (SPEC 5 option).");
+  v.field("controller.model_error", c.controller.model_error, "", "computed_torque: relative error of its model (masses, inertias and friction scaled by 1 + model_error; 0 = the true model).");
   v.field("controller.gains.Lambda", c.controller.gains.Lambda, "1/s", "Sliding-surface slope (n x n SPD; a list is a diagonal).");
   v.field("controller.gains.K_D", c.controller.gains.K_D, "N m s/rad", "Damping on s (n x n SPD).");
   v.field("controller.gains.lambda_f", c.controller.gains.lambda_f, "rad/s", "Bandwidth of the swapping filter lambda_f/(s + lambda_f).");
@@ -68,6 +70,9 @@ void visit_config(Config& c, V& v) {
   v.field("controller.gains.kappa", c.controller.gains.kappa, "", "Weight of the prediction error in the composite law (n x n SPD).");
   v.field("controller.gains.Gamma2", c.controller.gains.Gamma2, "", "Adaptation gain of the Coulomb estimates (n x n SPD).");
   v.field("controller.gains.Gamma3", c.controller.gains.Gamma3, "", "Adaptation gain of the viscous estimates (n x n SPD).");
+  v.field("controller.gains.Kp", c.controller.gains.Kp, "N m/rad", "pd_gravity: position gain K_p (n x n SPD).");
+  v.field("controller.gains.Kv", c.controller.gains.Kv, "N m s/rad", "pd_gravity: velocity gain K_v (n x n SPD).");
+  v.field("controller.gains.Lambda_ct", c.controller.gains.Lambda_ct, "1/s", "computed_torque: error dynamics poles, nu = ddq_d - 2 Lambda_ct de - Lambda_ct^2 e (n x n SPD).");
   v.field("controller.initial.theta", c.controller.initial.theta, "", "Initial estimate of theta (p).");
   v.field("controller.initial.fc", c.controller.initial.fc, "N m", "Initial Coulomb estimates (n).");
   v.field("controller.initial.fv", c.controller.initial.fv, "N m s/rad", "Initial viscous estimates (n).");
@@ -584,6 +589,14 @@ void validate(const Config& c) {
   spd(g.kappa, n, "controller.gains.kappa");
   spd(g.Gamma2, n, "controller.gains.Gamma2");
   spd(g.Gamma3, n, "controller.gains.Gamma3");
+  spd(g.Kp, n, "controller.gains.Kp");
+  spd(g.Kv, n, "controller.gains.Kv");
+  spd(g.Lambda_ct, n, "controller.gains.Lambda_ct");
+  if (!(c.controller.model_error > -1.0)) {
+    throw ConfigError("controller.model_error",
+                      fmt::format("controller.model_error: expected a number > -1, found {}",
+                                  c.controller.model_error));
+  }
   size_is(c.controller.initial.theta, p, "controller.initial.theta");
   size_is(c.controller.initial.fc, n, "controller.initial.fc");
   size_is(c.controller.initial.fv, n, "controller.initial.fv");

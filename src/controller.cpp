@@ -107,7 +107,7 @@ void CompositeAdaptiveController::reset(double /*t0*/, const VecCRef& /*q0*/,
 
 void CompositeAdaptiveController::update(double /*t*/, const VecCRef& q, const VecCRef& dq,
                                          const TrajectoryPoint& ref, VecRef tau) {
-  if (two_link_) {
+  if (two_link_ && !o_.composite_friction_terms) {
     update_two_link(q, dq, ref, tau);
     return;
   }
@@ -185,9 +185,13 @@ void CompositeAdaptiveController::update(double /*t*/, const VecCRef& q, const V
   }
   if (o_.estimate_friction) {
     // (41)–(42), forward Euler: θ̂_C⁺ = θ̂_C − T_s Γ2 Y_C(q̇_r)ᵀ s, θ̂_v⁺ = θ̂_v − T_s Γ3 Y_v(q̇_r)ᵀ s.
+    // With the composite friction terms: + W_Cᵀ κ e, + W_vᵀ κ e (e of period k).
+    if (o_.composite_friction_terms) tmp_n2_.noalias() = g_.kappa * diag_.e;
     tmp_n_ = yc_.cwiseProduct(s);
+    if (o_.composite_friction_terms) tmp_n_ += filter_.W_C().cwiseProduct(tmp_n2_);
     fc.noalias() -= Ts * (g_.Gamma2 * tmp_n_);
     tmp_n_ = yv_.cwiseProduct(s);
+    if (o_.composite_friction_terms) tmp_n_ += filter_.W_v().cwiseProduct(tmp_n2_);
     fv.noalias() -= Ts * (g_.Gamma3 * tmp_n_);
   }
 }

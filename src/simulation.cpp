@@ -11,6 +11,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "cadapt/baselines.hpp"
 #include "cadapt/two_link_arm.hpp"
 
 namespace cadapt {
@@ -219,6 +220,7 @@ std::string to_json(const Metrics& m) {
   arr("max_abs_tau", m.max_abs_tau);
   arr("saturation_time", m.saturation_time);
   arr("energy", m.energy);
+  arr("settle_time_1mrad", m.settle_time);
   arr("theta_final", m.theta_final);
   arr("theta_true", m.theta_true);
   arr("theta_rel_error", m.theta_rel_error);
@@ -274,6 +276,27 @@ std::shared_ptr<const FrictionModel> make_friction(const Config& c, int n) {
 std::unique_ptr<Controller> make_controller(const Config& c,
                                             std::shared_ptr<const RobotModel> model) {
   const auto& cc = c.controller;
+  // Baselines (docs/baselines.md).
+  if (cc.type == "pd_gravity") {
+    return std::make_unique<PdGravityController>(std::move(model), cc.gains.Kp, cc.gains.Kv,
+                                                 c.robot.torque_limits);
+  }
+  if (cc.type == "computed_torque") {
+    // The true model and friction, or both scaled by 1 + model_error (masses, inertias).
+    const double s = 1.0 + cc.model_error;
+    std::shared_ptr<const RobotModel> ct_model = model;
+    if (cc.model_error != 0.0) {
+      TwoLinkParameters p = two_link_parameters(c);
+      p.m1 *= s;
+      p.m2 *= s;
+      p.I1 *= s;
+      p.I2 *= s;
+      ct_model = std::make_shared<TwoLinkArm>(p);
+    }
+    return std::make_unique<ComputedTorqueController>(
+        ct_model, make_friction(c, model->num_joints()), s, cc.gains.Lambda_ct,
+        c.robot.torque_limits);
+  }
   CompositeGains g;
   g.Lambda = cc.gains.Lambda;
   g.K_D = cc.gains.K_D;
@@ -296,6 +319,10 @@ std::unique_ptr<Controller> make_controller(const Config& c,
   o.theta0 = cc.initial.theta;
   o.fc0 = cc.initial.fc;
   o.fv0 = cc.initial.fv;
+  if (cc.type == "composite_friction_lumped") {
+    return std::make_unique<LumpedCompositeController>(std::move(model), g, lumped_gain(g), o);
+  }
+  o.composite_friction_terms = cc.composite_friction_terms;
   return std::make_unique<CompositeAdaptiveController>(std::move(model), g, o);
 }
 
@@ -364,6 +391,9 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress) {
       max_e_tail = Vec::Zero(n), sum_tau2 = Vec::Zero(n), max_tau = Vec::Zero(n),
       sat = Vec::Zero(n), energy = Vec::Zero(n);
   long count_tail = 0, steps_done = 0;
+  // Last period with |q̃_i| >= 1 mrad (−1: never), for the time to the 1 mrad band.
+  constexpr double kBand = 1e-3;
+  std::vector<long> last_out(static_cast<std::size_t>(n), -1);
   std::string stop_reason;
   double stop_time = std::numeric_limits<double>::quiet_NaN();
   double V_prev = std::numeric_limits<double>::quiet_NaN(), V_initial = 0.0, V = 0.0,
@@ -448,6 +478,7 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress) {
         max_tau[i] = std::max(max_tau[i], std::abs(tau[i]));
         if (std::abs(tau[i]) >= limits[i] * (1.0 - 1e-12)) sat[i] += Ts;
         energy[i] += std::abs(tau[i] * plant.dq()[i]) * Ts;
+        if (std::abs(err[i]) >= kBand) last_out[static_cast<std::size_t>(i)] = k;
       }
       if (t >= tail_start) ++count_tail;
       ++steps_done;
@@ -508,6 +539,14 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress) {
   m.max_abs_tau = vec(max_tau);
   m.saturation_time = vec(sat);
   m.energy = vec(energy);
+  // The first sample time after which |q̃_i| stays below the band to the end; NaN if the last
+  // period is out of it or the run stopped.
+  for (int i = 0; i < n; ++i) {
+    const long lo = last_out[static_cast<std::size_t>(i)];
+    m.settle_time.push_back(!stop_reason.empty() || lo >= steps_done - 1
+                                ? std::numeric_limits<double>::quiet_NaN()
+                                : static_cast<double>(lo + 1) * Ts);
+  }
   m.theta_true = vec(theta_true);
   auto rel = [](const Vec& est, const Vec& truth) {
     std::vector<double> r(static_cast<std::size_t>(est.size()));

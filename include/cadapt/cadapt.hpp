@@ -2,6 +2,7 @@
 /// @file cadapt.hpp
 /// Everything of the public API in one include.
 
+#include "cadapt/baselines.hpp"
 #include "cadapt/benchmark.hpp"
 #include "cadapt/config.hpp"
 #include "cadapt/controller.hpp"

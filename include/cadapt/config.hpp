@@ -75,11 +75,13 @@ struct Config {
   } sensors;
 
   struct Controller {
-    std::string type = "composite_friction";  ///< composite_friction | composite | slotine_li.
+    std::string type = "composite_friction";  ///< composite_friction | composite | slotine_li | pd_gravity | computed_torque | composite_friction_lumped.
     std::string update = "implicit";          ///< implicit | euler.
     std::string regressor = "slotine_li";     ///< slotine_li | paper.
     std::string friction_filter_argument = "measured";  ///< measured | reference.
     double tanh_slope = 100.0;                ///< k of the controller's tanh(k x) [s/rad].
+    bool composite_friction_terms = false;    ///< Add -Gamma2 W_C^T kappa e (and v) to (41)-(42).
+    double model_error = 0.0;                 ///< computed_torque: relative error of its model.
     struct Gains {
       Mat Lambda = Eigen::Vector2d(3.0, 3.0).asDiagonal();
       Mat K_D = Eigen::Vector2d(100.0, 10.0).asDiagonal();
@@ -88,6 +90,9 @@ struct Config {
       Mat kappa = Mat::Identity(2, 2);
       Mat Gamma2 = Eigen::Vector2d(48.0, 18.48).asDiagonal();
       Mat Gamma3 = Eigen::Vector2d(36.0, 6.15).asDiagonal();
+      Mat Kp = Eigen::Vector2d(300.0, 30.0).asDiagonal();     ///< pd_gravity [N m/rad].
+      Mat Kv = Eigen::Vector2d(100.0, 10.0).asDiagonal();     ///< pd_gravity [N m s/rad].
+      Mat Lambda_ct = Eigen::Vector2d(20.0, 20.0).asDiagonal(); ///< computed_torque [1/s].
     } gains;
     struct Initial {
       Vec theta = Vec::Zero(4);  ///< θ̂(0).

@@ -87,6 +87,9 @@ struct CompositeOptions {
   FrictionFilterArgument friction_filter_argument = FrictionFilterArgument::kMeasured;
   bool use_prediction_error = true;  ///< Composite term Wᵀ κ e in (37); false = Slotine–Li (κ=0).
   bool estimate_friction = true;     ///< Run the estimators (41)–(42); false freezes θ̂_C, θ̂_v.
+  /// Composite friction terms (SPEC §5 option): θ̂̇_C = −Γ2 (Y_Cᵀ s + W_Cᵀ κ e), likewise θ̂_v,
+  /// forward Euler. Off by default; when on, `update` takes the generic path.
+  bool composite_friction_terms = false;
   double sample_time = 1e-3;         ///< Control period T_s [s], > 0.
   Vec torque_limits;                 ///< Actuator limits (n) [N·m], > 0.
   Vec theta0;                        ///< Initial θ̂ (p).

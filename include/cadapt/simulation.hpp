@@ -90,6 +90,9 @@ struct Metrics {
   std::vector<double> max_abs_tau;     ///< max |τ| [N·m].
   std::vector<double> saturation_time; ///< Time spent at the torque limit [s].
   std::vector<double> energy;          ///< ∫ |τ_i q̇_i| dt [J].
+  /// Time to the 1 mrad band: the first sample time after which |q̃_i| < 1 mrad to the end [s]
+  /// (NaN if the error is outside the band at the last period or the run stopped).
+  std::vector<double> settle_time;
   std::vector<double> theta_final;     ///< θ̂ at the end (empty if not estimated).
   std::vector<double> theta_true;      ///< θ* of the plant.
   std::vector<double> theta_rel_error; ///< (θ̂ − θ*)/θ* at the end.

@@ -1,0 +1,234 @@
+#include "cadapt/baselines.hpp"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <stdexcept>
+
+#include "fast_tanh.hpp"
+
+namespace cadapt {
+
+namespace {
+void require_limits(const Vec& limits, int n) {
+  if (limits.size() != n) {
+    throw std::invalid_argument("robot.torque_limits: expected " + std::to_string(n) +
+                                " values, found " + std::to_string(limits.size()));
+  }
+  if (!(limits.array() > 0.0).all()) {
+    throw std::invalid_argument("robot.torque_limits: every limit must be > 0");
+  }
+}
+
+// Saturation as the paper's scheme does it (std::clamp keeps a NaN a NaN).
+void saturate(VecRef tau, const Vec& limits) {
+  for (Eigen::Index i = 0; i < tau.size(); ++i) tau[i] = std::clamp(tau[i], -limits[i], limits[i]);
+}
+
+Vec or_zero(const Vec& v, Eigen::Index n) { return v.size() == 0 ? Vec::Zero(n) : v; }
+}  // namespace
+
+// --- PD + gravity ------------------------------------------------------------------------------
+
+PdGravityController::PdGravityController(std::shared_ptr<const RobotModel> model, Mat Kp, Mat Kv,
+                                         Vec torque_limits)
+    : model_(std::move(model)), Kp_(std::move(Kp)), Kv_(std::move(Kv)),
+      limits_(std::move(torque_limits)) {
+  n_ = model_->num_joints();
+  require_spd(Kp_, n_, "controller.gains.Kp");
+  require_spd(Kv_, n_, "controller.gains.Kv");
+  require_limits(limits_, n_);
+  g_ = q_tilde_ = dq_tilde_ = Vec::Zero(n_);
+  diag_.s = Vec::Zero(n_);
+}
+
+void PdGravityController::reset(double, const VecCRef&, const VecCRef&) { diag_.s.setZero(); }
+
+void PdGravityController::update(double, const VecCRef& q, const VecCRef& dq,
+                                 const TrajectoryPoint& ref, VecRef tau) {
+  // τ = g(q) − K_p q̃ − K_v q̃̇.
+  q_tilde_ = q - ref.q;
+  dq_tilde_ = dq - ref.dq;
+  model_->gravity(q, g_);
+  tau = g_;
+  tau.noalias() -= Kp_ * q_tilde_;
+  tau.noalias() -= Kv_ * dq_tilde_;
+  saturate(tau, limits_);
+  diag_.s = dq_tilde_;  // logged as s (no sliding surface): the velocity error
+}
+
+// --- computed torque ---------------------------------------------------------------------------
+
+ComputedTorqueController::ComputedTorqueController(std::shared_ptr<const RobotModel> model,
+                                                   std::shared_ptr<const FrictionModel> friction,
+                                                   double friction_scale, Mat Lambda,
+                                                   Vec torque_limits)
+    : model_(std::move(model)), friction_(std::move(friction)), friction_scale_(friction_scale),
+      Lambda_(std::move(Lambda)), limits_(std::move(torque_limits)) {
+  n_ = model_->num_joints();
+  require_spd(Lambda_, n_, "controller.gains.Lambda_ct");
+  require_limits(limits_, n_);
+  if (friction_ && friction_->num_joints() != n_) {
+    throw std::invalid_argument("computed_torque: friction model has the wrong number of joints");
+  }
+  Lambda2_ = Lambda_ * Lambda_;
+  M_ = C_ = Mat::Zero(n_, n_);
+  g_ = f_ = nu_ = q_tilde_ = dq_tilde_ = tmp_ = Vec::Zero(n_);
+  diag_.s = Vec::Zero(n_);
+}
+
+void ComputedTorqueController::reset(double, const VecCRef&, const VecCRef&) { diag_.s.setZero(); }
+
+void ComputedTorqueController::update(double t, const VecCRef& q, const VecCRef& dq,
+                                      const TrajectoryPoint& ref, VecRef tau) {
+  // (26): ν = q̈_d − 2Λ q̃̇ − Λ² q̃,  τ = M(q) ν + C(q, q̇) q̇ + g(q) + f̂(q̇).
+  q_tilde_ = q - ref.q;
+  dq_tilde_ = dq - ref.dq;
+  nu_ = ref.ddq;
+  nu_.noalias() -= 2.0 * (Lambda_ * dq_tilde_);
+  nu_.noalias() -= Lambda2_ * q_tilde_;
+  model_->mass_matrix(q, M_);
+  model_->coriolis_matrix(q, dq, C_);
+  model_->gravity(q, g_);
+  tau.noalias() = M_ * nu_;
+  tau.noalias() += C_ * dq;
+  tau += g_;
+  if (friction_) {
+    friction_->torque(t, dq, f_);
+    tau += friction_scale_ * f_;
+  }
+  saturate(tau, limits_);
+  diag_.s = dq_tilde_;
+  diag_.s.noalias() += Lambda_ * q_tilde_;
+}
+
+// --- lumped composite --------------------------------------------------------------------------
+
+Mat lumped_gain(const CompositeGains& g) {
+  const Eigen::Index p = g.Gamma1.rows(), n = g.Gamma2.rows();
+  Mat G = Mat::Zero(p + 2 * n, p + 2 * n);
+  G.topLeftCorner(p, p) = g.Gamma1;
+  G.block(p, p, n, n) = g.Gamma2;
+  G.bottomRightCorner(n, n) = g.Gamma3;
+  return G;
+}
+
+LumpedCompositeController::LumpedCompositeController(std::shared_ptr<const RobotModel> model,
+                                                     CompositeGains gains, Mat Gamma,
+                                                     CompositeOptions options)
+    : model_(std::move(model)),
+      g_(std::move(gains)),
+      Gamma_(std::move(Gamma)),
+      o_(std::move(options)),
+      filter_(model_, g_.lambda_f, g_.tanh_slope, o_.sample_time) {
+  n_ = model_->num_joints();
+  p_ = model_->num_parameters();
+  m_ = p_ + 2 * n_;
+  require_spd(g_.Lambda, n_, "controller.gains.Lambda");
+  require_spd(g_.K_D, n_, "controller.gains.K_D");
+  require_spd(g_.kappa, n_, "controller.gains.kappa");
+  require_spd(Gamma_, m_, "controller.gains.Gamma (lumped)");
+  if (!(o_.sample_time > 0.0)) throw std::invalid_argument("simulation.sample_time: must be > 0");
+  require_limits(o_.torque_limits, n_);
+  o_.theta0 = or_zero(o_.theta0, p_);
+  o_.fc0 = or_zero(o_.fc0, n_);
+  o_.fv0 = or_zero(o_.fv0, n_);
+  if (o_.theta0.size() != p_ || o_.fc0.size() != n_ || o_.fv0.size() != n_) {
+    throw std::invalid_argument("controller.initial: wrong number of initial estimates");
+  }
+  Gamma_inv_ = Gamma_.inverse();
+  theta_a_ = Vec::Zero(m_);
+  tau_prev_ = Vec::Zero(n_);
+  Y_ = Mat::Zero(n_, p_);
+  Ya_ = Wa_ = kW_ = Mat::Zero(n_, m_);
+  A_ = Mat::Zero(m_, m_);
+  q_tilde_ = dq_tilde_ = dq_r_ = ddq_r_ = tmp_n_ = Vec::Zero(n_);
+  r_ = rhs_ = Vec::Zero(m_);
+  llt_ = Eigen::LLT<Mat>(m_);
+  diag_.s = diag_.e = Vec::Zero(n_);
+  reset(0.0, Vec::Zero(n_), Vec::Zero(n_));
+}
+
+void LumpedCompositeController::reset(double, const VecCRef&, const VecCRef&) {
+  filter_.reset();
+  theta_a_ << o_.theta0, o_.fc0, o_.fv0;
+  diag_.theta = o_.theta0;
+  diag_.fc = o_.fc0;
+  diag_.fv = o_.fv0;
+  diag_.s.setZero();
+  diag_.e.setZero();
+  tau_prev_.setZero();
+}
+
+void LumpedCompositeController::update(double, const VecCRef& q, const VecCRef& dq,
+                                       const TrajectoryPoint& ref, VecRef tau) {
+  const double Ts = o_.sample_time;
+  Vec& s = diag_.s;
+  // Tracking errors (27)–(29).
+  q_tilde_ = q - ref.q;
+  dq_tilde_ = dq - ref.dq;
+  s = dq_tilde_;
+  s.noalias() += g_.Lambda * q_tilde_;
+  dq_r_ = ref.dq;
+  dq_r_.noalias() -= g_.Lambda * q_tilde_;
+  ddq_r_ = ref.ddq;
+  ddq_r_.noalias() -= g_.Lambda * dq_tilde_;
+
+  // Swapping filters; W_a = [W, diag W_C, diag W_v]; e = W_a θ̂_a − y.
+  if (o_.friction_filter_argument == FrictionFilterArgument::kMeasured) {
+    filter_.update(q, dq, dq, tau_prev_);
+  } else {
+    filter_.update(q, dq, dq_r_, tau_prev_);
+  }
+  Wa_.leftCols(p_) = filter_.W();
+  Wa_.rightCols(2 * n_).setZero();
+  for (int i = 0; i < n_; ++i) {
+    Wa_(i, p_ + i) = filter_.W_C()[i];
+    Wa_(i, p_ + n_ + i) = filter_.W_v()[i];
+  }
+  diag_.e = -filter_.y();
+  diag_.e.noalias() += Wa_ * theta_a_;
+
+  // Lumped regressor Y_a = [Y_SL, diag tanh(k q̇_r), diag q̇_r] and the law τ = Y_a θ̂_a − K_D s.
+  if (o_.regressor == RegressorForm::kSlotineLi) {
+    model_->regressor(q, dq, dq_r_, ddq_r_, Y_);
+  } else {
+    model_->regressor(q, dq_r_, dq_r_, ddq_r_, Y_);
+  }
+  Ya_.leftCols(p_) = Y_;
+  Ya_.rightCols(2 * n_).setZero();
+  for (int i = 0; i < n_; ++i) {
+    Ya_(i, p_ + i) = detail::saturating_tanh(g_.tanh_slope * dq_r_[i]);
+    Ya_(i, p_ + n_ + i) = dq_r_[i];
+  }
+  tau.noalias() = Ya_ * theta_a_;
+  tau.noalias() -= g_.K_D * s;
+  saturate(tau, o_.torque_limits);
+  tau_prev_ = tau;
+
+  // One composite update of all p + 2n estimates.
+  r_.noalias() = Ya_.transpose() * s;
+  if (o_.update == UpdateMethod::kImplicit) {
+    // (Γ⁻¹ + T_s W_aᵀ κ W_a) θ̂_a⁺ = Γ⁻¹ θ̂_a − T_s (Y_aᵀ s − W_aᵀ κ y).
+    tmp_n_.noalias() = g_.kappa * filter_.y();
+    r_.noalias() -= Wa_.transpose() * tmp_n_;
+    kW_.noalias() = g_.kappa * Wa_;
+    A_.noalias() = Wa_.transpose() * kW_;
+    A_ *= Ts;
+    A_ += Gamma_inv_;
+    rhs_.noalias() = Gamma_inv_ * theta_a_;
+    rhs_ -= Ts * r_;
+    llt_.compute(A_);
+    llt_.solveInPlace(rhs_);
+    theta_a_ = rhs_;
+  } else {
+    // Forward Euler: θ̂_a⁺ = θ̂_a − T_s Γ (Y_aᵀ s + W_aᵀ κ e).
+    tmp_n_.noalias() = g_.kappa * diag_.e;
+    r_.noalias() += Wa_.transpose() * tmp_n_;
+    theta_a_.noalias() -= Ts * (Gamma_ * r_);
+  }
+  diag_.theta = theta_a_.head(p_);
+  diag_.fc = theta_a_.segment(p_, n_);
+  diag_.fv = theta_a_.tail(n_);
+}
+
+}  // namespace cadapt
