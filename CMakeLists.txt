@@ -51,7 +51,8 @@ target_link_libraries(cadapt PUBLIC Eigen3::Eigen PRIVATE yaml-cpp fmt::fmt cada
 set_target_properties(cadapt PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The command-line program (uses the library like any user).
-add_executable(cadapt_cli apps/cadapt/main.cpp apps/cadapt/figures.cpp apps/cadapt/output.cpp)
+add_executable(cadapt_cli apps/cadapt/main.cpp apps/cadapt/figures.cpp apps/cadapt/output.cpp
+  apps/cadapt/run.cpp apps/cadapt/compare.cpp)
 set_target_properties(cadapt_cli PROPERTIES OUTPUT_NAME cadapt)
 target_link_libraries(cadapt_cli PRIVATE cadapt fmt::fmt CLI11::CLI11 cadapt_warnings)
 target_compile_definitions(cadapt_cli PRIVATE

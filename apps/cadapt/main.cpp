@@ -14,6 +14,8 @@
 #include "cadapt/cadapt.hpp"
 #include "figures.hpp"
 #include "output.hpp"
+#include "compare.hpp"
+#include "run.hpp"
 
 namespace fs = std::filesystem;
 using namespace cadapt;
@@ -94,23 +96,11 @@ int cmd_simulate(const std::string& config_path, const std::vector<std::string>&
                  const std::string& out, bool force, bool no_plots, bool quiet) {
   const Config cfg = load_config(config_path, sets);
   app::OutputDir dir(out, cfg.scenario.name, force);
-  const fs::path stage = dir.staging();
-  {
-    std::ofstream f(stage / "config.yaml");
-    f << to_yaml(cfg);
-  }
-  Metrics m;
-  {
-    CsvLogWriter log((stage / "log.csv").string());
-    m = simulate(cfg, &log, quiet ? ProgressFn{} : terminal_progress("simulating"));
-  }
-  {
-    std::ofstream f(stage / "metrics.json");
-    f << to_json(m);
-  }
-  std::string fig_msg;
-  bool figures_ok = true;
-  if (!no_plots) figures_ok = app::render_figures(stage, m, fig_msg);
+  const app::RunOutput run = app::run_into(cfg, dir.staging(), no_plots,
+                                           quiet ? ProgressFn{} : terminal_progress("simulating"));
+  const Metrics& m = run.metrics;
+  const std::string& fig_msg = run.figures_message;
+  const bool figures_ok = run.figures_ok;
   dir.commit();
 
   if (!quiet) {
@@ -285,6 +275,30 @@ int main(int argc, char** argv) {
   bench->add_flag("--json", json, "Print the figures as JSON");
   bench->add_flag("--quick", quick, "Fewer repetitions and a 10 s simulation (a smoke run)");
 
+  app::CompareOptions copt;
+  std::string controllers_text, frictions_text;
+  auto* cmp = app.add_subcommand(
+      "compare", "Run several controllers on the same scenario (in parallel) and write "
+                 "summary.csv, summary.md, overlay figures and each run's outputs in runs/");
+  cmp->add_option("config", copt.config_path, "YAML configuration (default: built-in)")
+      ->check(CLI::ExistingFile);
+  cmp->add_option("--controllers,-c", controllers_text,
+                  "Comma-separated controller.type values (default: all, the paper's scheme "
+                  "first)");
+  cmp->add_option("--friction,-f", frictions_text,
+                  "Comma-separated friction truth models, one table each (default: the "
+                  "configuration's plant.friction.model)");
+  cmp->add_option("--out,-o", copt.out,
+                  "Output folder (default: a new out/<scenario>-compare/<date-time>/)");
+  cmp->add_option("--set,-s", copt.sets, "Override one configuration key for every run "
+                                         "(repeatable)")
+      ->allow_extra_args(false);
+  cmp->add_option("--jobs,-j", copt.jobs, "Worker threads (default: the number of cores)");
+  cmp->add_flag("--force", copt.force, "Replace the --out folder if it exists and is not empty");
+  cmp->add_flag("--no-plots", copt.no_plots, "Do not render the overlay figures");
+  cmp->add_flag("--run-figures", copt.run_figures, "Also render each run's Figures 4-15");
+  cmp->add_flag("--quiet,-q", copt.quiet, "Print nothing but warnings and errors");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -297,6 +311,25 @@ int main(int argc, char** argv) {
     if (*mdl) return cmd_model(config_path, sets, q_text, dq_text, v_text, a_text);
     if (*cfg) return cmd_config(config_path, sets, keys);
     if (*bench) return cmd_bench(config_path, sets, json, quick);
+    if (*cmp) {
+      auto split = [](const std::string& text) {
+        std::vector<std::string> out;
+        std::size_t pos = 0;
+        while (!text.empty() && pos <= text.size()) {
+          const std::size_t comma = text.find(',', pos);
+          std::string item = text.substr(pos, comma == std::string::npos ? std::string::npos
+                                                                         : comma - pos);
+          if (item.empty()) throw app::UsageError("empty item in '" + text + "'");
+          out.push_back(item);
+          if (comma == std::string::npos) break;
+          pos = comma + 1;
+        }
+        return out;
+      };
+      copt.controllers = split(controllers_text);
+      copt.frictions = split(frictions_text);
+      return app::cmd_compare(copt);
+    }
   } catch (const ConfigError& e) {
     fmt::print(stderr, "cadapt: error: {}\n", e.what());
     return kExitBadInput;

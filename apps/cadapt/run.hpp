@@ -1,0 +1,24 @@
+#pragma once
+// One simulate run written into a folder: the code path shared by `cadapt simulate` and
+// `cadapt compare`.
+
+#include <filesystem>
+#include <string>
+
+#include "cadapt/simulation.hpp"
+
+namespace cadapt::app {
+
+/// What a run into a folder produced.
+struct RunOutput {
+  Metrics metrics;          ///< The run's metrics (also written as metrics.json).
+  bool figures_ok = true;   ///< False if the figures were asked for and could not be rendered.
+  std::string figures_message;  ///< Why not (empty otherwise).
+};
+
+/// Runs `cfg` and writes `dir`/config.yaml, log.csv, metrics.json and, unless `no_plots`,
+/// figures/ (the paper's Figures 4–15). `dir` must exist. Throws on bad settings or I/O errors.
+RunOutput run_into(const Config& cfg, const std::filesystem::path& dir, bool no_plots,
+                   const ProgressFn& progress = {});
+
+}  // namespace cadapt::app
