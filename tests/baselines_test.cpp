@@ -1,0 +1,159 @@
+// Baseline controllers (docs/baselines.md), each on its own ideal case; the lumped composite law
+// against the paper's scheme with equal gains (a structural oracle); and the regression on the
+// paper scenario: the paper's scheme beats slotine_li and pd_gravity on tail RMS error.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "cadapt/baselines.hpp"
+#include "cadapt/simulation.hpp"
+
+namespace cadapt {
+namespace {
+
+// Ideal sensors and no friction: what a law achieves by its own structure.
+std::vector<std::string> ideal(std::vector<std::string> more) {
+  more.insert(more.end(), {"plant.friction.model=none", "sensors.velocity=ideal",
+                           "sensors.quantize=false"});
+  return more;
+}
+
+TEST(ComputedTorque, TrueModelNoFrictionTracksToTheSamplingLimit) {
+  const Metrics m =
+      simulate(parse_config("", ideal({"controller.type=computed_torque", "simulation.duration=20"})));
+  ASSERT_EQ(m.status, "completed");
+  // The only error left is the zero-order hold's: the torque of t_k held over T_s lags q̈_d by
+  // T_s/2, i.e. an acceleration error ≈ T_s/2 · |q⃛_d| ≤ 0.015 rad/s², divided by Λ_ct² = 400.
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_LT(m.max_abs_error[i], 3e-4) << "joint " << i + 1;
+    EXPECT_LT(m.rms_error_tail[i], 1.5e-4) << "joint " << i + 1;
+  }
+  // Always within the 1 mrad band.
+  EXPECT_EQ(m.settle_time[0], 0.0);
+  EXPECT_EQ(m.settle_time[1], 0.0);
+}
+
+TEST(ComputedTorque, ModelErrorCostsTracking) {
+  const Metrics exact = simulate(parse_config("", {"controller.type=computed_torque", "simulation.duration=20"}));
+  const Metrics wrong = simulate(parse_config(
+      "", {"controller.type=computed_torque", "controller.model_error=0.2", "simulation.duration=20"}));
+  ASSERT_EQ(wrong.status, "completed");
+  for (int i = 0; i < 2; ++i) EXPECT_GT(wrong.rms_error_tail[i], 3.0 * exact.rms_error_tail[i]);
+}
+
+TEST(PdGravity, ConvergesToASetPoint) {
+  // c = 0: q_d rises smoothly to b and stays; PD + exact gravity is asymptotically stable there.
+  const Metrics m = simulate(parse_config(
+      "", ideal({"controller.type=pd_gravity", "trajectory.c=[0, 0]", "simulation.duration=20"})));
+  ASSERT_EQ(m.status, "completed");
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_GT(m.max_abs_error[i], 1e-3) << "joint " << i + 1 << ": the start is a real transient";
+    EXPECT_LT(m.max_abs_error_tail[i], 1e-5) << "joint " << i + 1;
+    EXPECT_LT(m.settle_time[i], 10.0) << "joint " << i + 1;
+  }
+}
+
+TEST(SlotineLi, TrackingErrorGoesToZeroWithoutFriction) {
+  const Metrics m = simulate(parse_config("", ideal({"controller.type=slotine_li"})));
+  ASSERT_EQ(m.status, "completed");
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_LT(m.rms_error_tail[i], 2e-4) << "joint " << i + 1;
+    EXPECT_LT(m.rms_error_tail[i], m.rms_error[i] / 50.0) << "joint " << i + 1;
+  }
+}
+
+// With forward Euler, Γ = blockdiag(Γ1, Γ2, Γ3) and the paper's scheme's composite friction
+// terms on, the lumped law and the paper's scheme are the same law: equal torques and
+// estimates at every step of a closed loop (to rounding: the sums are formed in another order).
+// κ = 0.1 I: with κ = I forward Euler with the composite friction terms diverges at t ≈ 3 s
+// (SPEC §6: forward Euler sits at its stability edge with the paper's gains).
+TEST(LumpedComposite, EqualsThePapersSchemeWithEqualGains) {
+  const std::vector<std::string> common{"controller.update=euler",
+                                        "controller.composite_friction_terms=true",
+                                        "controller.gains.kappa=[0.1, 0.1]",
+                                        "simulation.duration=3"};
+  auto with = [&](const char* type) {
+    auto s = common;
+    s.push_back(std::string("controller.type=") + type);
+    return build_scenario(parse_config("", s));
+  };
+  Scenario a = with("composite_friction");
+  Scenario b = with("composite_friction_lumped");
+  ASSERT_EQ(b.controller->type(), "composite_friction_lumped");
+  const int n = 2;
+  TrajectoryPoint ref(n);
+  Vec qa(n), dqa(n), qb(n), dqb(n), ta(n), tb(n);
+  for (Scenario* s : {&a, &b}) {
+    s->plant->reset(Vec::Zero(n), Vec::Zero(n));
+    s->sensors->reset(Vec::Zero(n), Vec::Zero(n));
+    s->controller->reset(0.0, Vec::Zero(n), Vec::Zero(n));
+  }
+  double worst_tau = 0.0, worst_est = 0.0;
+  for (int k = 0; k < 3000; ++k) {
+    const double t = k * 1e-3;
+    a.sensors->measure(a.plant->q(), a.plant->dq(), qa, dqa);
+    b.sensors->measure(b.plant->q(), b.plant->dq(), qb, dqb);
+    a.trajectory->evaluate(t, ref);
+    a.controller->update(t, qa, dqa, ref, ta);
+    b.controller->update(t, qb, dqb, ref, tb);
+    const auto& da = a.controller->diagnostics();
+    const auto& db = b.controller->diagnostics();
+    ASSERT_TRUE(ta.allFinite());
+    worst_tau = std::max(worst_tau, (ta - tb).cwiseAbs().maxCoeff() / (1.0 + ta.cwiseAbs().maxCoeff()));
+    double est = (da.theta - db.theta).cwiseAbs().maxCoeff();
+    est = std::max(est, (da.fc - db.fc).cwiseAbs().maxCoeff());
+    est = std::max(est, (da.fv - db.fv).cwiseAbs().maxCoeff());
+    worst_est = std::max(worst_est, est);
+    a.plant->step(ta, 1e-3, 10);
+    b.plant->step(tb, 1e-3, 10);
+  }
+  EXPECT_LT(worst_tau, 1e-9);
+  EXPECT_LT(worst_est, 1e-9);
+  // And the option matters: without it the paper's scheme is a different law.
+  const Metrics with_terms = simulate(parse_config("", common));
+  const Metrics without = simulate(parse_config(
+      "", {"controller.update=euler", "controller.gains.kappa=[0.1, 0.1]", "simulation.duration=3"}));
+  EXPECT_NE(with_terms.fc_final[0], without.fc_final[0]);
+}
+
+TEST(LumpedComposite, LumpedGainIsBlockDiagonal) {
+  const CompositeGains g = paper_gains();
+  const Mat G = lumped_gain(g);
+  ASSERT_EQ(G.rows(), 8);
+  EXPECT_EQ(G.topLeftCorner(4, 4), g.Gamma1);
+  EXPECT_EQ(G.block(4, 4, 2, 2), g.Gamma2);
+  EXPECT_EQ(G.bottomRightCorner(2, 2), g.Gamma3);
+  EXPECT_EQ(G.topRightCorner(4, 4).cwiseAbs().maxCoeff(), 0.0);
+}
+
+TEST(Baselines, BadGainsAreRejectedNamingTheKey) {
+  const Config c;
+  auto model = build_scenario(c).model;
+  Mat bad = Mat::Identity(2, 2);
+  bad(0, 0) = -1.0;
+  try {
+    PdGravityController(model, bad, Mat::Identity(2, 2), c.robot.torque_limits);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("controller.gains.Kp"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(parse_config("", {"controller.gains.Lambda_ct=[1, -1]"}), ConfigError);
+  EXPECT_THROW(parse_config("", {"controller.model_error=-1"}), ConfigError);
+}
+
+// The paper scenario (friction truth `paper`, 60 s): tail RMS error of each joint. Found on the
+// reference machine (docs/baselines.md): composite_friction 1.34 / 0.80 mrad, slotine_li 13.2 /
+// 16.9 mrad, pd_gravity 18.2 / 30.4 mrad: margins ≥ 9.9x. The test asks for 5x.
+TEST(PaperScenario, PapersSchemeBeatsSlotineLiAndPdGravityOnTailError) {
+  const Metrics paper = simulate(parse_config("", {}));
+  const Metrics sl = simulate(parse_config("", {"controller.type=slotine_li"}));
+  const Metrics pd = simulate(parse_config("", {"controller.type=pd_gravity"}));
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_LT(5.0 * paper.rms_error_tail[i], sl.rms_error_tail[i]) << "joint " << i + 1;
+    EXPECT_LT(5.0 * paper.rms_error_tail[i], pd.rms_error_tail[i]) << "joint " << i + 1;
+  }
+}
+
+}  // namespace
+}  // namespace cadapt
