@@ -41,11 +41,16 @@ void visit_config(Config& c, V& v) {
   v.choice("plant.backend", c.plant.backend, {"analytic"}, "Physics of the simulated plant.");
   v.field("plant.initial_q", c.plant.initial_q, "rad", "Initial joint positions q(0).");
   v.field("plant.initial_dq", c.plant.initial_dq, "rad/s", "Initial joint velocities dq(0).");
-  v.choice("plant.friction.model", c.plant.friction.model, {"none", "paper"}, "Friction truth model of the plant (SPEC 8).");
+  v.choice("plant.friction.model", c.plant.friction.model, {"none", "paper", "stribeck", "lugre"}, "Friction truth model of the plant (SPEC 8).");
   v.field("plant.friction.coulomb_pos", c.plant.friction.coulomb_pos, "N m", "Coulomb level F_C+ for positive velocity.");
   v.field("plant.friction.coulomb_neg", c.plant.friction.coulomb_neg, "N m", "Coulomb level F_C- for negative velocity.");
   v.field("plant.friction.viscous", c.plant.friction.viscous, "N m s/rad", "Viscous coefficient F_v.");
   v.field("plant.friction.tanh_slope", c.plant.friction.tanh_slope, "s/rad", "Slope k_p of tanh(k_p dq) in the truth model.");
+  v.field("plant.friction.static_level", c.plant.friction.static_level, "N m", "stribeck, lugre: static (breakaway) level F_S.");
+  v.field("plant.friction.stribeck_velocity", c.plant.friction.stribeck_velocity, "rad/s", "stribeck, lugre: Stribeck velocity v_s.");
+  v.field("plant.friction.stribeck_exponent", c.plant.friction.stribeck_exponent, "", "stribeck: exponent delta of exp(-|dq/v_s|^delta) (lugre uses 2).");
+  v.field("plant.friction.lugre_sigma0", c.plant.friction.lugre_sigma0, "N m/rad", "lugre: bristle stiffness sigma0 (viscous is sigma2).");
+  v.field("plant.friction.lugre_sigma1", c.plant.friction.lugre_sigma1, "N m s/rad", "lugre: bristle damping sigma1.");
   v.choice("plant.friction.variation.type", c.plant.friction.variation.type, {"none", "drift", "step"}, "Time variation of all friction coefficients.");
   v.field("plant.friction.variation.rate", c.plant.friction.variation.rate, "1/s", "drift: coefficients scale by 1 + rate t.");
   v.field("plant.friction.variation.at", c.plant.friction.variation.at, "s", "step: time of the step.");
@@ -571,6 +576,15 @@ void validate(const Config& c) {
   all_nonnegative(f.coulomb_neg, "plant.friction.coulomb_neg");
   all_nonnegative(f.viscous, "plant.friction.viscous");
   positive(f.tanh_slope, "plant.friction.tanh_slope");
+  size_is(f.static_level, n, "plant.friction.static_level");
+  all_nonnegative(f.static_level, "plant.friction.static_level");
+  size_is(f.stribeck_velocity, n, "plant.friction.stribeck_velocity");
+  all_positive(f.stribeck_velocity, "plant.friction.stribeck_velocity");
+  positive(f.stribeck_exponent, "plant.friction.stribeck_exponent");
+  size_is(f.lugre_sigma0, n, "plant.friction.lugre_sigma0");
+  all_positive(f.lugre_sigma0, "plant.friction.lugre_sigma0");
+  size_is(f.lugre_sigma1, n, "plant.friction.lugre_sigma1");
+  all_nonnegative(f.lugre_sigma1, "plant.friction.lugre_sigma1");
   if (!(f.variation.factor >= 0.0)) {
     throw ConfigError("plant.friction.variation.factor",
                       fmt::format("plant.friction.variation.factor: expected a number >= 0, "

@@ -32,6 +32,7 @@ void SimulatedPlant::reset(const VecCRef& q0, const VecCRef& dq0, double t0) {
   dq_ = dq0;
   t_ = t0;
   tau_applied_.setZero();
+  friction_->reset();
 }
 
 void SimulatedPlant::acceleration(double t, const VecCRef& q, const VecCRef& dq,
@@ -87,6 +88,10 @@ void SimulatedPlant::step_two_link(double dt, int substeps) {
     q2 += (h / 6.0) * (k1q2 + 2.0 * k2q2 + 2.0 * k3q2 + k4q2);
     w1 += (h / 6.0) * (k1v1 + 2.0 * k2v1 + 2.0 * k3v1 + k4v1);
     w2 += (h / 6.0) * (k1v2 + 2.0 * k2v2 + 2.0 * k3v2 + k4v2);
+    // Friction state (LuGre) over the substep at the new velocity; a no-op for static models.
+    v[0] = w1;
+    v[1] = w2;
+    friction.advance(t, v, h);
     t += h;
   }
   q_[0] = q1;
@@ -122,6 +127,7 @@ void SimulatedPlant::step(const VecCRef& tau, double dt, int substeps) {
     acceleration(t_ + h, qs_, vs_, tau_applied_, k4v_);
     q_ += (h / 6.0) * (k1q_ + 2.0 * k2q_ + 2.0 * k3q_ + k4q_);
     dq_ += (h / 6.0) * (k1v_ + 2.0 * k2v_ + 2.0 * k3v_ + k4v_);
+    friction_->advance(t_, dq_, h);  // friction state (LuGre); a no-op for static models
     t_ += h;
   }
 }

@@ -254,9 +254,38 @@ TwoLinkParameters two_link_parameters(const Config& c) {
   return p;
 }
 
-std::shared_ptr<const FrictionModel> make_friction(const Config& c, int n) {
+FrictionVariation make_variation(const Config::Plant::Friction::Variation& v) {
+  FrictionVariation out;
+  out.type = v.type == "drift"  ? FrictionVariation::Type::kDrift
+             : v.type == "step" ? FrictionVariation::Type::kStep
+                                : FrictionVariation::Type::kNone;
+  out.rate = v.rate;
+  out.at = v.at;
+  out.factor = v.factor;
+  return out;
+}
+
+// `static_only`: LuGre is replaced by its steady-state curve (a Stribeck model with δ = 2), for
+// a controller that compensates friction with a static map.
+std::shared_ptr<const FrictionModel> make_friction(const Config& c, int n,
+                                                   bool static_only = false) {
   const auto& f = c.plant.friction;
   if (f.model == "none") return std::make_shared<NoFriction>(n);
+  if (f.model == "stribeck" || f.model == "lugre") {
+    StribeckFrictionParameters p;
+    p.coulomb_pos = f.coulomb_pos;
+    p.coulomb_neg = f.coulomb_neg;
+    p.static_level = f.static_level;
+    p.stribeck_velocity = f.stribeck_velocity;
+    p.viscous = f.viscous;
+    p.exponent = f.model == "lugre" ? 2.0 : f.stribeck_exponent;
+    p.tanh_slope = f.tanh_slope;
+    p.sigma0 = f.lugre_sigma0;
+    p.sigma1 = f.lugre_sigma1;
+    p.variation = make_variation(f.variation);
+    if (f.model == "lugre" && !static_only) return std::make_shared<LuGreFriction>(p);
+    return std::make_shared<StribeckFriction>(p);
+  }
   PaperFrictionParameters p;
   p.coulomb_pos = f.coulomb_pos;
   p.coulomb_neg = f.coulomb_neg;
@@ -294,7 +323,8 @@ std::unique_ptr<Controller> make_controller(const Config& c,
       ct_model = std::make_shared<TwoLinkArm>(p);
     }
     return std::make_unique<ComputedTorqueController>(
-        ct_model, make_friction(c, model->num_joints()), s, cc.gains.Lambda_ct,
+        ct_model, make_friction(c, model->num_joints(), /*static_only=*/true), s,
+        cc.gains.Lambda_ct,
         c.robot.torque_limits);
   }
   CompositeGains g;

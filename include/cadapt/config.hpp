@@ -53,11 +53,16 @@ struct Config {
     Vec initial_q = Vec::Zero(2);      ///< q(0) [rad].
     Vec initial_dq = Vec::Zero(2);     ///< q̇(0) [rad/s].
     struct Friction {
-      std::string model = "paper";  ///< Truth model: none | paper.
+      std::string model = "paper";  ///< Truth model: none | paper | stribeck | lugre.
       Vec coulomb_pos = (Vec(2) << 7.0, 1.7).finished();  ///< F_C+ [N·m].
       Vec coulomb_neg = (Vec(2) << 6.0, 1.4).finished();  ///< F_C− [N·m].
       Vec viscous = (Vec(2) << 2.3, 0.18).finished();     ///< F_v [N·m·s/rad].
       double tanh_slope = 100.0;                          ///< k_p [s/rad].
+      Vec static_level = (Vec(2) << 9.0, 2.2).finished();       ///< F_S (stribeck, lugre) [N·m].
+      Vec stribeck_velocity = (Vec(2) << 0.05, 0.05).finished();  ///< v_s [rad/s].
+      double stribeck_exponent = 2.0;                           ///< δ (stribeck) [-].
+      Vec lugre_sigma0 = (Vec(2) << 1e4, 2e3).finished();       ///< σ0 [N·m/rad].
+      Vec lugre_sigma1 = (Vec(2) << 150.0, 8.0).finished();     ///< σ1 [N·m·s/rad].
       struct Variation {
         std::string type = "none";  ///< none | drift | step.
         double rate = 0.0;          ///< Relative drift per second (drift) [1/s].

@@ -42,6 +42,13 @@ class FrictionModel {
   /// level θ_C (n) [N·m] (for an anisotropic model, the mean of the two directions) and the viscous
   /// coefficient θ_v (n) [N·m·s/rad]. Real-time safe.
   virtual void equivalent_coefficients(double t, VecRef fc, VecRef fv) const = 0;
+  /// Stateful models (LuGre): forgets the internal state (called by SimulatedPlant::reset). The
+  /// state is the plant's integration state kept in the model, hence `const` and one model per
+  /// plant. Default: no state.
+  virtual void reset() const {}
+  /// Stateful models: advances the internal state over [t, t + h] at the joint velocity dq (n)
+  /// [rad/s] (called by SimulatedPlant after each RK4 substep). Real-time safe. Default: no-op.
+  virtual void advance(double /*t*/, const VecCRef& /*dq*/, double /*h*/) const {}
 };
 
 /// No friction: f ≡ 0.
@@ -85,6 +92,60 @@ class PaperFriction final : public FrictionModel {
 
  private:
   PaperFrictionParameters p_;
+};
+
+/// Coefficients of the Stribeck and LuGre models (SPEC §8), one entry per joint. The Coulomb
+/// level is anisotropic as in the paper's model (F_C+ for q̇ > 0, F_C− for q̇ < 0).
+struct StribeckFrictionParameters {
+  Vec coulomb_pos;            ///< F_C+ [N·m] (≥ 0).
+  Vec coulomb_neg;            ///< F_C− [N·m] (≥ 0).
+  Vec static_level;           ///< Static (breakaway) level F_S [N·m] (≥ 0).
+  Vec stribeck_velocity;      ///< Stribeck velocity v_s [rad/s] (> 0).
+  Vec viscous;                ///< F_v (Stribeck) or σ2 (LuGre) [N·m·s/rad] (≥ 0).
+  double exponent = 2.0;      ///< Stribeck exponent δ (> 0; LuGre uses 2).
+  double tanh_slope = 100.0;  ///< k_p of tanh(k_p q̇) (Stribeck) [s/rad] (> 0).
+  Vec sigma0;                 ///< LuGre bristle stiffness σ0 [N·m/rad] (> 0).
+  Vec sigma1;                 ///< LuGre bristle damping σ1 [N·m·s/rad] (≥ 0).
+  FrictionVariation variation;  ///< Scales F_C±, F_S and F_v (or σ2) alike.
+};
+
+/// Static Stribeck friction (Armstrong-Hélouvry):
+/// f_i = (F_Ci(sgn q̇) + (F_Si − F_Ci) e^{−|q̇/v_si|^δ}) tanh(k_p q̇_i) + F_vi q̇_i.
+class StribeckFriction final : public FrictionModel {
+ public:
+  /// Throws std::invalid_argument on inconsistent sizes or non-positive slopes.
+  explicit StribeckFriction(StribeckFrictionParameters params);
+  int num_joints() const override { return static_cast<int>(p_.viscous.size()); }
+  std::string name() const override { return "stribeck"; }
+  void torque(double t, const VecCRef& dq, VecRef f) const override;
+  void equivalent_coefficients(double t, VecRef fc, VecRef fv) const override;
+
+ private:
+  StribeckFrictionParameters p_;
+};
+
+/// LuGre friction: ż = q̇ − σ0 |q̇| z / g(q̇), g(q̇) = F_C(sgn q̇) + (F_S − F_C) e^{−(q̇/v_s)²},
+/// f = σ0 z + σ1 ż + σ2 q̇ (per joint). The bristle state z is held over a plant substep and
+/// advanced by the exact exponential solution at frozen velocity, z⁺ = z e^{−a h} +
+/// q̇ h (1 − e^{−a h})/(a h), a = σ0 |q̇| / g: stable at any step, |z| ≤ max(|z(0)|, F_S/σ0).
+class LuGreFriction final : public FrictionModel {
+ public:
+  /// Throws std::invalid_argument on inconsistent sizes or non-positive σ0, v_s.
+  explicit LuGreFriction(StribeckFrictionParameters params);
+  int num_joints() const override { return static_cast<int>(p_.viscous.size()); }
+  std::string name() const override { return "lugre"; }
+  void torque(double t, const VecCRef& dq, VecRef f) const override;
+  void equivalent_coefficients(double t, VecRef fc, VecRef fv) const override;
+  void reset() const override { z_.setZero(); }
+  void advance(double t, const VecCRef& dq, double h) const override;
+  /// Bristle state z (n) [rad].
+  const Vec& bristle_state() const { return z_; }
+  /// g(q̇) of joint i at time t [N·m]: the steady-state friction level without σ2 q̇.
+  double steady_level(double t, int i, double dq) const;
+
+ private:
+  StribeckFrictionParameters p_;
+  mutable Vec z_;
 };
 
 /// SPEC §9 truth: F_C+ = (7.0, 1.7), F_C− = (6.0, 1.4) N·m, F_v = (2.3, 0.18) N·m·s/rad, k_p = 100.
