@@ -26,11 +26,16 @@ plant:
   initial_q: [0, 0]  # Initial joint positions q(0). [rad]
   initial_dq: [0, 0]  # Initial joint velocities dq(0). [rad/s]
   friction:
-    model: paper  # Friction truth model of the plant (SPEC 8). (none | paper)
+    model: paper  # Friction truth model of the plant (SPEC 8). (none | paper | stribeck | lugre)
     coulomb_pos: [7, 1.7]  # Coulomb level F_C+ for positive velocity. [N m]
     coulomb_neg: [6, 1.4]  # Coulomb level F_C- for negative velocity. [N m]
     viscous: [2.3, 0.18]  # Viscous coefficient F_v. [N m s/rad]
     tanh_slope: 100  # Slope k_p of tanh(k_p dq) in the truth model. [s/rad]
+    static_level: [9, 2.2]  # stribeck, lugre: static (breakaway) level F_S. [N m]
+    stribeck_velocity: [0.05, 0.05]  # stribeck, lugre: Stribeck velocity v_s. [rad/s]
+    stribeck_exponent: 2  # stribeck: exponent delta of exp(-|dq/v_s|^delta) (lugre uses 2).
+    lugre_sigma0: [10000, 2000]  # lugre: bristle stiffness sigma0 (viscous is sigma2). [N m/rad]
+    lugre_sigma1: [150, 8]  # lugre: bristle damping sigma1. [N m s/rad]
     variation:
       type: none  # Time variation of all friction coefficients. (none | drift | step)
       rate: 0  # drift: coefficients scale by 1 + rate t. [1/s]
@@ -44,11 +49,13 @@ sensors:
   velocity_cutoff: 200  # Cut-off of the velocity low-pass. [Hz]
 
 controller:
-  type: composite_friction  # composite_friction: the paper's scheme; composite: without friction estimation; slotine_li: kappa = 0, no friction estimation. (composite_friction | composite | slotine_li)
+  type: composite_friction  # composite_friction: the paper's scheme; composite: without friction estimation; slotine_li: kappa = 0, no friction estimation; pd_gravity, computed_torque, composite_friction_lumped: baselines (docs/baselines.md). (composite_friction | composite | slotine_li | pd_gravity | computed_torque | composite_friction_lumped)
   update: implicit  # Discretization of the composite update law (docs/theory.md). (implicit | euler)
   regressor: slotine_li  # slotine_li: Y(q, dq, dq_r, ddq_r); paper: the literal Y(q, dq_r, ddq_r). (slotine_li | paper)
   friction_filter_argument: measured  # Velocity fed to the friction swapping filters W_C, W_v. (measured | reference)
   tanh_slope: 100  # Slope k of the controller's tanh(k x) regressor. [s/rad]
+  composite_friction_terms: false  # composite_friction: add the composite terms -Gamma2 W_C^T kappa e, -Gamma3 W_v^T kappa e to the friction estimators (SPEC 5 option).
+  model_error: 0  # computed_torque: relative error of its model (masses, inertias and friction scaled by 1 + model_error; 0 = the true model).
   gains:
     Lambda: [3, 3]  # Sliding-surface slope (n x n SPD; a list is a diagonal). [1/s]
     K_D: [100, 10]  # Damping on s (n x n SPD). [N m s/rad]
@@ -57,6 +64,9 @@ controller:
     kappa: [1, 1]  # Weight of the prediction error in the composite law (n x n SPD).
     Gamma2: [48, 18.48]  # Adaptation gain of the Coulomb estimates (n x n SPD).
     Gamma3: [36, 6.15]  # Adaptation gain of the viscous estimates (n x n SPD).
+    Kp: [300, 30]  # pd_gravity: position gain K_p (n x n SPD). [N m/rad]
+    Kv: [100, 10]  # pd_gravity: velocity gain K_v (n x n SPD). [N m s/rad]
+    Lambda_ct: [20, 20]  # computed_torque: error dynamics poles, nu = ddq_d - 2 Lambda_ct de - Lambda_ct^2 e (n x n SPD). [1/s]
   initial:
     theta: [0, 0, 0, 0]  # Initial estimate of theta (p).
     fc: [0, 0]  # Initial Coulomb estimates (n). [N m]

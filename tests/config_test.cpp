@@ -186,7 +186,8 @@ TEST(configKeys, CompleteUniqueAndTyped) {
   EXPECT_EQ(type_of("controller.gains.K_D"), "matrix");
   for (const auto& k : keys) {
     if (k.path == "controller.type") {
-      EXPECT_EQ(k.choices, "composite_friction | composite | slotine_li");
+      EXPECT_EQ(k.choices, "composite_friction | composite | slotine_li | pd_gravity | "
+                           "computed_torque | composite_friction_lumped");
     }
   }
 }
