@@ -25,6 +25,9 @@ plant:
   backend: analytic  # Physics of the simulated plant. (analytic)
   initial_q: [0, 0]  # Initial joint positions q(0). [rad]
   initial_dq: [0, 0]  # Initial joint velocities dq(0). [rad/s]
+  payload:
+    mass: 0  # Payload change: mass added to link 2 at plant.payload.at (the plant's m2 becomes m2 + mass; the controller is not told). 0 = none. [kg]
+    at: 30  # Time of the payload change. [s]
   friction:
     model: paper  # Friction truth model of the plant (SPEC 8). (none | paper | stribeck | lugre)
     coulomb_pos: [7, 1.7]  # Coulomb level F_C+ for positive velocity. [N m]
@@ -73,7 +76,7 @@ controller:
     fv: [0, 0]  # Initial viscous estimates (n). [N m s/rad]
 
 trajectory:
-  type: smooth_multisine  # Desired trajectory; smooth_multisine is the paper's (51). (smooth_multisine)
+  type: smooth_multisine  # Desired trajectory; smooth_multisine is the paper's (51); sine: the same smooth start with c_i sin(w t) alone (not persistently exciting). (smooth_multisine | sine)
   b: [1.0471975511965976, 1.0471975511965976]  # Offset b_i reached after the smooth start. [rad]
   c: [0.2617993877991494, 0.19634954084936207]  # Amplitude c_i of sin(w t) + cos(3 w t) + sin(5 w t). [rad]
   d: [0.3, 0.4]  # Smooth-start rate d_i of 1 - exp(-d t^3). [1/s^3]

@@ -41,6 +41,8 @@ void visit_config(Config& c, V& v) {
   v.choice("plant.backend", c.plant.backend, {"analytic"}, "Physics of the simulated plant.");
   v.field("plant.initial_q", c.plant.initial_q, "rad", "Initial joint positions q(0).");
   v.field("plant.initial_dq", c.plant.initial_dq, "rad/s", "Initial joint velocities dq(0).");
+  v.field("plant.payload.mass", c.plant.payload.mass, "kg", "Payload change: mass added to link 2 at plant.payload.at (the plant's m2 becomes m2 + mass; the controller is not told). 0 = none.");
+  v.field("plant.payload.at", c.plant.payload.at, "s", "Time of the payload change.");
   v.choice("plant.friction.model", c.plant.friction.model, {"none", "paper", "stribeck", "lugre"}, "Friction truth model of the plant (SPEC 8).");
   v.field("plant.friction.coulomb_pos", c.plant.friction.coulomb_pos, "N m", "Coulomb level F_C+ for positive velocity.");
   v.field("plant.friction.coulomb_neg", c.plant.friction.coulomb_neg, "N m", "Coulomb level F_C- for negative velocity.");
@@ -82,7 +84,7 @@ void visit_config(Config& c, V& v) {
   v.field("controller.initial.fc", c.controller.initial.fc, "N m", "Initial Coulomb estimates (n).");
   v.field("controller.initial.fv", c.controller.initial.fv, "N m s/rad", "Initial viscous estimates (n).");
 
-  v.choice("trajectory.type", c.trajectory.type, {"smooth_multisine"}, "Desired trajectory; smooth_multisine is the paper's (51).");
+  v.choice("trajectory.type", c.trajectory.type, {"smooth_multisine", "sine"}, "Desired trajectory; smooth_multisine is the paper's (51); sine: the same smooth start with c_i sin(w t) alone (not persistently exciting).");
   v.field("trajectory.b", c.trajectory.b, "rad", "Offset b_i reached after the smooth start.");
   v.field("trajectory.c", c.trajectory.c, "rad", "Amplitude c_i of sin(w t) + cos(3 w t) + sin(5 w t).");
   v.field("trajectory.d", c.trajectory.d, "1/s^3", "Smooth-start rate d_i of 1 - exp(-d t^3).");
@@ -568,6 +570,14 @@ void validate(const Config& c) {
   all_positive(c.robot.torque_limits, "robot.torque_limits");
   size_is(c.plant.initial_q, n, "plant.initial_q");
   size_is(c.plant.initial_dq, n, "plant.initial_dq");
+  if (!(c.plant.payload.mass >= 0.0) || !(c.robot.m2 + c.plant.payload.mass > 0.0)) {
+    throw ConfigError("plant.payload.mass",
+                      fmt::format("plant.payload.mass: expected a number >= 0, found {}",
+                                  c.plant.payload.mass));
+  }
+  if (!std::isfinite(c.plant.payload.at)) {
+    throw ConfigError("plant.payload.at", "plant.payload.at: expected a finite number");
+  }
   const auto& f = c.plant.friction;
   size_is(f.coulomb_pos, n, "plant.friction.coulomb_pos");
   size_is(f.coulomb_neg, n, "plant.friction.coulomb_neg");

@@ -27,6 +27,14 @@ SimulatedPlant::SimulatedPlant(std::shared_ptr<const RobotModel> model,
   two_link_ = dynamic_cast<const TwoLinkArm*>(model_.get());
 }
 
+void SimulatedPlant::set_model(std::shared_ptr<const RobotModel> model) {
+  if (!model || model->num_joints() != model_->num_joints()) {
+    throw std::invalid_argument("plant: set_model needs a model with the same number of joints");
+  }
+  model_ = std::move(model);
+  two_link_ = dynamic_cast<const TwoLinkArm*>(model_.get());
+}
+
 void SimulatedPlant::reset(const VecCRef& q0, const VecCRef& dq0, double t0) {
   q_ = q0;
   dq_ = dq0;

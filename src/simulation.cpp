@@ -370,9 +370,15 @@ Scenario build_scenario(const Config& config) {
   tp.c = config.trajectory.c;
   tp.d = config.trajectory.d;
   tp.omega = config.trajectory.omega;
+  tp.single_sine = config.trajectory.type == "sine";
   sc.trajectory = std::make_unique<SmoothMultisineTrajectory>(tp);
   sc.controller = make_controller(config, sc.model);
   sc.plant = std::make_unique<SimulatedPlant>(sc.model, sc.friction, config.robot.torque_limits);
+  if (config.plant.payload.mass > 0.0) {
+    TwoLinkParameters pp = two_link_parameters(config);
+    pp.m2 += config.plant.payload.mass;
+    sc.payload_model = std::make_shared<TwoLinkArm>(pp);
+  }
   SensorOptions so;
   so.quantize = config.sensors.quantize;
   so.encoder_counts = config.sensors.encoder_counts;
@@ -400,7 +406,8 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress) {
   const double Ts = cfg.simulation.sample_time;
   const long N = std::lround(cfg.simulation.duration / Ts);
   const double tail_start = cfg.simulation.duration * 2.0 / 3.0;
-  const Vec theta_true = model.parameters();
+  Vec theta_true = model.parameters();
+  bool payload_switched = false;
   const auto* composite = dynamic_cast<const CompositeAdaptiveController*>(&ctrl);
   const Mat& Lambda = cfg.controller.gains.Lambda;
   const Vec& limits = cfg.robot.torque_limits;
@@ -471,7 +478,7 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress) {
     s_true.noalias() += Lambda * err;
     sc.friction->equivalent_coefficients(t, fc_true, fv_true);
     if (composite) {
-      model.mass_matrix(plant.q(), M);
+      plant.model().mass_matrix(plant.q(), M);  // the current truth (payload)
       V = composite->lyapunov(M, s_true, theta_true, fc_true, fv_true);
       if (k == 0) V_initial = V;
       if (k > 0) V_max_inc = std::max(V_max_inc, V - V_prev);
@@ -540,6 +547,13 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress) {
     }
     if (progress && k % 1000 == 0) progress(static_cast<double>(k) / static_cast<double>(N));
 
+    // Payload change: the plant's model switches (the controller is not told); the truth θ*
+    // of V and of the metrics follows it.
+    if (sc.payload_model && !payload_switched && t + 0.5 * Ts >= cfg.plant.payload.at) {
+      plant.set_model(sc.payload_model);
+      theta_true = sc.payload_model->parameters();
+      payload_switched = true;
+    }
     // §6 step 4: the saturated torque is held over [t_k, t_{k+1}).
     if (k < N) plant.step(tau, Ts, cfg.simulation.substeps);
   }

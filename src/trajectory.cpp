@@ -33,9 +33,14 @@ void SmoothMultisineTrajectory::evaluate(double t, TrajectoryPoint& out) const {
     const double s1 = std::sin(w * t), c1 = std::cos(w * t);
     const double s3 = std::sin(3.0 * w * t), c3 = std::cos(3.0 * w * t);
     const double s5 = std::sin(5.0 * w * t), c5 = std::cos(5.0 * w * t);
-    const double psi = s1 + c3 + s5;
-    const double dpsi = w * c1 - 3.0 * w * s3 + 5.0 * w * c5;
-    const double ddpsi = -w * w * s1 - 9.0 * w * w * c3 - 25.0 * w * w * s5;
+    double psi = s1 + c3 + s5;
+    double dpsi = w * c1 - 3.0 * w * s3 + 5.0 * w * c5;
+    double ddpsi = -w * w * s1 - 9.0 * w * w * c3 - 25.0 * w * w * s5;
+    if (p_.single_sine) {  // ψ = sin ωt
+      psi = s1;
+      dpsi = w * c1;
+      ddpsi = -w * w * s1;
+    }
     // q_d = σ (b + c ψ).
     const double r = p_.b[i] + p_.c[i] * psi;
     const double dr = p_.c[i] * dpsi;

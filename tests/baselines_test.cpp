@@ -157,3 +157,60 @@ TEST(PaperScenario, PapersSchemeBeatsSlotineLiAndPdGravityOnTailError) {
 
 }  // namespace
 }  // namespace cadapt
+
+namespace cadapt {
+namespace {
+
+// Payload change (2 kg on link 2 at 30 s, the controller not told): the plant's truth switches
+// (θ* of the metrics follows it), the adaptive scheme re-identifies it, computed torque with the
+// old model loses tracking.
+TEST(Scenarios, PayloadChangeSwitchesThePlantNotTheController) {
+  const std::vector<std::string> pay{"plant.payload.mass=2", "plant.payload.at=30"};
+  auto run = [&](const char* type) {
+    auto s = pay;
+    s.push_back(std::string("controller.type=") + type);
+    return simulate(parse_config("", s));
+  };
+  const Metrics paper = run("composite_friction");
+  const Metrics ct = run("computed_torque");
+  const Metrics ct_before = simulate(parse_config("", {"controller.type=computed_torque"}));
+  ASSERT_EQ(paper.status, "completed");
+  // θ* after the change: m2 = 5 kg.
+  Config c;
+  c.robot.m2 = 5.0;
+  const Vec theta_after = build_scenario(c).model->parameters();
+  for (int j = 0; j < 4; ++j) EXPECT_DOUBLE_EQ(paper.theta_true[j], theta_after[j]);
+  EXPECT_LT(paper.theta_error_norm_final / theta_after.norm(), 0.05);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_LT(paper.rms_error_tail[i], 2e-3) << "joint " << i + 1;
+    EXPECT_GT(ct.rms_error_tail[i], 5.0 * ct_before.rms_error_tail[i]) << "joint " << i + 1;
+  }
+}
+
+// A single slow sine: the trajectory is analytic (q̇_d, q̈_d consistent with q_d) and it is not
+// persistently exciting: the paper's scheme still tracks, but θ̂ stays far from θ*.
+TEST(Scenarios, SingleSineTrajectory) {
+  Config c = parse_config("", {"trajectory.type=sine", "trajectory.omega=[0.5, 0.5]"});
+  Scenario sc = build_scenario(c);
+  TrajectoryPoint a(2), b(2), m(2);
+  const double h = 1e-5;
+  for (double t : {0.5, 3.0, 17.0}) {
+    sc.trajectory->evaluate(t - h, a);
+    sc.trajectory->evaluate(t + h, b);
+    sc.trajectory->evaluate(t, m);
+    const double tq = std::exp(-0.3 * t * t * t);
+    EXPECT_NEAR(m.q[0], (1 - tq) * (c.trajectory.b[0] + c.trajectory.c[0] * std::sin(0.5 * t)), 1e-12);
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_NEAR((b.q[i] - a.q[i]) / (2 * h), m.dq[i], 1e-7);
+      EXPECT_NEAR((b.dq[i] - a.dq[i]) / (2 * h), m.ddq[i], 1e-7);
+    }
+  }
+  const Metrics paper = simulate(c);
+  const Metrics pe = simulate(parse_config("", {}));
+  ASSERT_EQ(paper.status, "completed");
+  EXPECT_LT(paper.rms_error_tail[0], 2e-3);
+  EXPECT_GT(paper.theta_error_norm_final, 5.0 * pe.theta_error_norm_final);
+}
+
+}  // namespace
+}  // namespace cadapt

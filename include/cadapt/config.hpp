@@ -52,6 +52,10 @@ struct Config {
     std::string backend = "analytic";  ///< Physics of the plant (analytic).
     Vec initial_q = Vec::Zero(2);      ///< q(0) [rad].
     Vec initial_dq = Vec::Zero(2);     ///< q̇(0) [rad/s].
+    struct Payload {
+      double mass = 0.0;  ///< Mass added to link 2 at `at` (0: none) [kg].
+      double at = 30.0;   ///< When [s].
+    } payload;
     struct Friction {
       std::string model = "paper";  ///< Truth model: none | paper | stribeck | lugre.
       Vec coulomb_pos = (Vec(2) << 7.0, 1.7).finished();  ///< F_C+ [N·m].
@@ -107,7 +111,7 @@ struct Config {
   } controller;
 
   struct Trajectory {
-    std::string type = "smooth_multisine";  ///< smooth_multisine (the paper's (51)).
+    std::string type = "smooth_multisine";  ///< smooth_multisine (the paper's (51)) | sine.
     Vec b = (Vec(2) << 1.0471975511965976, 1.0471975511965976).finished();  ///< [rad].
     Vec c = (Vec(2) << 0.26179938779914941, 0.19634954084936207).finished();  ///< [rad].
     Vec d = (Vec(2) << 0.3, 0.4).finished();      ///< [s⁻³].

@@ -49,6 +49,9 @@ class SimulatedPlant {
   const Vec& applied_torque() const { return tau_applied_; }
   /// The rigid-body model.
   const RobotModel& model() const { return *model_; }
+  /// Replaces the rigid-body model from now on (e.g. a payload change), same number of joints;
+  /// the state is kept. Not real-time safe. Throws std::invalid_argument on a size mismatch.
+  void set_model(std::shared_ptr<const RobotModel> model);
   /// The friction truth model.
   const FrictionModel& friction() const { return *friction_; }
   /// Actuator torque limits (n) [N·m].

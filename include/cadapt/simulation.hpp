@@ -120,6 +120,9 @@ struct Scenario {
   std::unique_ptr<SimulatedPlant> plant;         ///< The simulated arm.
   std::unique_ptr<JointSensors> sensors;         ///< Encoders and velocity estimation.
   Config config;                                 ///< The configuration it was built from.
+  /// The plant's model after the payload change (null: no change); `simulate` switches the plant
+  /// to it at `config.plant.payload.at` without telling the controller.
+  std::shared_ptr<const RobotModel> payload_model;
 };
 
 /// Builds every object of a run; throws ConfigError / std::invalid_argument on bad settings.

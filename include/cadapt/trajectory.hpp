@@ -35,6 +35,9 @@ struct SmoothMultisineParameters {
   Vec c;      ///< Amplitude c_i of the multisine [rad].
   Vec d;      ///< Smooth-start rate d_i [s⁻³].
   Vec omega;  ///< Base frequency ω_i [rad/s].
+  /// ψ = sin ω t alone instead of sin ωt + cos 3ωt + sin 5ωt (a single sine: not persistently
+  /// exciting for the four parameters of the two-link arm).
+  bool single_sine = false;
 };
 
 /// The paper's trajectory (51):
