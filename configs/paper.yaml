@@ -7,6 +7,7 @@ simulation:
   duration: 60  # Simulated time. [s]
   sample_time: 0.001  # Control period T_s (the paper: 1 ms). [s]
   substeps: 10  # RK4 plant steps per control period (10 = 10 kHz physics).
+  pe_window: 5  # Sliding window of the persistent-excitation report: smallest eigenvalue of the integral of W^T W over it (log column and metric pe_min_eig). [s]
 
 robot:
   model: two_link  # Robot model of the plant and the controller. (two_link)

@@ -26,6 +26,8 @@ void visit_config(Config& c, V& v) {
   v.field("simulation.sample_time", c.simulation.sample_time, "s", "Control period T_s (the paper: 1 ms).");
   v.field("simulation.substeps", c.simulation.substeps, "", "RK4 plant steps per control period (10 = 10 kHz physics).");
 
+  v.field("simulation.pe_window", c.simulation.pe_window, "s", "Sliding window of the persistent-excitation report: smallest eigenvalue of the integral of W^T W over it (log column and metric pe_min_eig).");
+
   v.choice("robot.model", c.robot.model, {"two_link"}, "Robot model of the plant and the controller.");
   v.field("robot.l1", c.robot.l1, "m", "Length of link 1 (the only geometry the controller knows).");
   v.field("robot.l2", c.robot.l2, "m", "Length of link 2 (drawing only).");
@@ -546,6 +548,7 @@ void validate(const Config& c) {
   constexpr Eigen::Index n = 2, p = 4;  // the two-link arm is the only robot model so far
   positive(c.simulation.duration, "simulation.duration");
   positive(c.simulation.sample_time, "simulation.sample_time");
+  positive(c.simulation.pe_window, "simulation.pe_window");
   if (c.simulation.substeps < 1) {
     throw ConfigError("simulation.substeps", fmt::format("simulation.substeps: expected an integer "
                                                          ">= 1, found {}",

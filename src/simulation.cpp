@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 #include <limits>
 #include <stdexcept>
@@ -233,6 +234,7 @@ std::string to_json(const Metrics& m) {
   arr("fv_rel_error", m.fv_rel_error);
   num("V_initial", m.V_initial);
   num("V_final", m.V_final);
+  num("pe_min_eig", m.pe_min_eig);
   s += fmt::format("  \"V_max_increase\": {}\n}}\n", json_number(m.V_max_increase));
   return s;
 }
@@ -457,6 +459,19 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress) {
   add("fc_true", n);
   add("fv_true", n);
   cols.push_back("theta_err_norm");
+  cols.push_back("pe_min_eig");
+  // Persistent-excitation report: S = Σ WᵀW T_s over the last Nw periods (a ring buffer of the
+  // per-period terms), λ_min(S).
+  const SwappingFilter* pe_filter = composite ? &composite->filter() : nullptr;
+  if (const auto* lumped = dynamic_cast<const LumpedCompositeController*>(&ctrl)) {
+    pe_filter = &lumped->filter();
+  }
+  const long Nw = std::max(1L, std::lround(cfg.simulation.pe_window / Ts));
+  std::vector<double> pe_ring(pe_filter ? static_cast<std::size_t>(Nw * p * p) : 0, 0.0);
+  Mat pe_S = Mat::Zero(p, p), pe_term = Mat::Zero(p, p);
+  Eigen::SelfAdjointEigenSolver<Mat> pe_eig(p);
+  double pe_now = std::numeric_limits<double>::quiet_NaN();
+  double pe_min = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> row(cols.size(), 0.0);
   if (sink) sink->begin(cols);
   const int decimation = cfg.log.decimation;
@@ -488,6 +503,20 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress) {
 
     // §6 steps 2–5 happen inside the controller: filters, law, saturation, estimate update.
     ctrl.update(t, q_m, dq_m, ref, tau);
+    if (pe_filter && k < N) {
+      // W of period k (the filter has just been advanced to t_k).
+      const Mat& W = pe_filter->W();
+      pe_term.noalias() = W.transpose() * W;
+      pe_term *= Ts;
+      double* slot = pe_ring.data() + static_cast<std::size_t>((k % Nw) * p * p);
+      Eigen::Map<Mat> old_term(slot, p, p);
+      pe_S += pe_term - old_term;
+      old_term = pe_term;
+      // Logged over [max(0, t − T_w), t]; the metric counts full windows only.
+      pe_eig.compute(pe_S, Eigen::EigenvaluesOnly);
+      pe_now = pe_eig.eigenvalues()[0];
+      if (k + 1 >= Nw) pe_min = std::isnan(pe_min) ? pe_now : std::min(pe_min, pe_now);
+    }
     const bool estimates_finite =
         d.theta.allFinite() && d.fc.allFinite() && d.fv.allFinite() && d.e.allFinite();
     if (!tau.allFinite() || !estimates_finite || !plant.q().allFinite() ||
@@ -543,6 +572,7 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress) {
       put(fc_true, n);
       put(fv_true, n);
       row[c++] = theta_err;
+      row[c++] = pe_now;
       sink->row(row.data(), row.size());
     }
     if (progress && k % 1000 == 0) progress(static_cast<double>(k) / static_cast<double>(N));
@@ -618,6 +648,7 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress) {
   m.V_initial = V_initial;
   m.V_final = V;
   m.V_max_increase = V_max_inc;
+  m.pe_min_eig = pe_min;
   return m;
 }
 

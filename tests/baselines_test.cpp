@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "cadapt/baselines.hpp"
 #include "cadapt/simulation.hpp"
@@ -210,6 +211,33 @@ TEST(Scenarios, SingleSineTrajectory) {
   ASSERT_EQ(paper.status, "completed");
   EXPECT_LT(paper.rms_error_tail[0], 2e-3);
   EXPECT_GT(paper.theta_error_norm_final, 5.0 * pe.theta_error_norm_final);
+}
+
+}  // namespace
+}  // namespace cadapt
+
+namespace cadapt {
+namespace {
+
+// Persistent-excitation report: λ_min of the windowed ∫ WᵀW dt separates the paper's multisine
+// from a slow single sine, is logged, and is null for a controller without a swapping filter.
+TEST(PersistentExcitation, ReportSeparatesExcitingFromNonExcitingMotion) {
+  MemoryLog log;
+  const Metrics multisine = simulate(parse_config("", {"simulation.duration=20"}), &log);
+  const Metrics sine = simulate(parse_config(
+      "", {"simulation.duration=20", "trajectory.type=sine", "trajectory.omega=[0.5, 0.5]"}));
+  const Metrics pd = simulate(parse_config("", {"simulation.duration=5", "controller.type=pd_gravity"}));
+  ASSERT_TRUE(std::isfinite(multisine.pe_min_eig));
+  EXPECT_GT(multisine.pe_min_eig, 50.0 * sine.pe_min_eig);
+  EXPECT_GT(sine.pe_min_eig, 0.0);
+  EXPECT_TRUE(std::isnan(pd.pe_min_eig));
+  // Logged from the start over the window so far; the metric is the minimum over full windows.
+  const auto pe = log.series("pe_min_eig");
+  EXPECT_TRUE(std::isfinite(pe[10]));
+  EXPECT_LT(pe[4000], pe[4999] + 1e-12);
+  double lo = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 4999; k < pe.size(); ++k) lo = std::min(lo, pe[k]);
+  EXPECT_DOUBLE_EQ(lo, multisine.pe_min_eig);
 }
 
 }  // namespace

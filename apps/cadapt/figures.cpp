@@ -1,5 +1,6 @@
 #include "figures.hpp"
 
+#include <cmath>
 #include <cstdlib>
 #include <fmt/format.h>
 #include <fstream>
@@ -74,6 +75,14 @@ std::vector<Figure> paper_figures(const Metrics& m) {
                            "{0} every 5 using \"t\":\"fv_true2\" with lines lw 2 dt 2 lc rgb "
                            "'#ff7f0e' title 'truth, joint 2'",
                            data)});
+  // Persistent-excitation report (not a figure of the paper), for controllers with a filter W.
+  if (std::isfinite(m.pe_min_eig)) {
+    f.push_back({"pe_min_eig", "Persistent excitation: smallest eigenvalue of the windowed integral of WᵀW",
+                 "log₁₀ λ_{min}",
+                 fmt::format("{0} every 5 using \"t\":(log10(column(\"pe_min_eig\"))) with lines "
+                             "lw 1.5 lc rgb '#1f77b4' title 'λ_{{min}}(∫ WᵀW dt over the window)'",
+                             data)});
+  }
   return f;
 }
 

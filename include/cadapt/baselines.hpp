@@ -82,6 +82,8 @@ class LumpedCompositeController final : public Controller {
   void reset(double t0, const VecCRef& q0, const VecCRef& dq0) override;
   void update(double t, const VecCRef& q, const VecCRef& dq, const TrajectoryPoint& ref,
               VecRef tau) override;
+  /// The swapping filter (W, W_C, W_v, y of the last update).
+  const SwappingFilter& filter() const { return filter_; }
   /// The lumped gain Γ.
   const Mat& Gamma() const { return Gamma_; }
 

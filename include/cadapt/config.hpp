@@ -37,6 +37,7 @@ struct Config {
     double duration = 60.0;      ///< Simulated time [s].
     double sample_time = 1e-3;   ///< Control period T_s [s].
     int substeps = 10;           ///< RK4 plant steps per control period.
+    double pe_window = 5.0;      ///< Window of the persistent-excitation report [s].
   } simulation;
 
   struct Robot {

@@ -106,6 +106,10 @@ struct Metrics {
   double V_initial = 0.0;              ///< Lyapunov function (43) at t = 0.
   double V_final = 0.0;                ///< Lyapunov function at the end.
   double V_max_increase = 0.0;         ///< Largest single-period increase of V.
+  /// Persistent excitation: the smallest, over the run, of λ_min(∫ WᵀW dt over the last
+  /// `simulation.pe_window` seconds) (SPEC (19)); NaN for controllers without a swapping filter or
+  /// runs shorter than the window.
+  double pe_min_eig = 0.0;
 };
 
 /// Serializes metrics as a JSON object (NaN written as null).
