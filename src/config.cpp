@@ -27,6 +27,8 @@ void visit_config(Config& c, V& v) {
   v.field("simulation.sample_time", c.simulation.sample_time, "s", "Control period T_s (the paper: 1 ms).");
   v.field("simulation.substeps", c.simulation.substeps, "", "RK4 plant steps per control period (10 = 10 kHz physics).");
 
+  v.field("simulation.pe_window", c.simulation.pe_window, "s", "Sliding window of the persistent-excitation report: smallest eigenvalue of the integral of W^T W over it (log column and metric pe_min_eig).");
+
   v.choice("robot.model", c.robot.model, {"two_link"}, "Robot model of the plant and the controller.");
   v.field("robot.l1", c.robot.l1, "m", "Length of link 1 (the only geometry the controller knows).");
   v.field("robot.l2", c.robot.l2, "m", "Length of link 2 (drawing only).");
@@ -43,11 +45,18 @@ void visit_config(Config& c, V& v) {
   v.field("plant.model_file", c.plant.model_file, "", "mujoco: MJCF file of the plant (2 hinge joints); empty: generated from robot.* (models/two_link.xml).");
   v.field("plant.initial_q", c.plant.initial_q, "rad", "Initial joint positions q(0).");
   v.field("plant.initial_dq", c.plant.initial_dq, "rad/s", "Initial joint velocities dq(0).");
-  v.choice("plant.friction.model", c.plant.friction.model, {"none", "paper"}, "Friction truth model of the plant (SPEC 8).");
+  v.field("plant.payload.mass", c.plant.payload.mass, "kg", "Payload change: mass added to link 2 at plant.payload.at (the plant's m2 becomes m2 + mass; the controller is not told). 0 = none.");
+  v.field("plant.payload.at", c.plant.payload.at, "s", "Time of the payload change.");
+  v.choice("plant.friction.model", c.plant.friction.model, {"none", "paper", "stribeck", "lugre"}, "Friction truth model of the plant (SPEC 8).");
   v.field("plant.friction.coulomb_pos", c.plant.friction.coulomb_pos, "N m", "Coulomb level F_C+ for positive velocity.");
   v.field("plant.friction.coulomb_neg", c.plant.friction.coulomb_neg, "N m", "Coulomb level F_C- for negative velocity.");
   v.field("plant.friction.viscous", c.plant.friction.viscous, "N m s/rad", "Viscous coefficient F_v.");
   v.field("plant.friction.tanh_slope", c.plant.friction.tanh_slope, "s/rad", "Slope k_p of tanh(k_p dq) in the truth model.");
+  v.field("plant.friction.static_level", c.plant.friction.static_level, "N m", "stribeck, lugre: static (breakaway) level F_S.");
+  v.field("plant.friction.stribeck_velocity", c.plant.friction.stribeck_velocity, "rad/s", "stribeck, lugre: Stribeck velocity v_s.");
+  v.field("plant.friction.stribeck_exponent", c.plant.friction.stribeck_exponent, "", "stribeck: exponent delta of exp(-|dq/v_s|^delta) (lugre uses 2).");
+  v.field("plant.friction.lugre_sigma0", c.plant.friction.lugre_sigma0, "N m/rad", "lugre: bristle stiffness sigma0 (viscous is sigma2).");
+  v.field("plant.friction.lugre_sigma1", c.plant.friction.lugre_sigma1, "N m s/rad", "lugre: bristle damping sigma1.");
   v.choice("plant.friction.variation.type", c.plant.friction.variation.type, {"none", "drift", "step"}, "Time variation of all friction coefficients.");
   v.field("plant.friction.variation.rate", c.plant.friction.variation.rate, "1/s", "drift: coefficients scale by 1 + rate t.");
   v.field("plant.friction.variation.at", c.plant.friction.variation.at, "s", "step: time of the step.");
@@ -58,11 +67,13 @@ void visit_config(Config& c, V& v) {
   v.choice("sensors.velocity", c.sensors.velocity, {"filtered", "ideal"}, "filtered: backward difference + first-order low-pass; ideal: true velocity.");
   v.field("sensors.velocity_cutoff", c.sensors.velocity_cutoff, "Hz", "Cut-off of the velocity low-pass.");
 
-  v.choice("controller.type", c.controller.type, {"composite_friction", "composite", "slotine_li"}, "composite_friction: the paper's scheme; composite: without friction estimation; slotine_li: kappa = 0, no friction estimation.");
+  v.choice("controller.type", c.controller.type, {"composite_friction", "composite", "slotine_li", "pd_gravity", "computed_torque", "composite_friction_lumped"}, "composite_friction: the paper's scheme; composite: without friction estimation; slotine_li: kappa = 0, no friction estimation; pd_gravity, computed_torque, composite_friction_lumped: baselines (docs/baselines.md).");
   v.choice("controller.update", c.controller.update, {"implicit", "euler"}, "Discretization of the composite update law (docs/theory.md).");
   v.choice("controller.regressor", c.controller.regressor, {"slotine_li", "paper"}, "slotine_li: Y(q, dq, dq_r, ddq_r); paper: the literal Y(q, dq_r, ddq_r).");
   v.choice("controller.friction_filter_argument", c.controller.friction_filter_argument, {"measured", "reference"}, "Velocity fed to the friction swapping filters W_C, W_v.");
   v.field("controller.tanh_slope", c.controller.tanh_slope, "s/rad", "Slope k of the controller's tanh(k x) regressor.");
+  v.field("controller.composite_friction_terms", c.controller.composite_friction_terms, "", "composite_friction: add the composite terms -Gamma2 W_C^T kappa e, -Gamma3 W_v^T kappa e to the friction estimators (SPEC 5 option).");
+  v.field("controller.model_error", c.controller.model_error, "", "computed_torque: relative error of its model (masses, inertias and friction scaled by 1 + model_error; 0 = the true model).");
   v.field("controller.gains.Lambda", c.controller.gains.Lambda, "1/s", "Sliding-surface slope (n x n SPD; a list is a diagonal).");
   v.field("controller.gains.K_D", c.controller.gains.K_D, "N m s/rad", "Damping on s (n x n SPD).");
   v.field("controller.gains.lambda_f", c.controller.gains.lambda_f, "rad/s", "Bandwidth of the swapping filter lambda_f/(s + lambda_f).");
@@ -77,11 +88,14 @@ void visit_config(Config& c, V& v) {
   v.field("controller.projection.fc_max", c.controller.projection.fc_max, "N m", "Upper bounds of the Coulomb estimates (n).");
   v.field("controller.projection.fv_min", c.controller.projection.fv_min, "N m s/rad", "Lower bounds of the viscous estimates (n).");
   v.field("controller.projection.fv_max", c.controller.projection.fv_max, "N m s/rad", "Upper bounds of the viscous estimates (n).");
+  v.field("controller.gains.Kp", c.controller.gains.Kp, "N m/rad", "pd_gravity: position gain K_p (n x n SPD).");
+  v.field("controller.gains.Kv", c.controller.gains.Kv, "N m s/rad", "pd_gravity: velocity gain K_v (n x n SPD).");
+  v.field("controller.gains.Lambda_ct", c.controller.gains.Lambda_ct, "1/s", "computed_torque: error dynamics poles, nu = ddq_d - 2 Lambda_ct de - Lambda_ct^2 e (n x n SPD).");
   v.field("controller.initial.theta", c.controller.initial.theta, "", "Initial estimate of theta (p).");
   v.field("controller.initial.fc", c.controller.initial.fc, "N m", "Initial Coulomb estimates (n).");
   v.field("controller.initial.fv", c.controller.initial.fv, "N m s/rad", "Initial viscous estimates (n).");
 
-  v.choice("trajectory.type", c.trajectory.type, {"smooth_multisine"}, "Desired trajectory; smooth_multisine is the paper's (51).");
+  v.choice("trajectory.type", c.trajectory.type, {"smooth_multisine", "sine"}, "Desired trajectory; smooth_multisine is the paper's (51); sine: the same smooth start with c_i sin(w t) alone (not persistently exciting).");
   v.field("trajectory.b", c.trajectory.b, "rad", "Offset b_i reached after the smooth start.");
   v.field("trajectory.c", c.trajectory.c, "rad", "Amplitude c_i of sin(w t) + cos(3 w t) + sin(5 w t).");
   v.field("trajectory.d", c.trajectory.d, "1/s^3", "Smooth-start rate d_i of 1 - exp(-d t^3).");
@@ -644,6 +658,7 @@ void validate(const Config& c) {
   constexpr Eigen::Index n = 2, p = 4;  // the two-link arm is the only robot model so far
   positive(c.simulation.duration, "simulation.duration");
   positive(c.simulation.sample_time, "simulation.sample_time");
+  positive(c.simulation.pe_window, "simulation.pe_window");
   if (c.simulation.substeps < 1) {
     throw ConfigError("simulation.substeps", fmt::format("simulation.substeps: expected an integer "
                                                          ">= 1, found {}",
@@ -673,6 +688,14 @@ void validate(const Config& c) {
   }
   size_is(c.plant.initial_q, n, "plant.initial_q");
   size_is(c.plant.initial_dq, n, "plant.initial_dq");
+  if (!(c.plant.payload.mass >= 0.0) || !(c.robot.m2 + c.plant.payload.mass > 0.0)) {
+    throw ConfigError("plant.payload.mass",
+                      fmt::format("plant.payload.mass: expected a number >= 0, found {}",
+                                  c.plant.payload.mass));
+  }
+  if (!std::isfinite(c.plant.payload.at)) {
+    throw ConfigError("plant.payload.at", "plant.payload.at: expected a finite number");
+  }
   const auto& f = c.plant.friction;
   size_is(f.coulomb_pos, n, "plant.friction.coulomb_pos");
   size_is(f.coulomb_neg, n, "plant.friction.coulomb_neg");
@@ -681,6 +704,15 @@ void validate(const Config& c) {
   all_nonnegative(f.coulomb_neg, "plant.friction.coulomb_neg");
   all_nonnegative(f.viscous, "plant.friction.viscous");
   positive(f.tanh_slope, "plant.friction.tanh_slope");
+  size_is(f.static_level, n, "plant.friction.static_level");
+  all_nonnegative(f.static_level, "plant.friction.static_level");
+  size_is(f.stribeck_velocity, n, "plant.friction.stribeck_velocity");
+  all_positive(f.stribeck_velocity, "plant.friction.stribeck_velocity");
+  positive(f.stribeck_exponent, "plant.friction.stribeck_exponent");
+  size_is(f.lugre_sigma0, n, "plant.friction.lugre_sigma0");
+  all_positive(f.lugre_sigma0, "plant.friction.lugre_sigma0");
+  size_is(f.lugre_sigma1, n, "plant.friction.lugre_sigma1");
+  all_nonnegative(f.lugre_sigma1, "plant.friction.lugre_sigma1");
   if (!(f.variation.factor >= 0.0)) {
     throw ConfigError("plant.friction.variation.factor",
                       fmt::format("plant.friction.variation.factor: expected a number >= 0, "
@@ -699,6 +731,14 @@ void validate(const Config& c) {
   spd(g.kappa, n, "controller.gains.kappa");
   spd(g.Gamma2, n, "controller.gains.Gamma2");
   spd(g.Gamma3, n, "controller.gains.Gamma3");
+  spd(g.Kp, n, "controller.gains.Kp");
+  spd(g.Kv, n, "controller.gains.Kv");
+  spd(g.Lambda_ct, n, "controller.gains.Lambda_ct");
+  if (!(c.controller.model_error > -1.0)) {
+    throw ConfigError("controller.model_error",
+                      fmt::format("controller.model_error: expected a number > -1, found {}",
+                                  c.controller.model_error));
+  }
   size_is(c.controller.initial.theta, p, "controller.initial.theta");
   size_is(c.controller.initial.fc, n, "controller.initial.fc");
   size_is(c.controller.initial.fv, n, "controller.initial.fv");

@@ -7,11 +7,13 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 #include <limits>
 #include <stdexcept>
 
 #include "cadapt/mujoco_plant.hpp"
+#include "cadapt/baselines.hpp"
 #include "cadapt/two_link_arm.hpp"
 
 namespace cadapt {
@@ -226,6 +228,7 @@ std::string to_json(const Metrics& m) {
   arr("max_abs_tau", m.max_abs_tau);
   arr("saturation_time", m.saturation_time);
   arr("energy", m.energy);
+  arr("settle_time_1mrad", m.settle_time);
   arr("theta_final", m.theta_final);
   arr("theta_true", m.theta_true);
   arr("theta_rel_error", m.theta_rel_error);
@@ -238,6 +241,7 @@ std::string to_json(const Metrics& m) {
   arr("fv_rel_error", m.fv_rel_error);
   num("V_initial", m.V_initial);
   num("V_final", m.V_final);
+  num("pe_min_eig", m.pe_min_eig);
   s += fmt::format("  \"V_max_increase\": {}\n}}\n", json_number(m.V_max_increase));
   return s;
 }
@@ -259,9 +263,38 @@ TwoLinkParameters two_link_parameters(const Config& c) {
   return p;
 }
 
-std::shared_ptr<const FrictionModel> make_friction(const Config& c, int n) {
+FrictionVariation make_variation(const Config::Plant::Friction::Variation& v) {
+  FrictionVariation out;
+  out.type = v.type == "drift"  ? FrictionVariation::Type::kDrift
+             : v.type == "step" ? FrictionVariation::Type::kStep
+                                : FrictionVariation::Type::kNone;
+  out.rate = v.rate;
+  out.at = v.at;
+  out.factor = v.factor;
+  return out;
+}
+
+// `static_only`: LuGre is replaced by its steady-state curve (a Stribeck model with δ = 2), for
+// a controller that compensates friction with a static map.
+std::shared_ptr<const FrictionModel> make_friction(const Config& c, int n,
+                                                   bool static_only = false) {
   const auto& f = c.plant.friction;
   if (f.model == "none") return std::make_shared<NoFriction>(n);
+  if (f.model == "stribeck" || f.model == "lugre") {
+    StribeckFrictionParameters p;
+    p.coulomb_pos = f.coulomb_pos;
+    p.coulomb_neg = f.coulomb_neg;
+    p.static_level = f.static_level;
+    p.stribeck_velocity = f.stribeck_velocity;
+    p.viscous = f.viscous;
+    p.exponent = f.model == "lugre" ? 2.0 : f.stribeck_exponent;
+    p.tanh_slope = f.tanh_slope;
+    p.sigma0 = f.lugre_sigma0;
+    p.sigma1 = f.lugre_sigma1;
+    p.variation = make_variation(f.variation);
+    if (f.model == "lugre" && !static_only) return std::make_shared<LuGreFriction>(p);
+    return std::make_shared<StribeckFriction>(p);
+  }
   PaperFrictionParameters p;
   p.coulomb_pos = f.coulomb_pos;
   p.coulomb_neg = f.coulomb_neg;
@@ -281,6 +314,28 @@ std::shared_ptr<const FrictionModel> make_friction(const Config& c, int n) {
 std::unique_ptr<Controller> make_controller(const Config& c,
                                             std::shared_ptr<const RobotModel> model) {
   const auto& cc = c.controller;
+  // Baselines (docs/baselines.md).
+  if (cc.type == "pd_gravity") {
+    return std::make_unique<PdGravityController>(std::move(model), cc.gains.Kp, cc.gains.Kv,
+                                                 c.robot.torque_limits);
+  }
+  if (cc.type == "computed_torque") {
+    // The true model and friction, or both scaled by 1 + model_error (masses, inertias).
+    const double s = 1.0 + cc.model_error;
+    std::shared_ptr<const RobotModel> ct_model = model;
+    if (cc.model_error != 0.0) {
+      TwoLinkParameters p = two_link_parameters(c);
+      p.m1 *= s;
+      p.m2 *= s;
+      p.I1 *= s;
+      p.I2 *= s;
+      ct_model = std::make_shared<TwoLinkArm>(p);
+    }
+    return std::make_unique<ComputedTorqueController>(
+        ct_model, make_friction(c, model->num_joints(), /*static_only=*/true), s,
+        cc.gains.Lambda_ct,
+        c.robot.torque_limits);
+  }
   CompositeGains g;
   g.Lambda = cc.gains.Lambda;
   g.K_D = cc.gains.K_D;
@@ -310,6 +365,10 @@ std::unique_ptr<Controller> make_controller(const Config& c,
   o.theta0 = cc.initial.theta;
   o.fc0 = cc.initial.fc;
   o.fv0 = cc.initial.fv;
+  if (cc.type == "composite_friction_lumped") {
+    return std::make_unique<LumpedCompositeController>(std::move(model), g, lumped_gain(g), o);
+  }
+  o.composite_friction_terms = cc.composite_friction_terms;
   return std::make_unique<CompositeAdaptiveController>(std::move(model), g, o);
 }
 
@@ -348,6 +407,7 @@ Scenario build_scenario(const Config& config) {
   tp.c = config.trajectory.c;
   tp.d = config.trajectory.d;
   tp.omega = config.trajectory.omega;
+  tp.single_sine = config.trajectory.type == "sine";
   sc.trajectory = std::make_unique<SmoothMultisineTrajectory>(tp);
   sc.controller = make_controller(config, sc.model);
   if (config.plant.backend == "mujoco") {
@@ -358,6 +418,14 @@ Scenario build_scenario(const Config& config) {
                             : MujocoPlant::from_file(file, sc.friction, config.robot.torque_limits);
   } else {
     sc.plant = std::make_unique<SimulatedPlant>(sc.model, sc.friction, config.robot.torque_limits);
+  }
+  if (config.plant.payload.mass > 0.0) {
+    if (config.plant.backend != "analytic") {
+      throw ConfigError("plant.payload.mass", "plant.payload.mass: a payload change needs plant.backend: analytic (found '" + config.plant.backend + "')");
+    }
+    TwoLinkParameters pp = two_link_parameters(config);
+    pp.m2 += config.plant.payload.mass;
+    sc.payload_model = std::make_shared<TwoLinkArm>(pp);
   }
   SensorOptions so;
   so.quantize = config.sensors.quantize;
@@ -409,7 +477,8 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress,
   const double Ts = cfg.simulation.sample_time;
   const long N = std::lround(cfg.simulation.duration / Ts);
   const double tail_start = cfg.simulation.duration * 2.0 / 3.0;
-  const Vec theta_true = model.parameters();
+  Vec theta_true = model.parameters();
+  bool payload_switched = false;
   const auto* composite = dynamic_cast<const CompositeAdaptiveController*>(&ctrl);
   const Mat& Lambda = cfg.controller.gains.Lambda;
   const Vec& limits = cfg.robot.torque_limits;
@@ -436,6 +505,9 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress,
       max_e_tail = Vec::Zero(n), sum_tau2 = Vec::Zero(n), max_tau = Vec::Zero(n),
       sat = Vec::Zero(n), energy = Vec::Zero(n);
   long count_tail = 0, steps_done = 0;
+  // Last period with |q̃_i| >= 1 mrad (−1: never), for the time to the 1 mrad band.
+  constexpr double kBand = 1e-3;
+  std::vector<long> last_out(static_cast<std::size_t>(n), -1);
   std::string stop_reason;
   double stop_time = std::numeric_limits<double>::quiet_NaN();
   double V_prev = std::numeric_limits<double>::quiet_NaN(), V_initial = 0.0, V = 0.0,
@@ -462,6 +534,19 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress,
   add("fc_true", n);
   add("fv_true", n);
   cols.push_back("theta_err_norm");
+  cols.push_back("pe_min_eig");
+  // Persistent-excitation report: S = Σ WᵀW T_s over the last Nw periods (a ring buffer of the
+  // per-period terms), λ_min(S).
+  const SwappingFilter* pe_filter = composite ? &composite->filter() : nullptr;
+  if (const auto* lumped = dynamic_cast<const LumpedCompositeController*>(&ctrl)) {
+    pe_filter = &lumped->filter();
+  }
+  const long Nw = std::max(1L, std::lround(cfg.simulation.pe_window / Ts));
+  std::vector<double> pe_ring(pe_filter ? static_cast<std::size_t>(Nw * p * p) : 0, 0.0);
+  Mat pe_S = Mat::Zero(p, p), pe_term = Mat::Zero(p, p);
+  Eigen::SelfAdjointEigenSolver<Mat> pe_eig(p);
+  double pe_now = std::numeric_limits<double>::quiet_NaN();
+  double pe_min = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> row(cols.size(), 0.0);
   if (sink) sink->begin(cols);
   const int decimation = cfg.log.decimation;
@@ -491,7 +576,8 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress,
     s_true.noalias() += Lambda * err;
     sc.friction->equivalent_coefficients(t, fc_true, fv_true);
     if (composite) {
-      model.mass_matrix(plant.q(), M);
+      // The current truth: the payload model once the payload is on.
+      (payload_switched ? *sc.payload_model : model).mass_matrix(plant.q(), M);
       V = composite->lyapunov(M, s_true, theta_true, fc_true, fv_true);
       if (k == 0) V_initial = V;
       if (k > 0) V_max_inc = std::max(V_max_inc, V - V_prev);
@@ -509,6 +595,20 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress,
     // What really reaches the joints (an injected actuator fault may remove a joint's torque).
     tau_applied = tau;
     faults.apply_actuators(t, tau_applied);
+    if (pe_filter && k < N) {
+      // W of period k (the filter has just been advanced to t_k).
+      const Mat& W = pe_filter->W();
+      pe_term.noalias() = W.transpose() * W;
+      pe_term *= Ts;
+      double* slot = pe_ring.data() + static_cast<std::size_t>((k % Nw) * p * p);
+      Eigen::Map<Mat> old_term(slot, p, p);
+      pe_S += pe_term - old_term;
+      old_term = pe_term;
+      // Logged over [max(0, t − T_w), t]; the metric counts full windows only.
+      pe_eig.compute(pe_S, Eigen::EigenvaluesOnly);
+      pe_now = pe_eig.eigenvalues()[0];
+      if (k + 1 >= Nw) pe_min = std::isnan(pe_min) ? pe_now : std::min(pe_min, pe_now);
+    }
     const bool estimates_finite =
         d.theta.allFinite() && d.fc.allFinite() && d.fv.allFinite() && d.e.allFinite();
     if (!plant.q().allFinite() || !plant.dq().allFinite() ||
@@ -536,6 +636,7 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress,
         max_tau[i] = std::max(max_tau[i], std::abs(tau_applied[i]));
         if (std::abs(tau_applied[i]) >= limits[i] * (1.0 - 1e-12)) sat[i] += Ts;
         energy[i] += std::abs(tau_applied[i] * plant.dq()[i]) * Ts;
+        if (std::abs(err[i]) >= kBand) last_out[static_cast<std::size_t>(i)] = k;
       }
       if (t >= tail_start) ++count_tail;
       ++steps_done;
@@ -563,6 +664,7 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress,
       put(fc_true, n);
       put(fv_true, n);
       row[c++] = theta_err;
+      row[c++] = pe_now;
       sink->row(row.data(), row.size());
     }
     if (progress && k % 1000 == 0) progress(static_cast<double>(k) / static_cast<double>(N));
@@ -579,6 +681,13 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress,
       break;
     }
 
+    // Payload change: the plant's model switches (the controller is not told); the truth θ*
+    // of V and of the metrics follows it.
+    if (sc.payload_model && !payload_switched && t + 0.5 * Ts >= cfg.plant.payload.at) {
+      static_cast<SimulatedPlant&>(plant).set_model(sc.payload_model);  // analytic only (build_scenario)
+      theta_true = sc.payload_model->parameters();
+      payload_switched = true;
+    }
     // §6 step 4: the saturated torque is held over [t_k, t_{k+1}).
     if (k < N) plant.step(tau_applied, Ts, cfg.simulation.substeps);
   }
@@ -617,6 +726,14 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress,
   m.max_abs_tau = vec(max_tau);
   m.saturation_time = vec(sat);
   m.energy = vec(energy);
+  // The first sample time after which |q̃_i| stays below the band to the end; NaN if the last
+  // period is out of it or the run stopped.
+  for (int i = 0; i < n; ++i) {
+    const long lo = last_out[static_cast<std::size_t>(i)];
+    m.settle_time.push_back(!stop_reason.empty() || lo >= steps_done - 1
+                                ? std::numeric_limits<double>::quiet_NaN()
+                                : static_cast<double>(lo + 1) * Ts);
+  }
   m.theta_true = vec(theta_true);
   auto rel = [](const Vec& est, const Vec& truth) {
     std::vector<double> r(static_cast<std::size_t>(est.size()));
@@ -644,6 +761,7 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress,
   m.V_initial = V_initial;
   m.V_final = V;
   m.V_max_increase = V_max_inc;
+  m.pe_min_eig = pe_min;
   return m;
 }
 

@@ -37,6 +37,7 @@ struct Config {
     double duration = 60.0;      ///< Simulated time [s].
     double sample_time = 1e-3;   ///< Control period T_s [s].
     int substeps = 10;           ///< RK4 plant steps per control period.
+    double pe_window = 5.0;      ///< Window of the persistent-excitation report [s].
   } simulation;
 
   struct Robot {
@@ -53,12 +54,21 @@ struct Config {
     std::string model_file;            ///< mujoco: MJCF of the plant; empty: generated from robot.
     Vec initial_q = Vec::Zero(2);      ///< q(0) [rad].
     Vec initial_dq = Vec::Zero(2);     ///< q̇(0) [rad/s].
+    struct Payload {
+      double mass = 0.0;  ///< Mass added to link 2 at `at` (0: none) [kg].
+      double at = 30.0;   ///< When [s].
+    } payload;
     struct Friction {
-      std::string model = "paper";  ///< Truth model: none | paper.
+      std::string model = "paper";  ///< Truth model: none | paper | stribeck | lugre.
       Vec coulomb_pos = (Vec(2) << 7.0, 1.7).finished();  ///< F_C+ [N·m].
       Vec coulomb_neg = (Vec(2) << 6.0, 1.4).finished();  ///< F_C− [N·m].
       Vec viscous = (Vec(2) << 2.3, 0.18).finished();     ///< F_v [N·m·s/rad].
       double tanh_slope = 100.0;                          ///< k_p [s/rad].
+      Vec static_level = (Vec(2) << 9.0, 2.2).finished();       ///< F_S (stribeck, lugre) [N·m].
+      Vec stribeck_velocity = (Vec(2) << 0.05, 0.05).finished();  ///< v_s [rad/s].
+      double stribeck_exponent = 2.0;                           ///< δ (stribeck) [-].
+      Vec lugre_sigma0 = (Vec(2) << 1e4, 2e3).finished();       ///< σ0 [N·m/rad].
+      Vec lugre_sigma1 = (Vec(2) << 150.0, 8.0).finished();     ///< σ1 [N·m·s/rad].
       struct Variation {
         std::string type = "none";  ///< none | drift | step.
         double rate = 0.0;          ///< Relative drift per second (drift) [1/s].
@@ -76,11 +86,13 @@ struct Config {
   } sensors;
 
   struct Controller {
-    std::string type = "composite_friction";  ///< composite_friction | composite | slotine_li.
+    std::string type = "composite_friction";  ///< composite_friction | composite | slotine_li | pd_gravity | computed_torque | composite_friction_lumped.
     std::string update = "implicit";          ///< implicit | euler.
     std::string regressor = "slotine_li";     ///< slotine_li | paper.
     std::string friction_filter_argument = "measured";  ///< measured | reference.
     double tanh_slope = 100.0;                ///< k of the controller's tanh(k x) [s/rad].
+    bool composite_friction_terms = false;    ///< Add -Gamma2 W_C^T kappa e (and v) to (41)-(42).
+    double model_error = 0.0;                 ///< computed_torque: relative error of its model.
     struct Gains {
       Mat Lambda = Eigen::Vector2d(3.0, 3.0).asDiagonal();
       Mat K_D = Eigen::Vector2d(100.0, 10.0).asDiagonal();
@@ -89,6 +101,9 @@ struct Config {
       Mat kappa = Mat::Identity(2, 2);
       Mat Gamma2 = Eigen::Vector2d(48.0, 18.48).asDiagonal();
       Mat Gamma3 = Eigen::Vector2d(36.0, 6.15).asDiagonal();
+      Mat Kp = Eigen::Vector2d(300.0, 30.0).asDiagonal();     ///< pd_gravity [N m/rad].
+      Mat Kv = Eigen::Vector2d(100.0, 10.0).asDiagonal();     ///< pd_gravity [N m s/rad].
+      Mat Lambda_ct = Eigen::Vector2d(20.0, 20.0).asDiagonal(); ///< computed_torque [1/s].
     } gains;
     struct Projection {
       bool enabled = false;  ///< Box projection of every estimate (SPEC §5 option).
@@ -104,7 +119,7 @@ struct Config {
   } controller;
 
   struct Trajectory {
-    std::string type = "smooth_multisine";  ///< smooth_multisine (the paper's (51)).
+    std::string type = "smooth_multisine";  ///< smooth_multisine (the paper's (51)) | sine.
     Vec b = (Vec(2) << 1.0471975511965976, 1.0471975511965976).finished();  ///< [rad].
     Vec c = (Vec(2) << 0.26179938779914941, 0.19634954084936207).finished();  ///< [rad].
     Vec d = (Vec(2) << 0.3, 0.4).finished();      ///< [s⁻³].

@@ -97,6 +97,9 @@ struct Metrics {
   std::vector<double> max_abs_tau;     ///< max |τ| [N·m].
   std::vector<double> saturation_time; ///< Time spent at the torque limit [s].
   std::vector<double> energy;          ///< ∫ |τ_i q̇_i| dt [J].
+  /// Time to the 1 mrad band: the first sample time after which |q̃_i| < 1 mrad to the end [s]
+  /// (NaN if the error is outside the band at the last period or the run stopped).
+  std::vector<double> settle_time;
   std::vector<double> theta_final;     ///< θ̂ at the end (empty if not estimated).
   std::vector<double> theta_true;      ///< θ* of the plant.
   std::vector<double> theta_rel_error; ///< (θ̂ − θ*)/θ* at the end.
@@ -110,6 +113,10 @@ struct Metrics {
   double V_initial = 0.0;              ///< Lyapunov function (43) at t = 0.
   double V_final = 0.0;                ///< Lyapunov function at the end.
   double V_max_increase = 0.0;         ///< Largest single-period increase of V.
+  /// Persistent excitation: the smallest, over the run, of λ_min(∫ WᵀW dt over the last
+  /// `simulation.pe_window` seconds) (SPEC (19)); NaN for controllers without a swapping filter or
+  /// runs shorter than the window.
+  double pe_min_eig = 0.0;
 };
 
 /// Serializes metrics as a JSON object (NaN written as null).
@@ -126,6 +133,9 @@ struct Scenario {
   std::unique_ptr<SafetySupervisor> supervisor;  ///< Between controller and actuators.
   std::unique_ptr<FaultInjector> faults;         ///< Injected sensor and actuator faults.
   Config config;                                 ///< The configuration it was built from.
+  /// The plant's model after the payload change (null: no change); `simulate` switches the plant
+  /// to it at `config.plant.payload.at` without telling the controller.
+  std::shared_ptr<const RobotModel> payload_model;
 };
 
 /// The supervisor limits of `config.safety` (used by simulate and by `cadapt run` alike).
