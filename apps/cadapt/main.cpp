@@ -205,14 +205,14 @@ int cmd_bench(const std::string& config_path, const std::vector<std::string>& se
   }
   fmt::print("cadapt bench: {}, T_s = {:g} ms, {} RK4 substeps (medians)\n", r.controller,
              r.sample_time_s * 1e3, o.config.simulation.substeps);
-  fmt::print("  control_step_ns      {:10.1f}   ({} batches, {} steps; {:.2f} % of the period)\n",
+  fmt::print("  control_step_ns      {:10.1f}   ({} batches, {} steps; {:.3g} % of the period)\n",
              r.control_step_ns, r.repetitions, r.control_steps, 100.0 * r.control_period_share);
   fmt::print("  plant_substep_ns     {:10.1f}   ({} batches, {} substeps)\n", r.plant_substep_ns,
              r.repetitions, r.plant_substeps);
   fmt::print("  sim_realtime_factor  {:10.0f}   ({:g} s simulated in {:.1f} ms, log.csv {}, {} runs)\n",
              r.sim_realtime_factor, r.sim_duration_s, r.sim_wall_s * 1e3,
              r.log_to_csv ? "on" : "off", r.sim_runs);
-  fmt::print("  control_period_share {:10.4f}\n", r.control_period_share);
+  fmt::print("  control_period_share {:10.3g}\n", r.control_period_share);
   return kExitOk;
 }
 

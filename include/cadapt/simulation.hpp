@@ -29,7 +29,9 @@ class LogSink {
   virtual void end() {}
 };
 
-/// Streams rows to a CSV file through a fixed buffer (memory does not grow with the run).
+/// Streams rows to a CSV file through a fixed buffer (memory does not grow with the run). Numbers
+/// are written with 10 significant digits, byte for byte as printf's "%.10g" (tests/
+/// simulation_test.cpp checks it against fmt); `row` allocates nothing.
 class CsvLogWriter final : public LogSink {
  public:
   /// Opens `path` for writing; throws std::runtime_error naming the path if it cannot.

@@ -98,8 +98,8 @@ class TwoLinkArm final : public RobotModel {
   }
 
   // Fixed-size regressors from precomputed sines and cosines, for callers that evaluate several
-  // of them at one q (the controller's fast path): the virtual methods above call these, so the
-  // entries are bit-identical. Velocities [rad/s], accelerations [rad/s²]. Real-time safe.
+  // of them at one q (the controller's fast path): they share their kernels with the virtual
+  // methods above, so the entries are bit-identical. Velocities [rad/s], accelerations [rad/s²]. Real-time safe.
 
   /// Y_SL(q, q̇, v, a) (SPEC §3.1): Y_SL θ* = M a + C(q, q̇) v + g.
   void regressor(const TwoLinkTrig& tr, const double dq[2], const double v[2], const double a[2],
