@@ -7,6 +7,8 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <unistd.h>
+
 #include <cstdio>
 #include <fstream>
 #include <limits>
@@ -142,7 +144,9 @@ TEST(CsvLogWriter, WritesTenSignificantDigitsExactlyAsPrintfG) {
     values.push_back(i % 2 ? v : -v);
     if (i % 50 == 0) values.push_back(std::round(v * 1e4) / 1e4);  // short decimals
   }
-  const std::string path = testing::TempDir() + "cadapt_csv_format_test.csv";
+  // A name of its own: several builds of the suite may run on one machine at once.
+  const std::string path =
+      testing::TempDir() + "cadapt_csv_format_test_" + std::to_string(::getpid()) + ".csv";
   {
     CsvLogWriter log(path);
     log.begin({"x"});
