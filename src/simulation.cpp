@@ -604,10 +604,16 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress,
       Eigen::Map<Mat> old_term(slot, p, p);
       pe_S += pe_term - old_term;
       old_term = pe_term;
-      // Logged over [max(0, t − T_w), t]; the metric counts full windows only.
-      pe_eig.compute(pe_S, Eigen::EigenvaluesOnly);
-      pe_now = pe_eig.eigenvalues()[0];
-      if (k + 1 >= Nw) pe_min = std::isnan(pe_min) ? pe_now : std::min(pe_min, pe_now);
+      // Logged over [max(0, t − T_w), t]; the metric counts full windows only. The window sum is
+      // kept every period; its smallest eigenvalue is evaluated every kPeStride periods (10 ms at
+      // 1 kHz, far finer than any window of interest) and held in between — the eigensolver
+      // would otherwise be a third of the run time.
+      constexpr long kPeStride = 10;
+      if (k % kPeStride == 0 || k + 1 == Nw || k + 1 == N) {
+        pe_eig.compute(pe_S, Eigen::EigenvaluesOnly);
+        pe_now = pe_eig.eigenvalues()[0];
+        if (k + 1 >= Nw) pe_min = std::isnan(pe_min) ? pe_now : std::min(pe_min, pe_now);
+      }
     }
     const bool estimates_finite =
         d.theta.allFinite() && d.fc.allFinite() && d.fv.allFinite() && d.e.allFinite();
