@@ -13,6 +13,9 @@ function(cadapt_test name)
   target_compile_definitions(${name} PRIVATE
     CADAPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CADAPT_CLI="$<TARGET_FILE:cadapt_cli>")
+  if(CADAPT_SANITIZE)  # the sanitizers own malloc: tests/alloc_counter.hpp stands down
+    target_compile_definitions(${name} PRIVATE CADAPT_SANITIZED=1)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
@@ -25,10 +28,7 @@ cadapt_test(swapping_filter_test)
 cadapt_test(controller_test)
 cadapt_test(lyapunov_test)
 cadapt_test(simulation_test)
-if(NOT CADAPT_SANITIZE)
-  # Counts allocations by interposing malloc, which the sanitizers' own allocator forbids.
-  cadapt_test(realtime_test)
-endif()
+cadapt_test(realtime_test)
 cadapt_test(config_test)
 cadapt_test(cli_test)
 add_dependencies(cli_test cadapt_cli)

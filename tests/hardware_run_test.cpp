@@ -12,39 +12,9 @@
 
 #include "cadapt/hardware.hpp"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
+#include "alloc_counter.hpp"
 
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* __libc_memalign(std::size_t, std::size_t);
-void* malloc(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, size);
-}
-void* memalign(std::size_t alignment, std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_memalign(alignment, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) { return memalign(alignment, size); }
-int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
-  void* p = memalign(alignment, size);
-  if (!p) return ENOMEM;
-  *out = p;
-  return 0;
-}
-}
+using cadapt::test::g_allocations;
 
 namespace cadapt {
 namespace {
@@ -119,7 +89,9 @@ TEST(RunOnHardware, NoAllocationInsideThePeriodAndTheOfflineResult) {
   TwinHardware hw(*twin.plant, cfg);
   CountingSink sink;
   const HardwareRunResult r = run_on_hardware(sc, hw, options(cfg), &sink);
-  EXPECT_EQ(hw.allocations(), 0) << "allocations inside the periods";
+  if (test::alloc_counting_available()) {
+    EXPECT_EQ(hw.allocations(), 0) << "allocations inside the periods";
+  }
   EXPECT_EQ(r.metrics.status, "completed");
   EXPECT_EQ(r.timing.periods, 1001);
   EXPECT_EQ(sink.rows, 1001);

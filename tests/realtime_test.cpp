@@ -1,10 +1,8 @@
 // Real-time claims as tests: the control step and the plant step allocate nothing (the
 // two-link fast paths and the generic paths), and neither does writing a log row.
 //
-// Every heap allocation of the process is counted by interposing the C allocator (malloc,
-// calloc, realloc, posix_memalign, aligned_alloc, memalign) over glibc's: Eigen allocates with
-// malloc directly and operator new ends in malloc, so nothing escapes. The counter must not move
-// across 10⁴ control + plant steps.
+// Every heap allocation of the process is counted (tests/alloc_counter.hpp interposes the C
+// allocator over glibc's); the counter must not move across 10⁴ control + plant steps.
 
 #include <gtest/gtest.h>
 
@@ -22,42 +20,9 @@
 #include "cadapt/two_link_arm.hpp"
 #include "opaque_arm.hpp"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
+#include "alloc_counter.hpp"
 
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* __libc_memalign(std::size_t, std::size_t);
-
-void* malloc(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, size);
-}
-void* memalign(std::size_t alignment, std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_memalign(alignment, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) {
-  return memalign(alignment, size);
-}
-int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
-  void* p = memalign(alignment, size);
-  if (!p) return ENOMEM;
-  *out = p;
-  return 0;
-}
-}
+using cadapt::test::g_allocations;
 
 namespace cadapt {
 namespace {
@@ -65,6 +30,7 @@ namespace {
 class NoAllocation : public ::testing::TestWithParam<std::vector<std::string>> {};
 
 TEST_P(NoAllocation, ControlAndPlantSteps) {
+  if (!test::alloc_counting_available()) GTEST_SKIP() << "allocation counting is off under the sanitizers";
   Scenario sc = build_scenario(parse_config("", GetParam()));
   const int n = sc.model->num_joints();
   TrajectoryPoint ref(n);
@@ -97,6 +63,7 @@ TEST_P(NoAllocation, ControlAndPlantSteps) {
 // allocation-free too: plant RK4 with the virtual M, C, g and an LLT solve; the controller with
 // dynamic-size Eigen.
 TEST(NoAllocationGenericPath, ControlAndPlantSteps) {
+  if (!test::alloc_counting_available()) GTEST_SKIP() << "allocation counting is off under the sanitizers";
   const Config cfg;
   auto model = std::make_shared<test::OpaqueArm>();
   std::unique_ptr<Controller> ctrl = make_controller(cfg, model);
@@ -121,6 +88,7 @@ TEST(NoAllocationGenericPath, ControlAndPlantSteps) {
 // The MuJoCo plant's step (in a build with MuJoCo): mj_step works in mjData's preallocated
 // arena, the friction and the clipping in workspace sized at construction.
 TEST(NoAllocationMujoco, PlantSteps) {
+  if (!test::alloc_counting_available()) GTEST_SKIP() << "allocation counting is off under the sanitizers";
   if (!mujoco_available()) GTEST_SKIP() << "this build of cadapt has no MuJoCo";
   const Config cfg;
   MujocoPlant plant(mjcf_two_link(), std::make_shared<PaperFriction>(paper_friction_parameters()),
@@ -140,6 +108,7 @@ TEST(NoAllocationMujoco, PlantSteps) {
 // Logging streams through the writer's fixed buffer: a row (including the values formatted by
 // fmt's fallback: NaN, infinities, tiny and huge magnitudes) allocates nothing.
 TEST(NoAllocationLog, CsvRows) {
+  if (!test::alloc_counting_available()) GTEST_SKIP() << "allocation counting is off under the sanitizers";
   CsvLogWriter log("/dev/null");
   log.begin({"a", "b", "c", "d", "e", "f"});
   using limits = std::numeric_limits<double>;
