@@ -143,7 +143,7 @@ LumpedCompositeController::LumpedCompositeController(std::shared_ptr<const Robot
   A_ = Mat::Zero(m_, m_);
   q_tilde_ = dq_tilde_ = dq_r_ = ddq_r_ = tmp_n_ = Vec::Zero(n_);
   r_ = rhs_ = Vec::Zero(m_);
-  llt_ = Eigen::LLT<Mat>(m_);
+  llt_.compute(Mat::Identity(m_, m_));  // sizes the factor once (and sets its status)
   diag_.s = diag_.e = Vec::Zero(n_);
   reset(0.0, Vec::Zero(n_), Vec::Zero(n_));
 }

@@ -89,7 +89,7 @@ CompositeAdaptiveController::CompositeAdaptiveController(std::shared_ptr<const R
   q_tilde_ = dq_tilde_ = dq_r_ = ddq_r_ = yc_ = yv_ = tmp_n_ = tmp_n2_ = Vec::Zero(n_);
   r_p_ = rhs_p_ = lyap_p_ = lyap_p2_ = Vec::Zero(p_);
   lyap_n_ = lyap_n2_ = Vec::Zero(n_);
-  llt_ = Eigen::LLT<Mat>(p_);
+  llt_.compute(Mat::Identity(p_, p_));  // sizes the factor once (and sets its status)
   diag_.s = diag_.e = Vec::Zero(n_);
   diag_.theta = o_.theta0;
   diag_.fc = o_.fc0;

@@ -23,7 +23,7 @@ SimulatedPlant::SimulatedPlant(std::shared_ptr<const RobotModel> model,
   q_ = dq_ = tau_applied_ = g_ = f_ = rhs_ = Vec::Zero(n);
   k1q_ = k1v_ = k2q_ = k2v_ = k3q_ = k3v_ = k4q_ = k4v_ = qs_ = vs_ = Vec::Zero(n);
   M_ = C_ = Mat::Zero(n, n);
-  llt_ = Eigen::LLT<Mat>(n);
+  llt_.compute(Mat::Identity(n, n));  // sizes the factor once (and sets its status)
   two_link_ = dynamic_cast<const TwoLinkArm*>(model_.get());
 }
 
