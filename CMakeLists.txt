@@ -55,6 +55,7 @@ add_library(cadapt
   src/udp_protocol.cpp
   src/hardware_udp.cpp
   src/hardware_run.cpp
+  src/run_metrics.cpp
   src/comedi_interface.cpp)
 add_library(cadapt::cadapt ALIAS cadapt)
 target_include_directories(cadapt PUBLIC

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "cadapt/hardware.hpp"
+#include "run_metrics.hpp"
 
 namespace cadapt {
 
@@ -45,24 +46,13 @@ HardwareRunResult run_on_hardware(Scenario& sc, HardwareInterface& hw,
   TrajectoryPoint ref(n);
   const ControllerDiagnostics& d = ctrl.diagnostics();
   Vec theta_k = d.theta, fc_k = d.fc, fv_k = d.fv;
-  Vec sum_e2 = Vec::Zero(n), max_e = Vec::Zero(n), sum_e2_tail = Vec::Zero(n),
-      max_e_tail = Vec::Zero(n), sum_tau2 = Vec::Zero(n), max_tau = Vec::Zero(n),
-      sat = Vec::Zero(n), energy = Vec::Zero(n);
-  long count_tail = 0, steps_done = 0, missed_run = 0;
-  double V = 0.0, V_prev = 0.0, V_initial = 0.0, V_max_inc = 0.0, stop_time = 0.0;
+  detail::MetricsAccumulator acc(n, limits, Ts, tail_start);
+  long missed_run = 0;
+  double stop_time = 0.0;
+  double V = std::numeric_limits<double>::quiet_NaN();  // logged NaN without a Lyapunov function
 
-  // Log columns: simulate's.
-  std::vector<std::string> cols{"t"};
-  auto add = [&](const char* base, int count) {
-    for (int i = 1; i <= count; ++i) cols.push_back(fmt::format("{}{}", base, i));
-  };
-  for (const char* b : {"q", "qd", "dq", "dqd", "qm", "dqm", "tau"}) add(b, n);
-  add("theta", p);
-  for (const char* b : {"fc", "fv", "s", "e"}) add(b, n);
-  cols.push_back("V");
-  add("fc_true", n);
-  add("fv_true", n);
-  cols.push_back("theta_err_norm");
+  // Log columns: simulate's, without its PE report.
+  const std::vector<std::string> cols = detail::log_columns(n, p);
   std::vector<double> row(cols.size(), 0.0);
   LogRing ring(std::max<std::size_t>(o.log_ring_rows, 16), cols.size());
   std::unique_ptr<LogWriterThread> writer;
@@ -114,9 +104,7 @@ HardwareRunResult run_on_hardware(Scenario& sc, HardwareInterface& hw,
     if (composite) {
       model.mass_matrix(q_hw, M);
       V = composite->lyapunov(M, s_true, theta_true, fc_true, fv_true);
-      if (k == 0) V_initial = V;
-      if (k > 0) V_max_inc = std::max(V_max_inc, V - V_prev);
-      V_prev = V;
+      acc.add_lyapunov(k, V);
     }
     const double theta_err = theta_k.size() ? (theta_k - theta_true).norm() : 0.0;
 
@@ -125,45 +113,11 @@ HardwareRunResult run_on_hardware(Scenario& sc, HardwareInterface& hw,
     sup.check(t, q_m, dq_m, ref.q, d, tau);
     hw.write(tau);
 
-    if (k < N) {
-      for (int i = 0; i < n; ++i) {
-        const double e2 = err[i] * err[i];
-        sum_e2[i] += e2;
-        max_e[i] = std::max(max_e[i], std::abs(err[i]));
-        if (t >= tail_start) {
-          sum_e2_tail[i] += e2;
-          max_e_tail[i] = std::max(max_e_tail[i], std::abs(err[i]));
-        }
-        sum_tau2[i] += tau[i] * tau[i];
-        max_tau[i] = std::max(max_tau[i], std::abs(tau[i]));
-        if (std::abs(tau[i]) >= limits[i] * (1.0 - 1e-12)) sat[i] += Ts;
-        energy[i] += std::abs(tau[i] * dq_best[i]) * Ts;
-      }
-      if (t >= tail_start) ++count_tail;
-      ++steps_done;
-    }
+    if (k < N) acc.add(k, t, err, tau, dq_best);
     if (writer && k % decimation == 0) {
-      std::size_t c = 0;
-      row[c++] = t;
-      auto put = [&](const Vec& v, int count) {
-        for (int i = 0; i < count; ++i) row[c++] = v.size() ? v[i] : 0.0;
-      };
-      put(q_hw, n);
-      put(ref.q, n);
-      put(dq_best, n);
-      put(ref.dq, n);
-      put(q_m, n);
-      put(dq_m, n);
-      put(tau, n);
-      put(theta_k, p);
-      put(fc_k, n);
-      put(fv_k, n);
-      put(d.s, n);
-      put(d.e, n);
-      row[c++] = composite ? V : std::numeric_limits<double>::quiet_NaN();
-      put(fc_true, n);
-      put(fv_true, n);
-      row[c++] = theta_err;
+      const detail::LogRowValues v{t, q_hw, ref, dq_best, q_m, dq_m, tau, theta_k, fc_k, fv_k,
+                                   d, V, fc_true, fv_true, theta_err};
+      detail::fill_log_row(v, n, p, row.data());
       ring.push(row.data());
     }
     if (sup.tripped()) {
@@ -189,8 +143,6 @@ HardwareRunResult run_on_hardware(Scenario& sc, HardwareInterface& hw,
   m.joints = n;
   m.parameters = p;
   m.duration = o.duration;
-  m.tail_start = tail_start;
-  m.steps = steps_done;
   if (sup.tripped()) {
     m.status = "stopped";
     m.stop_reason = std::string(to_string(sup.event().reason));
@@ -208,44 +160,9 @@ HardwareRunResult run_on_hardware(Scenario& sc, HardwareInterface& hw,
   } else {
     m.stop_time = std::numeric_limits<double>::quiet_NaN();
   }
-  auto vec = [](const Vec& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
-  const double inv_n = steps_done > 0 ? 1.0 / static_cast<double>(steps_done) : 0.0;
-  const double inv_tail = count_tail > 0 ? 1.0 / static_cast<double>(count_tail)
-                                         : std::numeric_limits<double>::quiet_NaN();
-  m.rms_error = vec((sum_e2 * inv_n).cwiseSqrt());
-  m.max_abs_error = vec(max_e);
-  m.rms_error_tail = vec((sum_e2_tail * inv_tail).cwiseSqrt());
-  m.max_abs_error_tail = vec(count_tail > 0 ? max_e_tail : Vec(max_e_tail * inv_tail));
-  m.rms_tau = vec((sum_tau2 * inv_n).cwiseSqrt());
-  m.max_abs_tau = vec(max_tau);
-  m.saturation_time = vec(sat);
-  m.energy = vec(energy);
-  m.theta_true = vec(theta_true);
-  auto rel = [](const Vec& est, const Vec& truth) {
-    std::vector<double> r(static_cast<std::size_t>(est.size()));
-    for (Eigen::Index i = 0; i < est.size(); ++i) {
-      r[static_cast<std::size_t>(i)] = truth[i] != 0.0 ? (est[i] - truth[i]) / truth[i]
-                                                       : std::numeric_limits<double>::quiet_NaN();
-    }
-    return r;
-  };
-  if (theta_k.size()) {
-    m.theta_final = vec(theta_k);
-    m.theta_rel_error = rel(theta_k, theta_true);
-    m.theta_error_norm_final = (theta_k - theta_true).norm();
-  }
+  acc.finish(sup.tripped(), m);
   sc.friction->equivalent_coefficients(sup.tripped() ? stop_time : o.duration, fc_true, fv_true);
-  m.fc_true = vec(fc_true);
-  m.fv_true = vec(fv_true);
-  if (fc_k.size()) {
-    m.fc_final = vec(fc_k);
-    m.fv_final = vec(fv_k);
-    m.fc_rel_error = rel(fc_k, fc_true);
-    m.fv_rel_error = rel(fv_k, fv_true);
-  }
-  m.V_initial = V_initial;
-  m.V_final = V;
-  m.V_max_increase = V_max_inc;
+  detail::fill_estimate_metrics(theta_k, theta_true, fc_k, fv_k, fc_true, fv_true, m);
   return res;
 }
 

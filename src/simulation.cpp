@@ -15,6 +15,7 @@
 #include "cadapt/mujoco_plant.hpp"
 #include "cadapt/baselines.hpp"
 #include "cadapt/two_link_arm.hpp"
+#include "run_metrics.hpp"
 
 namespace cadapt {
 
@@ -501,39 +502,13 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress,
   Mat M = Mat::Zero(n, n);
   const ControllerDiagnostics& d0 = ctrl.diagnostics();
   Vec theta_k = d0.theta, fc_k = d0.fc, fv_k = d0.fv;  // estimates in force during period k
-  Vec sum_e2 = Vec::Zero(n), max_e = Vec::Zero(n), sum_e2_tail = Vec::Zero(n),
-      max_e_tail = Vec::Zero(n), sum_tau2 = Vec::Zero(n), max_tau = Vec::Zero(n),
-      sat = Vec::Zero(n), energy = Vec::Zero(n);
-  long count_tail = 0, steps_done = 0;
-  // Last period with |q̃_i| >= 1 mrad (−1: never), for the time to the 1 mrad band.
-  constexpr double kBand = 1e-3;
-  std::vector<long> last_out(static_cast<std::size_t>(n), -1);
+  detail::MetricsAccumulator acc(n, limits, Ts, tail_start);
   std::string stop_reason;
   double stop_time = std::numeric_limits<double>::quiet_NaN();
-  double V_prev = std::numeric_limits<double>::quiet_NaN(), V_initial = 0.0, V = 0.0,
-         V_max_inc = 0.0;
+  double V = std::numeric_limits<double>::quiet_NaN();  // logged NaN without a Lyapunov function
 
-  // Log columns.
-  std::vector<std::string> cols{"t"};
-  auto add = [&](const char* base, int count) {
-    for (int i = 1; i <= count; ++i) cols.push_back(fmt::format("{}{}", base, i));
-  };
-  add("q", n);
-  add("qd", n);
-  add("dq", n);
-  add("dqd", n);
-  add("qm", n);
-  add("dqm", n);
-  add("tau", n);
-  add("theta", p);
-  add("fc", n);
-  add("fv", n);
-  add("s", n);
-  add("e", n);
-  cols.push_back("V");
-  add("fc_true", n);
-  add("fv_true", n);
-  cols.push_back("theta_err_norm");
+  // Log columns: those of run_on_hardware, and the PE report.
+  std::vector<std::string> cols = detail::log_columns(n, p);
   cols.push_back("pe_min_eig");
   // Persistent-excitation report: S = Σ WᵀW T_s over the last Nw periods (a ring buffer of the
   // per-period terms), λ_min(S).
@@ -579,9 +554,7 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress,
       // The current truth: the payload model once the payload is on.
       (payload_switched ? *sc.payload_model : model).mass_matrix(plant.q(), M);
       V = composite->lyapunov(M, s_true, theta_true, fc_true, fv_true);
-      if (k == 0) V_initial = V;
-      if (k > 0) V_max_inc = std::max(V_max_inc, V - V_prev);
-      V_prev = V;
+      acc.add_lyapunov(k, V);
     }
     const double theta_err = theta_k.size() ? (theta_k - theta_true).norm() : 0.0;
 
@@ -629,47 +602,12 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress,
     }
 
     // Metrics over every period (the log may be decimated).
-    if (k < N) {
-      for (int i = 0; i < n; ++i) {
-        const double e2 = err[i] * err[i];
-        sum_e2[i] += e2;
-        max_e[i] = std::max(max_e[i], std::abs(err[i]));
-        if (t >= tail_start) {
-          sum_e2_tail[i] += e2;
-          max_e_tail[i] = std::max(max_e_tail[i], std::abs(err[i]));
-        }
-        sum_tau2[i] += tau_applied[i] * tau_applied[i];
-        max_tau[i] = std::max(max_tau[i], std::abs(tau_applied[i]));
-        if (std::abs(tau_applied[i]) >= limits[i] * (1.0 - 1e-12)) sat[i] += Ts;
-        energy[i] += std::abs(tau_applied[i] * plant.dq()[i]) * Ts;
-        if (std::abs(err[i]) >= kBand) last_out[static_cast<std::size_t>(i)] = k;
-      }
-      if (t >= tail_start) ++count_tail;
-      ++steps_done;
-    }
+    if (k < N) acc.add(k, t, err, tau_applied, plant.dq());
 
     if (sink && k % decimation == 0) {
-      std::size_t c = 0;
-      row[c++] = t;
-      auto put = [&](const Vec& v, int count) {
-        for (int i = 0; i < count; ++i) row[c++] = v.size() ? v[i] : 0.0;
-      };
-      put(plant.q(), n);
-      put(ref.q, n);
-      put(plant.dq(), n);
-      put(ref.dq, n);
-      put(q_m, n);
-      put(dq_m, n);
-      put(tau_applied, n);
-      put(theta_k, p);
-      put(fc_k, n);
-      put(fv_k, n);
-      put(d.s, n);
-      put(d.e, n);
-      row[c++] = composite ? V : std::numeric_limits<double>::quiet_NaN();
-      put(fc_true, n);
-      put(fv_true, n);
-      row[c++] = theta_err;
+      const detail::LogRowValues v{t, plant.q(), ref, plant.dq(), q_m, dq_m, tau_applied,
+                                   theta_k, fc_k, fv_k, d, V, fc_true, fv_true, theta_err};
+      std::size_t c = detail::fill_log_row(v, n, p, row.data());
       row[c++] = pe_now;
       sink->row(row.data(), row.size());
     }
@@ -705,8 +643,6 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress,
   m.joints = n;
   m.parameters = p;
   m.duration = cfg.simulation.duration;
-  m.tail_start = tail_start;
-  m.steps = steps_done;
   m.status = stop_reason.empty() ? "completed" : "stopped";
   m.stop_reason = stop_reason;
   m.stop_time = stop_time;
@@ -719,54 +655,10 @@ Metrics simulate(Scenario& sc, LogSink* sink, const ProgressFn& progress,
   } else {
     m.safety_time = std::numeric_limits<double>::quiet_NaN();
   }
-  auto vec = [](const Vec& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
-  const double inv_n = steps_done > 0 ? 1.0 / static_cast<double>(steps_done) : 0.0;
-  // A run stopped before the tail has no tail statistics (NaN, written as null).
-  const double inv_tail = count_tail > 0 ? 1.0 / static_cast<double>(count_tail)
-                                         : std::numeric_limits<double>::quiet_NaN();
-  m.rms_error = vec((sum_e2 * inv_n).cwiseSqrt());
-  m.max_abs_error = vec(max_e);
-  m.rms_error_tail = vec((sum_e2_tail * inv_tail).cwiseSqrt());
-  m.max_abs_error_tail = vec(count_tail > 0 ? max_e_tail : Vec(max_e_tail * inv_tail));
-  m.rms_tau = vec((sum_tau2 * inv_n).cwiseSqrt());
-  m.max_abs_tau = vec(max_tau);
-  m.saturation_time = vec(sat);
-  m.energy = vec(energy);
-  // The first sample time after which |q̃_i| stays below the band to the end; NaN if the last
-  // period is out of it or the run stopped.
-  for (int i = 0; i < n; ++i) {
-    const long lo = last_out[static_cast<std::size_t>(i)];
-    m.settle_time.push_back(!stop_reason.empty() || lo >= steps_done - 1
-                                ? std::numeric_limits<double>::quiet_NaN()
-                                : static_cast<double>(lo + 1) * Ts);
-  }
-  m.theta_true = vec(theta_true);
-  auto rel = [](const Vec& est, const Vec& truth) {
-    std::vector<double> r(static_cast<std::size_t>(est.size()));
-    for (Eigen::Index i = 0; i < est.size(); ++i) {
-      r[static_cast<std::size_t>(i)] = truth[i] != 0.0 ? (est[i] - truth[i]) / truth[i]
-                                                       : std::numeric_limits<double>::quiet_NaN();
-    }
-    return r;
-  };
-  if (theta_k.size()) {
-    m.theta_final = vec(theta_k);
-    m.theta_rel_error = rel(theta_k, theta_true);
-    m.theta_error_norm_final = (theta_k - theta_true).norm();
-  }
+  acc.finish(!stop_reason.empty(), m);
   const double t_end = stop_reason.empty() ? static_cast<double>(N) * Ts : stop_time;
   sc.friction->equivalent_coefficients(t_end, fc_true, fv_true);
-  m.fc_true = vec(fc_true);
-  m.fv_true = vec(fv_true);
-  if (fc_k.size()) {
-    m.fc_final = vec(fc_k);
-    m.fv_final = vec(fv_k);
-    m.fc_rel_error = rel(fc_k, fc_true);
-    m.fv_rel_error = rel(fv_k, fv_true);
-  }
-  m.V_initial = V_initial;
-  m.V_final = V;
-  m.V_max_increase = V_max_inc;
+  detail::fill_estimate_metrics(theta_k, theta_true, fc_k, fv_k, fc_true, fv_true, m);
   m.pe_min_eig = pe_min;
   return m;
 }

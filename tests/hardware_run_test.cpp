@@ -100,6 +100,11 @@ TEST(RunOnHardware, NoAllocationInsideThePeriodAndTheOfflineResult) {
   const Metrics offline = simulate(cfg);
   EXPECT_EQ(r.metrics.rms_error, offline.rms_error);  // the same loop, bit for bit
   EXPECT_EQ(r.metrics.theta_final, offline.theta_final);
+  EXPECT_EQ(r.metrics.max_abs_tau, offline.max_abs_tau);
+  EXPECT_EQ(r.metrics.energy, offline.energy);
+  EXPECT_EQ(r.metrics.V_max_increase, offline.V_max_increase);
+  EXPECT_EQ(r.metrics.settle_time.size(), offline.settle_time.size());
+  EXPECT_TRUE(std::isnan(r.metrics.pe_min_eig));  // the PE report is simulate's only
 }
 
 TEST(RunOnHardware, AFaultWritesTheSafeTorqueInTheSamePeriodAndStops) {

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -118,7 +119,7 @@ struct Metrics {
   /// Persistent excitation: the smallest, over the run, of λ_min(∫ WᵀW dt over the last
   /// `simulation.pe_window` seconds) (SPEC (19)); NaN for controllers without a swapping filter or
   /// runs shorter than the window.
-  double pe_min_eig = 0.0;
+  double pe_min_eig = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Serializes metrics as a JSON object (NaN written as null).
