@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "fast_tanh.hpp"
+#include "law_steps.hpp"
 
 namespace cadapt {
 
@@ -164,21 +165,10 @@ void LumpedCompositeController::update(double, const VecCRef& q, const VecCRef& 
   const double Ts = o_.sample_time;
   Vec& s = diag_.s;
   // Tracking errors (27)–(29).
-  q_tilde_ = q - ref.q;
-  dq_tilde_ = dq - ref.dq;
-  s = dq_tilde_;
-  s.noalias() += g_.Lambda * q_tilde_;
-  dq_r_ = ref.dq;
-  dq_r_.noalias() -= g_.Lambda * q_tilde_;
-  ddq_r_ = ref.ddq;
-  ddq_r_.noalias() -= g_.Lambda * dq_tilde_;
+  detail::sliding_variables(q, dq, ref, g_.Lambda, q_tilde_, dq_tilde_, s, dq_r_, ddq_r_);
 
   // Swapping filters; W_a = [W, diag W_C, diag W_v]; e = W_a θ̂_a − y.
-  if (o_.friction_filter_argument == FrictionFilterArgument::kMeasured) {
-    filter_.update(q, dq, dq, tau_prev_);
-  } else {
-    filter_.update(q, dq, dq_r_, tau_prev_);
-  }
+  detail::advance_filters(filter_, o_.friction_filter_argument, q, dq, dq_r_, tau_prev_);
   Wa_.leftCols(p_) = filter_.W();
   Wa_.rightCols(2 * n_).setZero();
   for (int i = 0; i < n_; ++i) {
@@ -189,11 +179,7 @@ void LumpedCompositeController::update(double, const VecCRef& q, const VecCRef& 
   diag_.e.noalias() += Wa_ * theta_a_;
 
   // Lumped regressor Y_a = [Y_SL, diag tanh(k q̇_r), diag q̇_r] and the law τ = Y_a θ̂_a − K_D s.
-  if (o_.regressor == RegressorForm::kSlotineLi) {
-    model_->regressor(q, dq, dq_r_, ddq_r_, Y_);
-  } else {
-    model_->regressor(q, dq_r_, dq_r_, ddq_r_, Y_);
-  }
+  detail::feedforward_regressor(*model_, o_.regressor, q, dq, dq_r_, ddq_r_, Y_);
   Ya_.leftCols(p_) = Y_;
   Ya_.rightCols(2 * n_).setZero();
   for (int i = 0; i < n_; ++i) {

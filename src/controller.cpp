@@ -8,6 +8,7 @@
 
 #include "cadapt/two_link_arm.hpp"
 #include "fast_tanh.hpp"
+#include "law_steps.hpp"
 
 namespace cadapt {
 
@@ -128,21 +129,10 @@ void CompositeAdaptiveController::update(double /*t*/, const VecCRef& q, const V
   Vec& s = diag_.s;
 
   // Tracking errors (27)–(29): q̃, s, q̇_r, q̈_r (needed first when the friction filters take q̇_r).
-  q_tilde_ = q - ref.q;
-  dq_tilde_ = dq - ref.dq;
-  s = dq_tilde_;
-  s.noalias() += g_.Lambda * q_tilde_;
-  dq_r_ = ref.dq;
-  dq_r_.noalias() -= g_.Lambda * q_tilde_;
-  ddq_r_ = ref.ddq;
-  ddq_r_.noalias() -= g_.Lambda * dq_tilde_;
+  detail::sliding_variables(q, dq, ref, g_.Lambda, q_tilde_, dq_tilde_, s, dq_r_, ddq_r_);
 
   // Step 2: advance the swapping filters to t_k (W, W_C, W_v, y).
-  if (o_.friction_filter_argument == FrictionFilterArgument::kMeasured) {
-    filter_.update(q, dq, dq, tau_prev_);
-  } else {
-    filter_.update(q, dq, dq_r_, tau_prev_);
-  }
+  detail::advance_filters(filter_, o_.friction_filter_argument, q, dq, dq_r_, tau_prev_);
   const Mat& W = filter_.W();
   // Prediction error (15): e = W θ̂ + W_C θ̂_C + W_v θ̂_v − y.
   tmp_n2_ = filter_.W_C().cwiseProduct(fc) + filter_.W_v().cwiseProduct(fv) - filter_.y();
@@ -150,11 +140,7 @@ void CompositeAdaptiveController::update(double /*t*/, const VecCRef& q, const V
   diag_.e.noalias() += W * theta;
 
   // Step 3: control law (40) with the estimated feed-forward.
-  if (o_.regressor == RegressorForm::kSlotineLi) {
-    model_->regressor(q, dq, dq_r_, ddq_r_, Y_);
-  } else {
-    model_->regressor(q, dq_r_, dq_r_, ddq_r_, Y_);
-  }
+  detail::feedforward_regressor(*model_, o_.regressor, q, dq, dq_r_, ddq_r_, Y_);
   for (int i = 0; i < n_; ++i) yc_[i] = detail::saturating_tanh(k * dq_r_[i]);
   yv_ = dq_r_;
   tau.noalias() = Y_ * theta;

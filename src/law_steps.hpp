@@ -1,0 +1,50 @@
+#pragma once
+// Internal (not installed): the steps of SPEC §6 that the paper's law (controller.cpp) and the
+// lumped baseline (baselines.cpp) share, written once.
+
+#include "cadapt/controller.hpp"
+#include "cadapt/robot_model.hpp"
+#include "cadapt/swapping_filter.hpp"
+#include "cadapt/trajectory.hpp"
+
+namespace cadapt::detail {
+
+/// Tracking errors (27)–(29): q̃ = q − q_d, q̃̇ = q̇ − q̇_d, s = q̃̇ + Λ q̃, q̇_r = q̇_d − Λ q̃,
+/// q̈_r = q̈_d − Λ q̃̇. Outputs are preallocated; does not allocate.
+inline void sliding_variables(const VecCRef& q, const VecCRef& dq, const TrajectoryPoint& ref,
+                              const Mat& Lambda, Vec& q_tilde, Vec& dq_tilde, Vec& s, Vec& dq_r,
+                              Vec& ddq_r) {
+  q_tilde = q - ref.q;
+  dq_tilde = dq - ref.dq;
+  s = dq_tilde;
+  s.noalias() += Lambda * q_tilde;
+  dq_r = ref.dq;
+  dq_r.noalias() -= Lambda * q_tilde;
+  ddq_r = ref.ddq;
+  ddq_r.noalias() -= Lambda * dq_tilde;
+}
+
+/// §6 step 2: advances the swapping filters to t_k with the torque of the last period; the
+/// friction filters take the measured q̇ or q̇_r (`friction_filter_argument`).
+inline void advance_filters(SwappingFilter& filter, FrictionFilterArgument argument,
+                            const VecCRef& q, const VecCRef& dq, const Vec& dq_r,
+                            const Vec& tau_prev) {
+  if (argument == FrictionFilterArgument::kMeasured) {
+    filter.update(q, dq, dq, tau_prev);
+  } else {
+    filter.update(q, dq, dq_r, tau_prev);
+  }
+}
+
+/// The feed-forward regressor of the law (40): Y_SL(q, q̇, q̇_r, q̈_r) (`slotine_li`) or the
+/// paper's literal Y(q, q̇_r, q̇_r, q̈_r) (`paper`).
+inline void feedforward_regressor(const RobotModel& model, RegressorForm form, const VecCRef& q,
+                                  const VecCRef& dq, const Vec& dq_r, const Vec& ddq_r, Mat& Y) {
+  if (form == RegressorForm::kSlotineLi) {
+    model.regressor(q, dq, dq_r, ddq_r, Y);
+  } else {
+    model.regressor(q, dq_r, dq_r, ddq_r, Y);
+  }
+}
+
+}  // namespace cadapt::detail
