@@ -41,55 +41,24 @@ void fail(benchmark::State& state, const std::string& why) {
   state.SkipWithError(why.c_str());
 }
 
-/// Inputs of `length` consecutive control periods of a closed-loop run, and the plant state at
-/// the first one.
-struct Recording {
-  long length = 0;
-  std::vector<double> t;
-  Mat q_m, dq_m, tau, dq_r, ddq_r;  // n × length
-  std::vector<TrajectoryPoint> ref;
-  Vec q0, dq0;
-  double t0 = 0.0;
+/// A closed-loop window (record_closed_loop: `length` consecutive control periods and the plant
+/// state at the first one) with the reference velocity and acceleration q̇_r, q̈_r (29) of each
+/// period, for the regressor benchmarks.
+struct Recording : ClosedLoopRecording {
+  Mat dq_r, ddq_r;  // n × length
 };
 
 Recording record(const std::vector<std::string>& sets, long start, long length) {
   Scenario sc = build_scenario(parse_config("", sets));
-  const int n = sc.model->num_joints();
-  const double Ts = sc.config.simulation.sample_time;
   const Mat& Lambda = sc.config.controller.gains.Lambda;
   Recording r;
-  r.length = length;
-  r.t.resize(static_cast<std::size_t>(length));
-  r.q_m = r.dq_m = r.tau = r.dq_r = r.ddq_r = Mat::Zero(n, length);
-  r.ref.assign(static_cast<std::size_t>(length), TrajectoryPoint(n));
-  sc.plant->reset(Vec::Zero(n), Vec::Zero(n));
-  sc.sensors->reset(Vec::Zero(n), Vec::Zero(n));
-  sc.controller->reset(0.0, Vec::Zero(n), Vec::Zero(n));
-  TrajectoryPoint ref(n);
-  Vec q_m(n), dq_m(n), tau(n);
-  for (long k = 0; k < start + length; ++k) {
-    const double t = static_cast<double>(k) * Ts;
-    if (k == start) {
-      r.q0 = sc.plant->q();
-      r.dq0 = sc.plant->dq();
-      r.t0 = t;
-    }
-    sc.sensors->measure(sc.plant->q(), sc.plant->dq(), q_m, dq_m);
-    sc.trajectory->evaluate(t, ref);
-    sc.controller->update(t, q_m, dq_m, ref, tau);
-    if (k >= start) {
-      const long j = k - start;
-      const auto js = static_cast<std::size_t>(j);
-      r.t[js] = t;
-      r.q_m.col(j) = q_m;
-      r.dq_m.col(j) = dq_m;
-      r.tau.col(j) = tau;
-      r.ref[js] = ref;
-      // (29) q̇_r = q̇_d − Λ q̃, q̈_r = q̈_d − Λ q̃̇.
-      r.dq_r.col(j) = ref.dq - Lambda * (q_m - ref.q);
-      r.ddq_r.col(j) = ref.ddq - Lambda * (dq_m - ref.dq);
-    }
-    sc.plant->step(tau, Ts, sc.config.simulation.substeps);
+  static_cast<ClosedLoopRecording&>(r) = record_closed_loop(sc, start, length);
+  r.dq_r = r.ddq_r = Mat::Zero(sc.model->num_joints(), length);
+  for (long j = 0; j < length; ++j) {
+    const TrajectoryPoint& ref = r.ref[static_cast<std::size_t>(j)];
+    // (29) q̇_r = q̇_d − Λ q̃, q̈_r = q̈_d − Λ q̃̇, from the measurements.
+    r.dq_r.col(j) = ref.dq - Lambda * (r.q_m.col(j) - ref.q);
+    r.ddq_r.col(j) = ref.ddq - Lambda * (r.dq_m.col(j) - ref.dq);
   }
   return r;
 }
@@ -113,9 +82,9 @@ void BM_ControlStep(benchmark::State& state, std::vector<std::string> sets) {
   Scenario sc = build_scenario(parse_config("", sets));
   Controller& ctrl = *sc.controller;
   Vec tau = Vec::Zero(ctrl.num_joints());
-  long k = rec.length;
+  long k = rec.length();
   for (auto _ : state) {
-    if (k == rec.length) {
+    if (k == rec.length()) {
       k = 0;
       ctrl.reset(rec.t[0], rec.q_m.col(0), rec.dq_m.col(0));
     }
@@ -157,7 +126,7 @@ void BM_Regressor(benchmark::State& state, Reg which) {
     }
     benchmark::DoNotOptimize(Y.data());
     benchmark::ClobberMemory();
-    if (++k == rec.length) k = 0;
+    if (++k == rec.length()) k = 0;
   }
   if (!Y.allFinite()) fail(state, "non-finite regressor");
 }
@@ -172,7 +141,7 @@ void BM_SwappingFilter(benchmark::State& state) {
   for (auto _ : state) {
     filter.update(rec.q_m.col(k), rec.dq_m.col(k), rec.dq_m.col(k), rec.tau.col(k));
     benchmark::DoNotOptimize(filter.W().data());
-    if (++k == rec.length) {
+    if (++k == rec.length()) {
       k = 0;
       filter.reset();
     }
@@ -205,7 +174,7 @@ void BM_Sensors(benchmark::State& state) {
     // The recorded measurements stand in for the true state (same magnitudes).
     sensors.measure(rec.q_m.col(k), rec.dq_m.col(k), q_m, dq_m);
     benchmark::DoNotOptimize(dq_m.data());
-    if (++k == rec.length) k = 0;
+    if (++k == rec.length()) k = 0;
   }
 }
 
@@ -218,9 +187,9 @@ void BM_PlantSubstep(benchmark::State& state, const char* friction) {
   const double Ts = sc.config.simulation.sample_time;
   const int substeps = sc.config.simulation.substeps;
   const double h = Ts / substeps;
-  long k = rec.length, sub = 0;
+  long k = rec.length(), sub = 0;
   for (auto _ : state) {
-    if (k == rec.length) {
+    if (k == rec.length()) {
       k = 0;
       plant.reset(rec.q0, rec.dq0, rec.t0);
     }
@@ -263,7 +232,7 @@ void BM_CsvRow(benchmark::State& state) {
       }
     }
     log.row(row.data(), row.size());
-    if (++k == rec.length) k = 0;
+    if (++k == rec.length()) k = 0;
   }
   log.end();
   state.SetItemsProcessed(state.iterations() * static_cast<long>(row.size()));

@@ -53,24 +53,13 @@ class TempDir {
   std::filesystem::path path_;
 };
 
-/// One closed-loop window recorded for replay: the controller's inputs and its torque output at
-/// every period, and the plant state at the window's start.
-struct Recording {
-  std::vector<double> t;
-  Mat q_m, dq_m, tau;  // n × R, one column per period
-  std::vector<TrajectoryPoint> ref;
-  Vec q0, dq0;  // plant state at t[0]
-  double t0 = 0.0;
-};
+}  // namespace
 
-/// Runs the closed loop of `sc` (as `simulate` does, without logging) and records periods
-/// [start, start + length). Forward Euler diverges on the paper scenario after ~1.5 s (SPEC §6),
-/// so its window starts at t = 0; the other laws are recorded in the motion's steady part.
-Recording record(Scenario& sc, long start, long length) {
+ClosedLoopRecording record_closed_loop(Scenario& sc, long start, long length) {
   const int n = sc.model->num_joints();
   const double Ts = sc.config.simulation.sample_time;
   const int substeps = sc.config.simulation.substeps;
-  Recording r;
+  ClosedLoopRecording r;
   r.t.resize(static_cast<std::size_t>(length));
   r.q_m = r.dq_m = r.tau = Mat::Zero(n, length);
   r.ref.assign(static_cast<std::size_t>(length), TrajectoryPoint(n));
@@ -91,7 +80,7 @@ Recording record(Scenario& sc, long start, long length) {
     sc.controller->update(t, q_m, dq_m, ref, tau);
     if (!tau.allFinite()) {
       throw std::runtime_error(
-          fmt::format("cadapt bench: the closed loop diverged at t = {} s while recording", t));
+          fmt::format("record_closed_loop: the closed loop diverged at t = {} s", t));
     }
     if (k >= start) {
       const long j = k - start;
@@ -106,7 +95,6 @@ Recording record(Scenario& sc, long start, long length) {
   return r;
 }
 
-}  // namespace
 
 BenchmarkResult run_benchmark(const BenchmarkOptions& options) {
   const Config& cfg = options.config;
@@ -132,7 +120,7 @@ BenchmarkResult run_benchmark(const BenchmarkOptions& options) {
   const bool euler = cfg.controller.update == "euler";
   const long window = std::min(total_periods, euler ? 1000L : 2000L);
   const long start = euler ? 0L : std::clamp(std::lround(5.0 / Ts), 0L, total_periods - window);
-  const Recording rec = record(sc, start, window);
+  const ClosedLoopRecording rec = record_closed_loop(sc, start, window);
 
   // --- control step: replay the recorded inputs, the controller restarted at every wrap ------
   Controller& ctrl = *sc.controller;

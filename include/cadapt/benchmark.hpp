@@ -6,10 +6,33 @@
 /// the same and more; this one needs no extra library and runs on any installed cadapt.
 
 #include <string>
+#include <vector>
 
 #include "cadapt/config.hpp"
+#include "cadapt/trajectory.hpp"
+#include "cadapt/types.hpp"
 
 namespace cadapt {
+
+struct Scenario;
+
+/// One window of a closed-loop run recorded for replay: the controller's inputs and its torque at
+/// every period, and the plant state at the window's start (what the benchmarks time a
+/// controller or plant on, without the rest of the loop).
+struct ClosedLoopRecording {
+  std::vector<double> t;              ///< Sample times of the window [s].
+  Mat q_m, dq_m, tau;                 ///< Measurements and torque, n × length, a column a period.
+  std::vector<TrajectoryPoint> ref;   ///< Desired motion at each period.
+  Vec q0, dq0;                        ///< Plant state at t[0].
+  double t0 = 0.0;                    ///< t[0] [s].
+  long length() const { return static_cast<long>(t.size()); }
+};
+
+/// Runs the closed loop of `sc` (plant, sensors, trajectory, controller as `simulate` does, from
+/// the configured initial state; no supervisor, faults or logging) and records periods
+/// [start, start + length). Not real-time safe. Throws std::runtime_error if the torque becomes
+/// non-finite while recording (e.g. forward Euler past its stability limit).
+ClosedLoopRecording record_closed_loop(Scenario& sc, long start, long length);
 
 /// What `run_benchmark` measures and how long it tries.
 struct BenchmarkOptions {
