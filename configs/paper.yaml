@@ -60,6 +60,7 @@ controller:
   friction_filter_argument: measured  # Velocity fed to the friction swapping filters W_C, W_v. (measured | reference)
   tanh_slope: 100  # Slope k of the controller's tanh(k x) regressor. [s/rad]
   composite_friction_terms: false  # composite_friction: add the composite terms -Gamma2 W_C^T kappa e, -Gamma3 W_v^T kappa e to the friction estimators (SPEC 5 option).
+  dead_zone: 0  # Width delta of a dead zone on s in the adaptation laws (SPEC 5 option): the tracking terms use s_i - delta sat(s_i/delta), zero while abs(s_i) <= delta; the control law keeps s. 0 = off. [rad/s]
   model_error: 0  # computed_torque: relative error of its model (masses, inertias and friction scaled by 1 + model_error; 0 = the true model).
   gains:
     Lambda: [3, 3]  # Sliding-surface slope (n x n SPD; a list is a diagonal). [1/s]

@@ -129,6 +129,10 @@ LumpedCompositeController::LumpedCompositeController(std::shared_ptr<const Robot
   require_spd(g_.kappa, n_, "controller.gains.kappa");
   require_spd(Gamma_, m_, "controller.gains.Gamma (lumped)");
   if (!(o_.sample_time > 0.0)) throw std::invalid_argument("simulation.sample_time: must be > 0");
+  if (!(o_.dead_zone >= 0.0)) {
+    throw std::invalid_argument("controller.dead_zone: expected a number >= 0, found " +
+                                std::to_string(o_.dead_zone));
+  }
   require_limits(o_.torque_limits, n_);
   o_.theta0 = or_zero(o_.theta0, p_);
   o_.fc0 = or_zero(o_.fc0, n_);
@@ -142,7 +146,7 @@ LumpedCompositeController::LumpedCompositeController(std::shared_ptr<const Robot
   Y_ = Mat::Zero(n_, p_);
   Ya_ = Wa_ = kW_ = Mat::Zero(n_, m_);
   A_ = Mat::Zero(m_, m_);
-  q_tilde_ = dq_tilde_ = dq_r_ = ddq_r_ = tmp_n_ = Vec::Zero(n_);
+  q_tilde_ = dq_tilde_ = dq_r_ = ddq_r_ = s_dz_ = tmp_n_ = Vec::Zero(n_);
   r_ = rhs_ = Vec::Zero(m_);
   llt_.compute(Mat::Identity(m_, m_));  // sizes the factor once (and sets its status)
   diag_.s = diag_.e = Vec::Zero(n_);
@@ -191,8 +195,8 @@ void LumpedCompositeController::update(double, const VecCRef& q, const VecCRef& 
   saturate(tau, o_.torque_limits);
   tau_prev_ = tau;
 
-  // One composite update of all p + 2n estimates.
-  r_.noalias() = Ya_.transpose() * s;
+  // One composite update of all p + 2n estimates (the tracking term with s_Δ under a dead zone).
+  r_.noalias() = Ya_.transpose() * detail::dead_zone(s, o_.dead_zone, s_dz_);
   if (o_.update == UpdateMethod::kImplicit) {
     // (Γ⁻¹ + T_s W_aᵀ κ W_a) θ̂_a⁺ = Γ⁻¹ θ̂_a − T_s (Y_aᵀ s − W_aᵀ κ y).
     tmp_n_.noalias() = g_.kappa * filter_.y();

@@ -73,6 +73,7 @@ void visit_config(Config& c, V& v) {
   v.choice("controller.friction_filter_argument", c.controller.friction_filter_argument, {"measured", "reference"}, "Velocity fed to the friction swapping filters W_C, W_v.");
   v.field("controller.tanh_slope", c.controller.tanh_slope, "s/rad", "Slope k of the controller's tanh(k x) regressor.");
   v.field("controller.composite_friction_terms", c.controller.composite_friction_terms, "", "composite_friction: add the composite terms -Gamma2 W_C^T kappa e, -Gamma3 W_v^T kappa e to the friction estimators (SPEC 5 option).");
+  v.field("controller.dead_zone", c.controller.dead_zone, "rad/s", "Width delta of a dead zone on s in the adaptation laws (SPEC 5 option): the tracking terms use s_i - delta sat(s_i/delta), zero while abs(s_i) <= delta; the control law keeps s. 0 = off.");
   v.field("controller.model_error", c.controller.model_error, "", "computed_torque: relative error of its model (masses, inertias and friction scaled by 1 + model_error; 0 = the true model).");
   v.field("controller.gains.Lambda", c.controller.gains.Lambda, "1/s", "Sliding-surface slope (n x n SPD; a list is a diagonal).");
   v.field("controller.gains.K_D", c.controller.gains.K_D, "N m s/rad", "Damping on s (n x n SPD).");
@@ -734,6 +735,11 @@ void validate(const Config& c) {
   spd(g.Kp, n, "controller.gains.Kp");
   spd(g.Kv, n, "controller.gains.Kv");
   spd(g.Lambda_ct, n, "controller.gains.Lambda_ct");
+  if (!(c.controller.dead_zone >= 0.0)) {
+    throw ConfigError("controller.dead_zone",
+                      fmt::format("controller.dead_zone: expected a number >= 0, found {}",
+                                  c.controller.dead_zone));
+  }
   if (!(c.controller.model_error > -1.0)) {
     throw ConfigError("controller.model_error",
                       fmt::format("controller.model_error: expected a number > -1, found {}",

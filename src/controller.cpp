@@ -67,6 +67,10 @@ CompositeAdaptiveController::CompositeAdaptiveController(std::shared_ptr<const R
   o_.theta0 = or_zero(o_.theta0, p_);
   o_.fc0 = or_zero(o_.fc0, n_);
   o_.fv0 = or_zero(o_.fv0, n_);
+  if (!(o_.dead_zone >= 0.0)) {
+    throw std::invalid_argument("controller.dead_zone: expected a number >= 0, found " +
+                                std::to_string(o_.dead_zone));
+  }
   if (o_.project) {
     require_size(o_.theta_min, p_, "controller.projection.theta_min");
     require_size(o_.theta_max, p_, "controller.projection.theta_max");
@@ -87,7 +91,7 @@ CompositeAdaptiveController::CompositeAdaptiveController(std::shared_ptr<const R
   Y_ = kW_ = Mat::Zero(n_, p_);
   A_ = Mat::Zero(p_, p_);
   tau_prev_ = Vec::Zero(n_);
-  q_tilde_ = dq_tilde_ = dq_r_ = ddq_r_ = yc_ = yv_ = tmp_n_ = tmp_n2_ = Vec::Zero(n_);
+  q_tilde_ = dq_tilde_ = dq_r_ = ddq_r_ = yc_ = yv_ = tmp_n_ = tmp_n2_ = s_dz_ = Vec::Zero(n_);
   r_p_ = rhs_p_ = lyap_p_ = lyap_p2_ = Vec::Zero(p_);
   lyap_n_ = lyap_n2_ = Vec::Zero(n_);
   llt_.compute(Mat::Identity(p_, p_));  // sizes the factor once (and sets its status)
@@ -116,7 +120,7 @@ void CompositeAdaptiveController::reset(double /*t0*/, const VecCRef& /*q0*/,
 
 void CompositeAdaptiveController::update(double /*t*/, const VecCRef& q, const VecCRef& dq,
                                          const TrajectoryPoint& ref, VecRef tau) {
-  if (two_link_ && !o_.composite_friction_terms) {
+  if (two_link_ && !o_.composite_friction_terms && !(o_.dead_zone > 0.0)) {
     update_two_link(q, dq, ref, tau);
     if (o_.project) project_estimates();
     return;
@@ -152,8 +156,9 @@ void CompositeAdaptiveController::update(double /*t*/, const VecCRef& q, const V
   for (int i = 0; i < n_; ++i) tau[i] = std::clamp(tau[i], -o_.torque_limits[i], o_.torque_limits[i]);
   tau_prev_ = tau;
 
-  // Step 5: advance the estimates by one period.
-  r_p_.noalias() = Y_.transpose() * s;  // tracking term Y_SLᵀ s
+  // Step 5: advance the estimates by one period; the tracking terms see s, or s_Δ with a dead zone.
+  const Vec& s_a = detail::dead_zone(s, o_.dead_zone, s_dz_);
+  r_p_.noalias() = Y_.transpose() * s_a;  // tracking term Y_SLᵀ s
   if (o_.use_prediction_error) {
     if (o_.update == UpdateMethod::kImplicit) {
       // (Γ1⁻¹ + T_s Wᵀκ W) θ̂⁺ = Γ1⁻¹ θ̂ − T_s (Y_SLᵀ s + Wᵀ κ (W_C θ̂_C + W_v θ̂_v − y)):
@@ -182,10 +187,10 @@ void CompositeAdaptiveController::update(double /*t*/, const VecCRef& q, const V
     // (41)–(42), forward Euler: θ̂_C⁺ = θ̂_C − T_s Γ2 Y_C(q̇_r)ᵀ s, θ̂_v⁺ = θ̂_v − T_s Γ3 Y_v(q̇_r)ᵀ s.
     // With the composite friction terms: + W_Cᵀ κ e, + W_vᵀ κ e (e of period k).
     if (o_.composite_friction_terms) tmp_n2_.noalias() = g_.kappa * diag_.e;
-    tmp_n_ = yc_.cwiseProduct(s);
+    tmp_n_ = yc_.cwiseProduct(s_a);
     if (o_.composite_friction_terms) tmp_n_ += filter_.W_C().cwiseProduct(tmp_n2_);
     fc.noalias() -= Ts * (g_.Gamma2 * tmp_n_);
-    tmp_n_ = yv_.cwiseProduct(s);
+    tmp_n_ = yv_.cwiseProduct(s_a);
     if (o_.composite_friction_terms) tmp_n_ += filter_.W_v().cwiseProduct(tmp_n2_);
     fv.noalias() -= Ts * (g_.Gamma3 * tmp_n_);
   }

@@ -2,6 +2,8 @@
 // Internal (not installed): the steps of SPEC §6 that the paper's law (controller.cpp) and the
 // lumped baseline (baselines.cpp) share, written once.
 
+#include <cmath>
+
 #include "cadapt/controller.hpp"
 #include "cadapt/robot_model.hpp"
 #include "cadapt/swapping_filter.hpp"
@@ -22,6 +24,18 @@ inline void sliding_variables(const VecCRef& q, const VecCRef& dq, const Traject
   dq_r.noalias() -= Lambda * q_tilde;
   ddq_r = ref.ddq;
   ddq_r.noalias() -= Lambda * dq_tilde;
+}
+
+/// The sliding variable seen by the adaptation laws: s itself, or with a dead zone of width
+/// δ > 0 (SPEC §5 option) s_Δ,i = s_i − δ sat(s_i/δ), i.e. 0 while |s_i| ≤ δ and s_i ∓ δ beyond
+/// (continuous in s; Slotine and Li, Applied Nonlinear Control, §8.5). A NaN stays a NaN.
+/// Returns s or `out` (preallocated to s's size); does not allocate.
+inline const Vec& dead_zone(const Vec& s, double delta, Vec& out) {
+  if (!(delta > 0.0)) return s;
+  for (Eigen::Index i = 0; i < s.size(); ++i) {
+    out[i] = std::abs(s[i]) <= delta ? 0.0 : s[i] - std::copysign(delta, s[i]);
+  }
+  return out;
 }
 
 /// §6 step 2: advances the swapping filters to t_k with the torque of the last period; the

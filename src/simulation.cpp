@@ -363,6 +363,7 @@ std::unique_ptr<Controller> make_controller(const Config& c,
   o.fc_max = cc.projection.fc_max;
   o.fv_min = cc.projection.fv_min;
   o.fv_max = cc.projection.fv_max;
+  o.dead_zone = cc.dead_zone;
   o.theta0 = cc.initial.theta;
   o.fc0 = cc.initial.fc;
   o.fv0 = cc.initial.fv;

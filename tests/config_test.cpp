@@ -454,6 +454,7 @@ TEST(configErrors, Substeps) {
   expect_yaml_error("simulation:\n  substeps: -3\n", "simulation.substeps", {">= 1"});
   expect_yaml_error("simulation:\n  substeps: 2.5\n", "simulation.substeps", {"an integer"});
   expect_yaml_error("log:\n  decimation: 0\n", "log.decimation", {">= 1"});
+  expect_set_error("controller.dead_zone=-0.01", "controller.dead_zone", {">= 0", "-0.01"});
 }
 
 TEST(configErrors, NonSymmetricGamma1) {

@@ -135,6 +135,9 @@ INSTANTIATE_TEST_SUITE_P(
                       std::vector<std::string>{"controller.type=composite_friction_lumped",
                                                "controller.update=euler"},
                       std::vector<std::string>{"controller.composite_friction_terms=true"},
+                      std::vector<std::string>{"controller.dead_zone=0.01"},
+                      std::vector<std::string>{"controller.type=composite_friction_lumped",
+                                               "controller.dead_zone=0.01"},
                       std::vector<std::string>{"controller.friction_filter_argument=reference"},
                       std::vector<std::string>{"plant.friction.model=none",
                                                "sensors.velocity=ideal"}));

@@ -97,7 +97,7 @@ class LumpedCompositeController final : public Controller {
   Vec theta_a_, tau_prev_;
   // Workspace.
   Mat Y_, Ya_, Wa_, kW_, A_;
-  Vec q_tilde_, dq_tilde_, dq_r_, ddq_r_, r_, rhs_, tmp_n_;
+  Vec q_tilde_, dq_tilde_, dq_r_, ddq_r_, s_dz_, r_, rhs_, tmp_n_;
   Eigen::LLT<Mat> llt_;
 };
 

@@ -92,6 +92,7 @@ struct Config {
     std::string friction_filter_argument = "measured";  ///< measured | reference.
     double tanh_slope = 100.0;                ///< k of the controller's tanh(k x) [s/rad].
     bool composite_friction_terms = false;    ///< Add -Gamma2 W_C^T kappa e (and v) to (41)-(42).
+    double dead_zone = 0.0;                   ///< Dead zone on s in the tracking terms [rad/s] (0: off).
     double model_error = 0.0;                 ///< computed_torque: relative error of its model.
     struct Gains {
       Mat Lambda = Eigen::Vector2d(3.0, 3.0).asDiagonal();

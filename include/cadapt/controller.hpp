@@ -92,6 +92,11 @@ struct CompositeOptions {
   bool composite_friction_terms = false;
   double sample_time = 1e-3;         ///< Control period T_s [s], > 0.
   Vec torque_limits;                 ///< Actuator limits (n) [N·m], > 0.
+  /// Dead zone on s in the adaptation laws (SPEC §5 option), width δ ≥ 0 [rad/s]: the tracking
+  /// terms Y_SLᵀ s, Y_Cᵀ s, Y_vᵀ s use s_Δ,i = s_i − δ sat(s_i/δ) (zero while |s_i| ≤ δ); the
+  /// control law and the prediction-error term are unchanged. 0 (default) = off; when on,
+  /// `update` takes the generic path.
+  double dead_zone = 0.0;
   bool project = false;              ///< Box projection of every estimate after each update.
   Vec theta_min, theta_max;          ///< Projection box of θ̂ (p), used when `project`.
   Vec fc_min, fc_max;                ///< Projection box of θ̂_C (n) [N·m].
@@ -149,7 +154,7 @@ class CompositeAdaptiveController final : public Controller {
   Vec tau_prev_;  // torque applied over the last period (after saturation)
   // Workspace.
   Mat Y_, kW_, A_;
-  Vec q_tilde_, dq_tilde_, dq_r_, ddq_r_, yc_, yv_, tmp_n_, tmp_n2_, r_p_, rhs_p_;
+  Vec q_tilde_, dq_tilde_, dq_r_, ddq_r_, yc_, yv_, tmp_n_, tmp_n2_, s_dz_, r_p_, rhs_p_;
   Eigen::LLT<Mat> llt_;
   mutable Vec lyap_n_, lyap_n2_, lyap_p_, lyap_p2_;  // workspace of lyapunov()
   // Fast path for the two-link arm (null for any other model).
