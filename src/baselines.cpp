@@ -140,6 +140,17 @@ LumpedCompositeController::LumpedCompositeController(std::shared_ptr<const Robot
   if (o_.theta0.size() != p_ || o_.fc0.size() != n_ || o_.fv0.size() != n_) {
     throw std::invalid_argument("controller.initial: wrong number of initial estimates");
   }
+  if (o_.project) {
+    const auto sized = [](const Vec& v, Eigen::Index k) { return v.size() == k; };
+    if (!sized(o_.theta_min, p_) || !sized(o_.theta_max, p_) || !sized(o_.fc_min, n_) ||
+        !sized(o_.fc_max, n_) || !sized(o_.fv_min, n_) || !sized(o_.fv_max, n_)) {
+      throw std::invalid_argument("controller.projection: wrong number of bounds");
+    }
+    lo_ = Vec(m_);
+    hi_ = Vec(m_);
+    lo_ << o_.theta_min, o_.fc_min, o_.fv_min;
+    hi_ << o_.theta_max, o_.fc_max, o_.fv_max;
+  }
   Gamma_inv_ = Gamma_.inverse();
   theta_a_ = Vec::Zero(m_);
   tau_prev_ = Vec::Zero(n_);
@@ -216,6 +227,7 @@ void LumpedCompositeController::update(double, const VecCRef& q, const VecCRef& 
     r_.noalias() += Wa_.transpose() * tmp_n_;
     theta_a_.noalias() -= Ts * (Gamma_ * r_);
   }
+  if (o_.project) theta_a_ = theta_a_.cwiseMax(lo_).cwiseMin(hi_);  // box projection (SPEC §5)
   diag_.theta = theta_a_.head(p_);
   diag_.fc = theta_a_.segment(p_, n_);
   diag_.fv = theta_a_.tail(n_);

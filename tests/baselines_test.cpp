@@ -128,6 +128,41 @@ TEST(LumpedComposite, LumpedGainIsBlockDiagonal) {
   EXPECT_EQ(G.topRightCorner(4, 4).cwiseAbs().maxCoeff(), 0.0);
 }
 
+// The lumped law honours the box projection (θ̂_a = [θ̂; θ̂_C; θ̂_v] clipped after each update): with
+// upper bounds below the truth every logged estimate stays at or under them, and without the
+// box the same run goes above them.
+TEST(LumpedComposite, ProjectionKeepsEveryEstimateInItsBox) {
+  const std::vector<std::string> base{
+      "simulation.duration=10", "controller.type=composite_friction_lumped",
+      "controller.projection.theta_max=[0.5, 0.1, 0.02, 2]", "controller.projection.fc_max=[3, 1]",
+      "controller.projection.fv_max=[1, 0.1]"};
+  const double hi[8] = {0.5, 0.1, 0.02, 2, 3, 1, 1, 0.1};
+  auto largest = [](const MemoryLog& log) {
+    std::vector<double> top(8, -1e300);
+    const std::size_t th = log.column("theta1"), fc = log.column("fc1"), fv = log.column("fv1");
+    for (const auto& r : log.rows()) {
+      for (int j = 0; j < 4; ++j) top[j] = std::max(top[j], r[th + j]);
+      for (int i = 0; i < 2; ++i) {
+        top[4 + i] = std::max(top[4 + i], r[fc + i]);
+        top[6 + i] = std::max(top[6 + i], r[fv + i]);
+      }
+    }
+    return top;
+  };
+  auto on = base;
+  on.push_back("controller.projection.enabled=true");
+  MemoryLog with, without;
+  ASSERT_EQ(simulate(parse_config("", on), &with).status, "completed");
+  simulate(parse_config("", base), &without);
+  const auto a = largest(with), b = largest(without);
+  bool exceeded = false;
+  for (int j = 0; j < 8; ++j) {
+    EXPECT_LE(a[j], hi[j]) << "estimate " << j;
+    exceeded |= b[j] > hi[j];
+  }
+  EXPECT_TRUE(exceeded) << "the box no longer binds without projection";
+}
+
 TEST(Baselines, BadGainsAreRejectedNamingTheKey) {
   const Config c;
   auto model = build_scenario(c).model;

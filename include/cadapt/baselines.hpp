@@ -73,7 +73,8 @@ class ComputedTorqueController final : public Controller {
 class LumpedCompositeController final : public Controller {
  public:
   /// `gains`: Λ, K_D, κ, λ_f, k from `gains`; `Gamma` the lumped gain. `options` as the paper's
-  /// scheme (update, regressor, friction filter argument, initial estimates, limits).
+  /// scheme (update, regressor, friction filter argument, initial estimates, limits, dead zone,
+  /// box projection of θ̂_a after each update).
   /// Throws std::invalid_argument on bad sizes or non-SPD gains.
   LumpedCompositeController(std::shared_ptr<const RobotModel> model, CompositeGains gains,
                             Mat Gamma, CompositeOptions options);
@@ -95,6 +96,7 @@ class LumpedCompositeController final : public Controller {
   SwappingFilter filter_;
   int n_ = 0, p_ = 0, m_ = 0;  // m = p + 2n
   Vec theta_a_, tau_prev_;
+  Vec lo_, hi_;  // projection box of θ̂_a = [θ̂; θ̂_C; θ̂_v] (when CompositeOptions::project)
   // Workspace.
   Mat Y_, Ya_, Wa_, kW_, A_;
   Vec q_tilde_, dq_tilde_, dq_r_, ddq_r_, s_dz_, r_, rhs_, tmp_n_;
