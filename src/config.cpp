@@ -518,8 +518,9 @@ void check_unknown(const YAML::Node& node, const std::string& prefix,
   }
 }
 
+// `base_dir`: folder of the configuration file (empty: none, the working directory).
 Config read(const YAML::Node& root, const std::vector<std::string>& overrides,
-            const std::string& origin) {
+            const std::string& origin, const std::string& base_dir) {
   const auto keys = config_keys();
   std::set<std::string> leaves, sections;
   for (const auto& k : keys) {
@@ -565,8 +566,31 @@ Config read(const YAML::Node& root, const std::vector<std::string>& overrides,
   }
   Config c;
   visit_config(c, reader);
+  // A relative plant.model_file is relative to the configuration file that names it (to the
+  // working directory for --set and for text without a file) and is stored absolute, so that
+  // the config.yaml written next to the results repeats the run from any folder.
+  if (!c.plant.model_file.empty()) {
+    std::filesystem::path f(c.plant.model_file);
+    if (f.is_relative()) {
+      const bool from_file = !base_dir.empty() && !reader.overrides.count("plant.model_file");
+      f = std::filesystem::absolute(from_file ? std::filesystem::path(base_dir) / f : f);
+    }
+    c.plant.model_file = f.lexically_normal().string();
+  }
   validate(c);
   return c;
+}
+
+Config parse(const std::string& yaml_text, const std::vector<std::string>& overrides,
+             const std::string& origin, const std::string& base_dir) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError("", fmt::format("{}:{}:{}: malformed YAML: {}", origin, e.mark.line + 1,
+                                      e.mark.column + 1, e.msg));
+  }
+  return read(root, overrides, origin, base_dir);
 }
 
 }  // namespace
@@ -580,18 +604,11 @@ std::vector<ConfigKey> config_keys() {
 
 Config parse_config(const std::string& yaml_text, const std::vector<std::string>& overrides,
                     const std::string& origin) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError("", fmt::format("{}:{}:{}: malformed YAML: {}", origin, e.mark.line + 1,
-                                      e.mark.column + 1, e.msg));
-  }
-  return read(root, overrides, origin);
+  return parse(yaml_text, overrides, origin, "");
 }
 
 Config load_config(const std::string& path, const std::vector<std::string>& overrides) {
-  if (path.empty()) return read(YAML::Node(), overrides, "<defaults>");
+  if (path.empty()) return read(YAML::Node(), overrides, "<defaults>", "");
   if (std::filesystem::is_directory(path)) {
     throw ConfigError("", fmt::format("{}: is a folder, not a configuration file", path));
   }
@@ -601,7 +618,8 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
   }
   std::stringstream ss;
   ss << in.rdbuf();
-  return parse_config(ss.str(), overrides, path);
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  return parse(ss.str(), overrides, path, dir.empty() ? "." : dir);
 }
 
 std::string to_yaml(const Config& config) {

@@ -538,6 +538,31 @@ TEST(configErrors, FileNamedInMessages) {
   std::filesystem::remove_all(dir);
 }
 
+// A relative plant.model_file follows the file that names it; one from --set (or from text) the
+// working directory; both come back absolute, so a written config.yaml works from anywhere.
+TEST(ConfigFile, RelativeModelFileIsResolvedAgainstTheConfigFile) {
+  char tmpl[] = "/tmp/cadapt_config_test_XXXXXX";
+  ASSERT_NE(::mkdtemp(tmpl), nullptr);
+  const std::filesystem::path dir(tmpl);
+  const auto file = dir / "arm.yaml";
+  {
+    std::ofstream(file) << "plant:\n  backend: mujoco\n  model_file: models/../arm.xml\n";
+  }
+  const auto cwd = std::filesystem::current_path();
+  EXPECT_EQ(load_config(file.string()).plant.model_file, (dir / "arm.xml").string());
+  EXPECT_EQ(load_config(file.string(), {"plant.model_file=other.xml"}).plant.model_file,
+            (cwd / "other.xml").string());
+  EXPECT_EQ(load_config(file.string(), {"plant.model_file=/abs/arm.xml"}).plant.model_file,
+            "/abs/arm.xml");
+  EXPECT_EQ(parse_config("plant:\n  backend: mujoco\n  model_file: a.xml\n").plant.model_file,
+            (cwd / "a.xml").string());
+  // From the folder of the file, a relative path to the file itself.
+  std::filesystem::current_path(dir.parent_path());
+  EXPECT_EQ(load_config(dir.filename() / "arm.yaml").plant.model_file, (dir / "arm.xml").string());
+  std::filesystem::current_path(cwd);
+  std::filesystem::remove_all(dir);
+}
+
 // --- Known defects of src/config.cpp (described in the test report); enable once fixed. ------
 
 // "simulation.duration: 5" at the top level passes the unknown-key check (the name is a leaf

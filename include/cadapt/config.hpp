@@ -205,10 +205,13 @@ std::vector<ConfigKey> config_keys();
 /// Reads a configuration: the defaults, overridden by the YAML file at `path` (if not empty),
 /// overridden by each `key=value` of `overrides` (the value is parsed as YAML), then validated.
 /// Throws ConfigError naming the file (with line and column for YAML syntax errors), or the key.
+/// A relative `plant.model_file` in the file is taken relative to the file's folder, one given by
+/// an override relative to the working directory; either is returned as an absolute path.
 Config load_config(const std::string& path = "", const std::vector<std::string>& overrides = {});
 
 /// Parses a configuration from YAML text (with overrides), as load_config does for a file.
-/// `origin` names the source in error messages.
+/// `origin` names the source in error messages. A relative `plant.model_file` is taken relative
+/// to the working directory and returned absolute.
 Config parse_config(const std::string& yaml_text, const std::vector<std::string>& overrides = {},
                     const std::string& origin = "<string>");
 
