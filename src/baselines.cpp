@@ -155,11 +155,10 @@ LumpedCompositeController::LumpedCompositeController(std::shared_ptr<const Robot
   theta_a_ = Vec::Zero(m_);
   tau_prev_ = Vec::Zero(n_);
   Y_ = Mat::Zero(n_, p_);
-  Ya_ = Wa_ = kW_ = Mat::Zero(n_, m_);
-  A_ = Mat::Zero(m_, m_);
-  q_tilde_ = dq_tilde_ = dq_r_ = ddq_r_ = s_dz_ = tmp_n_ = Vec::Zero(n_);
-  r_ = rhs_ = Vec::Zero(m_);
-  llt_.compute(Mat::Identity(m_, m_));  // sizes the factor once (and sets its status)
+  Ya_ = Wa_ = Mat::Zero(n_, m_);
+  step_.resize(n_, m_);
+  q_tilde_ = dq_tilde_ = dq_r_ = ddq_r_ = s_dz_ = minus_y_ = Vec::Zero(n_);
+  r_ = Vec::Zero(m_);
   diag_.s = diag_.e = Vec::Zero(n_);
   reset(0.0, Vec::Zero(n_), Vec::Zero(n_));
 }
@@ -190,7 +189,8 @@ void LumpedCompositeController::update(double, const VecCRef& q, const VecCRef& 
     Wa_(i, p_ + i) = filter_.W_C()[i];
     Wa_(i, p_ + n_ + i) = filter_.W_v()[i];
   }
-  diag_.e = -filter_.y();
+  minus_y_ = -filter_.y();
+  diag_.e = minus_y_;
   diag_.e.noalias() += Wa_ * theta_a_;
 
   // Lumped regressor Y_a = [Y_SL, diag tanh(k q̇_r), diag q̇_r] and the law τ = Y_a θ̂_a − K_D s.
@@ -208,25 +208,10 @@ void LumpedCompositeController::update(double, const VecCRef& q, const VecCRef& 
 
   // One composite update of all p + 2n estimates (the tracking term with s_Δ under a dead zone).
   r_.noalias() = Ya_.transpose() * detail::dead_zone(s, o_.dead_zone, s_dz_);
-  if (o_.update == UpdateMethod::kImplicit) {
-    // (Γ⁻¹ + T_s W_aᵀ κ W_a) θ̂_a⁺ = Γ⁻¹ θ̂_a − T_s (Y_aᵀ s − W_aᵀ κ y).
-    tmp_n_.noalias() = g_.kappa * filter_.y();
-    r_.noalias() -= Wa_.transpose() * tmp_n_;
-    kW_.noalias() = g_.kappa * Wa_;
-    A_.noalias() = Wa_.transpose() * kW_;
-    A_ *= Ts;
-    A_ += Gamma_inv_;
-    rhs_.noalias() = Gamma_inv_ * theta_a_;
-    rhs_ -= Ts * r_;
-    llt_.compute(A_);
-    llt_.solveInPlace(rhs_);
-    theta_a_ = rhs_;
-  } else {
-    // Forward Euler: θ̂_a⁺ = θ̂_a − T_s Γ (Y_aᵀ s + W_aᵀ κ e).
-    tmp_n_.noalias() = g_.kappa * diag_.e;
-    r_.noalias() += Wa_.transpose() * tmp_n_;
-    theta_a_.noalias() -= Ts * (Gamma_ * r_);
-  }
+  // Implicit: (Γ⁻¹ + T_s W_aᵀ κ W_a) θ̂_a⁺ = Γ⁻¹ θ̂_a − T_s (Y_aᵀ s − W_aᵀ κ y); forward Euler:
+  // θ̂_a⁺ = θ̂_a − T_s Γ (Y_aᵀ s + W_aᵀ κ e). All of e but −y is W_a θ̂_a.
+  detail::composite_step(o_.update, Wa_, g_.kappa, Gamma_, Gamma_inv_, diag_.e, minus_y_, Ts, r_,
+                         theta_a_, step_);
   if (o_.project) theta_a_ = theta_a_.cwiseMax(lo_).cwiseMin(hi_);  // box projection (SPEC §5)
   diag_.theta = theta_a_.head(p_);
   diag_.fc = theta_a_.segment(p_, n_);

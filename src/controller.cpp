@@ -88,13 +88,12 @@ CompositeAdaptiveController::CompositeAdaptiveController(std::shared_ptr<const R
   Gamma3_inv_ = g_.Gamma3.inverse();
 
   // Preallocate every state and workspace once.
-  Y_ = kW_ = Mat::Zero(n_, p_);
-  A_ = Mat::Zero(p_, p_);
+  Y_ = Mat::Zero(n_, p_);
+  step_.resize(n_, p_);
   tau_prev_ = Vec::Zero(n_);
   q_tilde_ = dq_tilde_ = dq_r_ = ddq_r_ = yc_ = yv_ = tmp_n_ = tmp_n2_ = s_dz_ = Vec::Zero(n_);
-  r_p_ = rhs_p_ = lyap_p_ = lyap_p2_ = Vec::Zero(p_);
+  r_p_ = lyap_p_ = lyap_p2_ = Vec::Zero(p_);
   lyap_n_ = lyap_n2_ = Vec::Zero(n_);
-  llt_.compute(Mat::Identity(p_, p_));  // sizes the factor once (and sets its status)
   diag_.s = diag_.e = Vec::Zero(n_);
   diag_.theta = o_.theta0;
   diag_.fc = o_.fc0;
@@ -160,26 +159,10 @@ void CompositeAdaptiveController::update(double /*t*/, const VecCRef& q, const V
   const Vec& s_a = detail::dead_zone(s, o_.dead_zone, s_dz_);
   r_p_.noalias() = Y_.transpose() * s_a;  // tracking term Y_SLᵀ s
   if (o_.use_prediction_error) {
-    if (o_.update == UpdateMethod::kImplicit) {
-      // (Γ1⁻¹ + T_s Wᵀκ W) θ̂⁺ = Γ1⁻¹ θ̂ − T_s (Y_SLᵀ s + Wᵀ κ (W_C θ̂_C + W_v θ̂_v − y)):
-      // SPEC §6's (I + T_s Γ1 Wᵀ κ W) θ̂⁺ = … premultiplied by Γ1⁻¹, symmetric positive definite.
-      tmp_n_.noalias() = g_.kappa * tmp_n2_;
-      r_p_.noalias() += W.transpose() * tmp_n_;
-      kW_.noalias() = g_.kappa * W;
-      A_.noalias() = W.transpose() * kW_;
-      A_ *= Ts;
-      A_ += Gamma1_inv_;
-      rhs_p_.noalias() = Gamma1_inv_ * theta;
-      rhs_p_ -= Ts * r_p_;
-      llt_.compute(A_);
-      llt_.solveInPlace(rhs_p_);
-      theta = rhs_p_;
-    } else {
-      // Forward Euler of (37): θ̂⁺ = θ̂ − T_s Γ1 (Y_SLᵀ s + Wᵀ κ e).
-      tmp_n_.noalias() = g_.kappa * diag_.e;
-      r_p_.noalias() += W.transpose() * tmp_n_;
-      theta.noalias() -= Ts * (g_.Gamma1 * r_p_);
-    }
+    // (37): implicit (Γ1⁻¹ + T_s Wᵀκ W) θ̂⁺ = Γ1⁻¹ θ̂ − T_s (Y_SLᵀ s + Wᵀ κ (W_C θ̂_C + W_v θ̂_v − y)),
+    // or forward Euler θ̂⁺ = θ̂ − T_s Γ1 (Y_SLᵀ s + Wᵀ κ e).
+    detail::composite_step(o_.update, W, g_.kappa, g_.Gamma1, Gamma1_inv_, diag_.e, tmp_n2_, Ts,
+                           r_p_, theta, step_);
   } else {
     theta.noalias() -= Ts * (g_.Gamma1 * r_p_);
   }

@@ -61,4 +61,33 @@ inline void feedforward_regressor(const RobotModel& model, RegressorForm form, c
   }
 }
 
+/// §6 step 5 of a composite law on the m estimates θ, with r = Yᵀ s (the tracking term, m) on
+/// entry (overwritten):
+///   implicit: (Γ⁻¹ + T_s Wᵀκ W) θ⁺ = Γ⁻¹ θ − T_s (r + Wᵀ κ e_rest), e_rest = e − W θ the part
+///             of the prediction error that does not depend on θ (SPEC §6, premultiplied by Γ⁻¹:
+///             symmetric positive definite, solved by Cholesky);
+///   euler:    θ⁺ = θ − T_s Γ (r + Wᵀ κ e).
+/// Does not allocate (w sized for n, m).
+inline void composite_step(UpdateMethod update, const Mat& W, const Mat& kappa, const Mat& Gamma,
+                           const Mat& Gamma_inv, const Vec& e, const Vec& e_rest, double Ts,
+                           Vec& r, Vec& theta, CompositeStepWorkspace& w) {
+  if (update == UpdateMethod::kImplicit) {
+    w.kappa_e.noalias() = kappa * e_rest;
+    r.noalias() += W.transpose() * w.kappa_e;
+    w.kW.noalias() = kappa * W;
+    w.A.noalias() = W.transpose() * w.kW;
+    w.A *= Ts;
+    w.A += Gamma_inv;
+    w.rhs.noalias() = Gamma_inv * theta;
+    w.rhs -= Ts * r;
+    w.llt.compute(w.A);
+    w.llt.solveInPlace(w.rhs);
+    theta = w.rhs;
+  } else {
+    w.kappa_e.noalias() = kappa * e;
+    r.noalias() += W.transpose() * w.kappa_e;
+    theta.noalias() -= Ts * (Gamma * r);
+  }
+}
+
 }  // namespace cadapt::detail

@@ -98,9 +98,9 @@ class LumpedCompositeController final : public Controller {
   Vec theta_a_, tau_prev_;
   Vec lo_, hi_;  // projection box of θ̂_a = [θ̂; θ̂_C; θ̂_v] (when CompositeOptions::project)
   // Workspace.
-  Mat Y_, Ya_, Wa_, kW_, A_;
-  Vec q_tilde_, dq_tilde_, dq_r_, ddq_r_, s_dz_, r_, rhs_, tmp_n_;
-  Eigen::LLT<Mat> llt_;
+  Mat Y_, Ya_, Wa_;
+  Vec q_tilde_, dq_tilde_, dq_r_, ddq_r_, s_dz_, minus_y_, r_;
+  detail::CompositeStepWorkspace step_;
 };
 
 /// blockdiag(Γ1, Γ2, Γ3): the lumped gain equal to the paper's three gains.

@@ -106,6 +106,24 @@ struct CompositeOptions {
   Vec fv0;                           ///< Initial θ̂_v (n) [N·m·s/rad].
 };
 
+namespace detail {
+/// Workspace of one composite update of m estimates with n joints (the step shared by the paper's
+/// law and the lumped baseline, src/law_steps.hpp); sized once by `resize`.
+struct CompositeStepWorkspace {
+  Vec kappa_e;          ///< n: κ times a prediction error.
+  Mat kW, A;            ///< n×m κW and m×m Γ⁻¹ + T_s Wᵀ κ W.
+  Vec rhs;              ///< m: right-hand side, then the solution.
+  Eigen::LLT<Mat> llt;  ///< Cholesky factor of A.
+  void resize(Eigen::Index n, Eigen::Index m) {
+    kappa_e = Vec::Zero(n);
+    kW = Mat::Zero(n, m);
+    A = Mat::Zero(m, m);
+    rhs = Vec::Zero(m);
+    llt.compute(Mat::Identity(m, m));  // sizes the factor once (and sets its status)
+  }
+};
+}  // namespace detail
+
 /// The paper's scheme (SPEC §4–§6): Slotine–Li control law with estimated feed-forward (40),
 /// composite update of θ̂ from tracking and prediction errors (37) with the swapping filter
 /// (12)–(15), and two independent friction estimators (41)–(42). Executes the step order of SPEC
@@ -153,9 +171,9 @@ class CompositeAdaptiveController final : public Controller {
   Mat Gamma1_inv_, Gamma2_inv_, Gamma3_inv_;
   Vec tau_prev_;  // torque applied over the last period (after saturation)
   // Workspace.
-  Mat Y_, kW_, A_;
-  Vec q_tilde_, dq_tilde_, dq_r_, ddq_r_, yc_, yv_, tmp_n_, tmp_n2_, s_dz_, r_p_, rhs_p_;
-  Eigen::LLT<Mat> llt_;
+  Mat Y_;
+  Vec q_tilde_, dq_tilde_, dq_r_, ddq_r_, yc_, yv_, tmp_n_, tmp_n2_, s_dz_, r_p_;
+  detail::CompositeStepWorkspace step_;
   mutable Vec lyap_n_, lyap_n2_, lyap_p_, lyap_p2_;  // workspace of lyapunov()
   // Fast path for the two-link arm (null for any other model).
   const TwoLinkArm* two_link_ = nullptr;
