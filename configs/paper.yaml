@@ -70,6 +70,9 @@ controller:
     kappa: [1, 1]  # Weight of the prediction error in the composite law (n x n SPD).
     Gamma2: [48, 18.48]  # Adaptation gain of the Coulomb estimates (n x n SPD).
     Gamma3: [36, 6.15]  # Adaptation gain of the viscous estimates (n x n SPD).
+    Kp: [300, 30]  # pd_gravity: position gain K_p (n x n SPD). [N m/rad]
+    Kv: [100, 10]  # pd_gravity: velocity gain K_v (n x n SPD). [N m s/rad]
+    Lambda_ct: [20, 20]  # computed_torque: error dynamics poles, nu = ddq_d - 2 Lambda_ct de - Lambda_ct^2 e (n x n SPD). [1/s]
   projection:
     enabled: false  # Project every estimate onto its box after each update (SPEC 5 option).
     theta_min: [0, 0, 0, 0]  # Lower bounds of theta (p); physical: theta > 0.
@@ -78,10 +81,6 @@ controller:
     fc_max: [1000, 1000]  # Upper bounds of the Coulomb estimates (n). [N m]
     fv_min: [0, 0]  # Lower bounds of the viscous estimates (n). [N m s/rad]
     fv_max: [1000, 1000]  # Upper bounds of the viscous estimates (n). [N m s/rad]
-  gains:
-    Kp: [300, 30]  # pd_gravity: position gain K_p (n x n SPD). [N m/rad]
-    Kv: [100, 10]  # pd_gravity: velocity gain K_v (n x n SPD). [N m s/rad]
-    Lambda_ct: [20, 20]  # computed_torque: error dynamics poles, nu = ddq_d - 2 Lambda_ct de - Lambda_ct^2 e (n x n SPD). [1/s]
   initial:
     theta: [0, 0, 0, 0]  # Initial estimate of theta (p).
     fc: [0, 0]  # Initial Coulomb estimates (n). [N m]

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <stdexcept>
 #include <sstream>
 #include <tuple>
 
@@ -82,6 +83,9 @@ void visit_config(Config& c, V& v) {
   v.field("controller.gains.kappa", c.controller.gains.kappa, "", "Weight of the prediction error in the composite law (n x n SPD).");
   v.field("controller.gains.Gamma2", c.controller.gains.Gamma2, "", "Adaptation gain of the Coulomb estimates (n x n SPD).");
   v.field("controller.gains.Gamma3", c.controller.gains.Gamma3, "", "Adaptation gain of the viscous estimates (n x n SPD).");
+  v.field("controller.gains.Kp", c.controller.gains.Kp, "N m/rad", "pd_gravity: position gain K_p (n x n SPD).");
+  v.field("controller.gains.Kv", c.controller.gains.Kv, "N m s/rad", "pd_gravity: velocity gain K_v (n x n SPD).");
+  v.field("controller.gains.Lambda_ct", c.controller.gains.Lambda_ct, "1/s", "computed_torque: error dynamics poles, nu = ddq_d - 2 Lambda_ct de - Lambda_ct^2 e (n x n SPD).");
   v.field("controller.projection.enabled", c.controller.projection.enabled, "", "Project every estimate onto its box after each update (SPEC 5 option).");
   v.field("controller.projection.theta_min", c.controller.projection.theta_min, "", "Lower bounds of theta (p); physical: theta > 0.");
   v.field("controller.projection.theta_max", c.controller.projection.theta_max, "", "Upper bounds of theta (p).");
@@ -89,9 +93,6 @@ void visit_config(Config& c, V& v) {
   v.field("controller.projection.fc_max", c.controller.projection.fc_max, "N m", "Upper bounds of the Coulomb estimates (n).");
   v.field("controller.projection.fv_min", c.controller.projection.fv_min, "N m s/rad", "Lower bounds of the viscous estimates (n).");
   v.field("controller.projection.fv_max", c.controller.projection.fv_max, "N m s/rad", "Upper bounds of the viscous estimates (n).");
-  v.field("controller.gains.Kp", c.controller.gains.Kp, "N m/rad", "pd_gravity: position gain K_p (n x n SPD).");
-  v.field("controller.gains.Kv", c.controller.gains.Kv, "N m s/rad", "pd_gravity: velocity gain K_v (n x n SPD).");
-  v.field("controller.gains.Lambda_ct", c.controller.gains.Lambda_ct, "1/s", "computed_torque: error dynamics poles, nu = ddq_d - 2 Lambda_ct de - Lambda_ct^2 e (n x n SPD).");
   v.field("controller.initial.theta", c.controller.initial.theta, "", "Initial estimate of theta (p).");
   v.field("controller.initial.fc", c.controller.initial.fc, "N m", "Initial Coulomb estimates (n).");
   v.field("controller.initial.fv", c.controller.initial.fv, "N m s/rad", "Initial viscous estimates (n).");
@@ -401,6 +402,7 @@ struct Reader {
 struct Writer {
   std::ostringstream out;
   std::vector<std::string> open;  // currently open section path segments
+  std::set<std::string> done;      // sections already closed
 
   static std::string num(double v) { return fmt::format("{}", v); }
   static std::string vec(const Vec& v) {
@@ -428,9 +430,19 @@ struct Writer {
     while (common < open.size() && common + 1 < segs.size() && open[common] == segs[common]) {
       ++common;
     }
+    for (std::size_t i = common; i < open.size(); ++i) {
+      std::string closed;
+      for (std::size_t j = 0; j <= i; ++j) closed += (j ? "." : "") + open[j];
+      done.insert(closed);
+    }
     open.resize(common);
     if (common == 0 && out.tellp() > 0) out << "\n";
     for (std::size_t i = common; i + 1 < segs.size(); ++i) {
+      std::string section;
+      for (std::size_t j = 0; j <= i; ++j) section += (j ? "." : "") + segs[j];
+      // The keys of a section must be visited together: a reopened section is a duplicate
+      // mapping key, which YAML readers resolve differently (a bug of visit_config's order).
+      if (done.count(section)) throw std::logic_error("config writer: section reopened: " + section);
       out << std::string(2 * i, ' ') << segs[i] << ":\n";
       open.push_back(segs[i]);
     }
@@ -487,6 +499,7 @@ std::string suggest(const std::string& key, const std::vector<ConfigKey>& keys) 
 void check_unknown(const YAML::Node& node, const std::string& prefix,
                    const std::set<std::string>& leaves, const std::set<std::string>& sections,
                    const std::vector<ConfigKey>& keys, const std::string& origin) {
+  std::set<std::string> seen;
   for (auto it = node.begin(); it != node.end(); ++it) {
     if (!it->first.IsScalar()) {
       throw ConfigError(prefix, fmt::format("{}: expected a key name, found {}",
@@ -494,6 +507,11 @@ void check_unknown(const YAML::Node& node, const std::string& prefix,
     }
     const std::string name = it->first.Scalar();
     const std::string path = prefix.empty() ? name : prefix + "." + name;
+    if (!seen.insert(name).second) {
+      // yaml-cpp would read the first and silently drop the second (other tools the reverse).
+      throw ConfigError(path, fmt::format("{}: {}: given twice in the same mapping (merge the two)",
+                                          where(origin, it->first), path));
+    }
     if (name.find('.') != std::string::npos) {
       // A dotted name in a file would otherwise be silently ignored by the nested reader.
       throw ConfigError(path, fmt::format("{}: {}: dotted key names are for --set; in a file, "

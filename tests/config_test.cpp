@@ -238,6 +238,13 @@ TEST(configRoundTrip, OverriddenConfigReproducesExactly) {
   c.controller.gains.Gamma1 = g1;
   c.controller.gains.Lambda = diag({std::numbers::pi, std::numbers::e});
   c.controller.initial.theta = vec({0.5, 0.1, 0.02, 2.0});
+  // The baselines' gains and the options after the projection section (once written in a
+  // second `gains:` mapping that the reader dropped).
+  c.controller.gains.Kp = diag({500.0, 50.0});
+  c.controller.gains.Kv = diag({90.0, 9.0});
+  c.controller.gains.Lambda_ct = diag({15.0, 25.0});
+  c.controller.dead_zone = 0.01;
+  c.controller.projection.fc_max = vec({20.0, 5.0});
   c.trajectory.omega = vec({std::sqrt(2.0), 123456.789e-3});
   c.log.decimation = 10;
   ASSERT_NO_THROW(validate(c));
@@ -264,6 +271,20 @@ TEST(configRoundTrip, OverriddenConfigReproducesExactly) {
   EXPECT_TRUE(same(back.controller.gains.Lambda, c.controller.gains.Lambda));
   EXPECT_TRUE(same(back.trajectory.omega, c.trajectory.omega));
   EXPECT_EQ(back.log.decimation, 10);
+  EXPECT_TRUE(same(back.controller.gains.Kp, c.controller.gains.Kp));
+  EXPECT_TRUE(same(back.controller.gains.Kv, c.controller.gains.Kv));
+  EXPECT_TRUE(same(back.controller.gains.Lambda_ct, c.controller.gains.Lambda_ct));
+  EXPECT_EQ(back.controller.dead_zone, 0.01);
+  EXPECT_TRUE(same(back.controller.projection.fc_max, c.controller.projection.fc_max));
+}
+
+// A key given twice in one mapping (two `gains:` sections, say) is an error, not a silent choice.
+TEST(configErrors, DuplicateKeyInAMappingIsRejected) {
+  expect_yaml_error("controller:\n  gains:\n    Kp: [1, 1]\n  type: composite\n  gains:\n"
+                    "    Kv: [2, 2]\n",
+                    "controller.gains", {"test.yaml:5:3", "given twice"});
+  expect_yaml_error("simulation:\n  duration: 5\n  duration: 6\n", "simulation.duration",
+                    {"test.yaml:3:3", "given twice"});
 }
 
 TEST(configRoundTrip, TrickyScenarioNamesSurvive) {
