@@ -131,6 +131,7 @@ void MujocoPlant::reset(const VecCRef& q0, const VecCRef& dq0, double t0) {
   dq_ = dq0;
   t_ = t0;
   tau_applied_.setZero();
+  friction_->reset();  // LuGre's bristle state; a no-op for static models
   impl_->bad_warnings = impl_->bad_count();
 }
 
@@ -148,6 +149,9 @@ void MujocoPlant::step(const VecCRef& tau, double dt, int substeps) {
     friction_->torque(t_, v_, f_);
     for (int j = 0; j < n; ++j) d->qfrc_applied[vadr[j]] = tau_applied_[j] - f_[j];
     mj_step(m, d);
+    // Friction state (LuGre) over the step at the new velocity, as the analytic plant does.
+    for (int j = 0; j < n; ++j) v_[j] = d->qvel[vadr[j]];
+    friction_->advance(t_, v_, h);
     t_ += h;
   }
   for (int j = 0; j < n; ++j) {

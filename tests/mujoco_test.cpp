@@ -304,5 +304,34 @@ TEST(MujocoBackend, PaperScenarioMatchesAnalyticBackend) {
   }
 }
 
+// Every friction truth model reaches the MuJoCo plant as it reaches the analytic one, the
+// stateful LuGre included (its bristle state reset with the plant and advanced every step; it
+// once stayed at z = 0 on MuJoCo, which made LuGre a stiff viscous damper there).
+TEST(MujocoBackend, EveryFrictionModelMatchesAnalyticBackend) {
+  SKIP_WITHOUT_MUJOCO();
+  for (const char* model : {"stribeck", "lugre"}) {
+    SCOPED_TRACE(model);
+    const std::vector<std::string> sets{"simulation.duration=20",
+                                        std::string("plant.friction.model=") + model};
+    auto on_mujoco = sets;
+    on_mujoco.push_back("plant.backend=mujoco");
+    const Metrics a = simulate(parse_config("", sets));
+    const Metrics m = simulate(parse_config("", on_mujoco));
+    ASSERT_EQ(a.status, "completed");
+    ASSERT_EQ(m.status, "completed") << m.stop_reason;
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_NEAR(m.rms_error_tail[i], a.rms_error_tail[i], 0.05 * a.rms_error_tail[i]);
+      EXPECT_NEAR(m.fc_final[i], a.fc_final[i], 0.02 * std::abs(a.fc_final[i]));
+    }
+  }
+  // Twice on one plant: the second run starts from a reset bristle state, so it repeats the first.
+  Scenario sc = build_scenario(parse_config(
+      "", {"simulation.duration=2", "plant.friction.model=lugre", "plant.backend=mujoco"}));
+  const Metrics first = simulate(sc);
+  sc.controller->reset(0.0, sc.config.plant.initial_q, sc.config.plant.initial_dq);
+  const Metrics second = simulate(sc);
+  EXPECT_EQ(first.rms_error, second.rms_error);
+}
+
 }  // namespace
 }  // namespace cadapt
