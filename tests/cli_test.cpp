@@ -359,6 +359,29 @@ TEST_F(cli, DefaultOutputFolderIsNewPerRunWithLatestLink) {
   EXPECT_EQ(fs::canonical(latest), fs::canonical(base / newest)) << "latest must be the newest run";
 }
 
+// Runs started in the same second that end in a different order: each keeps its own folder
+// (a commit once replaced the folder a concurrent run had just moved into place).
+TEST_F(cli, ConcurrentDefaultRunsKeepEveryResult) {
+  const fs::path cwd = dir_ / "work";
+  fs::create_directories(cwd);
+  std::string cmd = "cd " + quote(cwd.string()) + " && (";
+  for (int d : {3, 1, 2}) {
+    cmd += quote(CADAPT_CLI) + " simulate --no-plots -q --set simulation.duration=" +
+           std::to_string(d) + " > /dev/null 2>&1 & ";
+  }
+  cmd += "wait)";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::multiset<double> durations;
+  for (const auto& e : fs::directory_iterator(cwd / "out" / "paper")) {
+    const std::string name = e.path().filename().string();
+    if (name == "latest") continue;
+    EXPECT_NE(name[0], '.') << "staging folder left behind: " << name;
+    ASSERT_TRUE(fs::is_regular_file(e.path() / "metrics.json")) << name;
+    durations.insert(YAML::LoadFile((e.path() / "metrics.json").string())["duration"].as<double>());
+  }
+  EXPECT_EQ(durations, (std::multiset<double>{1.0, 2.0, 3.0}));
+}
+
 // ---------------------------------------------------------------------------------------------
 // model
 // ---------------------------------------------------------------------------------------------

@@ -24,11 +24,12 @@ OutputDir::OutputDir(const std::string& out, const std::string& scenario, bool f
   if (out.empty()) {
     // A new folder per run: running the main job twice never fails and never overwrites.
     const fs::path base = fs::path("out") / (scenario.empty() ? "run" : scenario);
-    const std::string stamp = timestamp();
-    final_ = base / stamp;
-    for (int i = 2; fs::exists(final_); ++i) final_ = base / fmt::format("{}-{}", stamp, i);
+    stamp_ = timestamp();
+    final_ = base / stamp_;
+    while (fs::exists(final_)) final_ = base / fmt::format("{}-{}", stamp_, next_suffix_++);
     is_default_ = true;
   } else {
+    force_ = force;
     final_ = fs::path(out);
     if (fs::exists(final_)) {
       if (!fs::is_directory(final_)) {
@@ -50,22 +51,36 @@ OutputDir::OutputDir(const std::string& out, const std::string& scenario, bool f
 }
 
 OutputDir::~OutputDir() {
-  if (!committed_) {
+  if (!committed_ && !keep_staging_) {
     std::error_code ec;
     fs::remove_all(staging_, ec);
   }
 }
 
 void OutputDir::commit() {
-  if (fs::exists(final_)) {
-    // Only reachable for an empty folder or under --force: move the old one aside first so a
-    // failure leaves either the old or the new results, never neither.
+  if (force_ && fs::is_directory(final_) && !fs::is_empty(final_)) {
+    // --force: move the old folder aside first so a failure leaves either the old or the new
+    // results, never neither.
     const fs::path old = staging_.string() + ".old";
     fs::rename(final_, old);
     fs::rename(staging_, final_);
     fs::remove_all(old);
   } else {
-    fs::rename(staging_, final_);
+    // rename(2) moves a folder onto a missing or an empty folder only, atomically: whatever
+    // another run put at final_ in the meantime is never replaced.
+    for (;;) {
+      std::error_code ec;
+      fs::rename(staging_, final_, ec);
+      if (!ec) break;
+      const bool taken = ec == std::errc::directory_not_empty || ec == std::errc::file_exists;
+      if (!is_default_ || !taken) {
+        keep_staging_ = true;
+        throw std::runtime_error(fmt::format(
+            "{}: cannot move the results into place ({}); they are kept in {}", final_.string(),
+            taken ? "another run wrote there meanwhile" : ec.message(), staging_.string()));
+      }
+      final_ = final_.parent_path() / fmt::format("{}-{}", stamp_, next_suffix_++);
+    }
   }
   committed_ = true;
   if (is_default_) {

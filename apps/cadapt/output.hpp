@@ -3,6 +3,7 @@
 // into a hidden temporary folder next to its destination and renames it into place at the end.
 
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 
 namespace cadapt::app {
@@ -27,13 +28,19 @@ class OutputDir {
   const std::filesystem::path& staging() const { return staging_; }
   /// Where the results will be once committed.
   const std::filesystem::path& final_path() const { return final_; }
-  /// Renames the staging folder into place (replacing an old folder only under --force).
+  /// Renames the staging folder into place. Never replaces results but under --force: a default
+  /// folder taken meanwhile by a concurrent run moves on to the next free suffix (-2, -3, …); an
+  /// --out folder filled meanwhile is an error that leaves the results in staging() and says so.
   void commit();
 
  private:
   std::filesystem::path final_, staging_;
+  std::string stamp_;  // default folders: the date-time name the suffixes extend
+  int next_suffix_ = 2;
   bool is_default_ = false;
+  bool force_ = false;
   bool committed_ = false;
+  bool keep_staging_ = false;
 };
 
 }  // namespace cadapt::app
