@@ -162,9 +162,10 @@ int cmd_plant_server(const std::string& config_path, const std::vector<std::stri
   rt.cpu = cfg.realtime.cpu;
   for (const auto& w : apply_realtime_settings(rt)) fmt::print(stderr, "warning: {}\n", w);
   // The first line is the address (scripts and tests read it to learn the port).
-  fmt::print("plant-server: listening on 127.0.0.1:{} (analytic twin, {:g} ms period, {} RK4 "
+  fmt::print("plant-server: listening on 127.0.0.1:{} ({} twin, {:g} ms period, {} RK4 "
              "substeps; idle timeout {:g} s)\n",
-             server.port(), cfg.simulation.sample_time * 1e3, cfg.simulation.substeps, idle);
+             server.port(), cfg.plant.backend, cfg.simulation.sample_time * 1e3,
+             cfg.simulation.substeps, idle);
   std::fflush(stdout);
   const PlantServerReport rep = server.serve(&g_stop);
   if (!quiet) {
