@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
@@ -595,7 +596,15 @@ Config read(const YAML::Node& root, const std::vector<std::string>& overrides,
     }
     c.plant.model_file = f.lexically_normal().string();
   }
-  validate(c);
+  try {
+    validate(c);
+  } catch (const ConfigError& e) {
+    // Name where the offending value came from: "file:line:col: key: ..." or "--set key: ...".
+    YAML::Node n;
+    std::string from;
+    if (e.key().empty() || !reader.find(e.key(), n, from)) throw;
+    throw ConfigError(e.key(), (from == "--set" ? "--set " : from + ": ") + e.what());
+  }
   return c;
 }
 
@@ -674,19 +683,41 @@ void all_nonnegative(const Vec& v, const std::string& key) {
     }
   }
 }
+// Upper bounds `hi` (named by `key`) against their lower bounds `lo` (same size): hi >= lo, or
+// hi > lo if `strict`.
+void ordered(const Vec& lo, const Vec& hi, const std::string& key, bool strict) {
+  for (Eigen::Index i = 0; i < lo.size(); ++i) {
+    if (!(strict ? hi[i] > lo[i] : hi[i] >= lo[i])) {
+      throw ConfigError(key, fmt::format("{}[{}]: expected a bound {} the lower bound {}, found {}",
+                                         key, i, strict ? ">" : ">=", lo[i], hi[i]));
+    }
+  }
+}
 void spd(const Mat& m, Eigen::Index n, const std::string& key) {
   if (m.rows() != n || m.cols() != n) {
     throw ConfigError(key, fmt::format("{}: expected a {}x{} matrix (or {} diagonal values), "
                                        "found {}x{}",
                                        key, n, n, n, m.rows(), m.cols()));
   }
+  const auto show = [&m] {
+    std::string s = "[";
+    for (Eigen::Index i = 0; i < m.rows(); ++i) {
+      s += i ? ", [" : "[";
+      for (Eigen::Index j = 0; j < m.cols(); ++j) s += fmt::format("{}{:g}", j ? ", " : "", m(i, j));
+      s += "]";
+    }
+    return s + "]";
+  };
   const double scale = std::max(1.0, m.cwiseAbs().maxCoeff());
   if ((m - m.transpose()).cwiseAbs().maxCoeff() > 1e-12 * scale) {
-    throw ConfigError(key, fmt::format("{}: expected a symmetric matrix", key));
+    throw ConfigError(key, fmt::format("{}: expected a symmetric matrix, found {}", key, show()));
   }
   Eigen::LLT<Mat> llt(m);
   if (llt.info() != Eigen::Success) {
-    throw ConfigError(key, fmt::format("{}: expected a positive definite matrix", key));
+    const double lo = Eigen::SelfAdjointEigenSolver<Mat>(m, Eigen::EigenvaluesOnly).eigenvalues()[0];
+    throw ConfigError(key, fmt::format("{}: expected a positive definite matrix, found {} "
+                                       "(smallest eigenvalue {:g})",
+                                       key, show(), lo));
   }
 }
 }  // namespace
@@ -796,17 +827,9 @@ void validate(const Config& c) {
   size_is(pr.fc_max, n, "controller.projection.fc_max");
   size_is(pr.fv_min, n, "controller.projection.fv_min");
   size_is(pr.fv_max, n, "controller.projection.fv_max");
-  for (const auto& [lo, hi, key] :
-       {std::tuple{&pr.theta_min, &pr.theta_max, "controller.projection.theta_max"},
-        {&pr.fc_min, &pr.fc_max, "controller.projection.fc_max"},
-        {&pr.fv_min, &pr.fv_max, "controller.projection.fv_max"}}) {
-    for (Eigen::Index i = 0; i < lo->size(); ++i) {
-      if (!((*hi)[i] >= (*lo)[i])) {
-        throw ConfigError(key, fmt::format("{}[{}]: expected a bound >= the lower bound {}, found {}",
-                                           key, i, (*lo)[i], (*hi)[i]));
-      }
-    }
-  }
+  ordered(pr.theta_min, pr.theta_max, "controller.projection.theta_max", false);
+  ordered(pr.fc_min, pr.fc_max, "controller.projection.fc_max", false);
+  ordered(pr.fv_min, pr.fv_max, "controller.projection.fv_max", false);
   const auto& sf = c.safety;
   size_is(sf.position_min, n, "safety.position_min");
   size_is(sf.position_max, n, "safety.position_max");
@@ -820,6 +843,10 @@ void validate(const Config& c) {
   size_is(sf.fv_min, n, "safety.fv_min");
   size_is(sf.fv_max, n, "safety.fv_max");
   size_is(sf.damping, n, "safety.damping");
+  ordered(sf.position_min, sf.position_max, "safety.position_max", true);
+  ordered(sf.theta_min, sf.theta_max, "safety.theta_max", false);
+  ordered(sf.fc_min, sf.fc_max, "safety.fc_max", false);
+  ordered(sf.fv_min, sf.fv_max, "safety.fv_max", false);
   all_positive(sf.velocity_max, "safety.velocity_max");
   all_positive(sf.max_position_step, "safety.max_position_step");
   all_positive(sf.max_tracking_error, "safety.max_tracking_error");

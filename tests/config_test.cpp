@@ -476,6 +476,12 @@ TEST(configErrors, Substeps) {
   expect_yaml_error("simulation:\n  substeps: 2.5\n", "simulation.substeps", {"an integer"});
   expect_yaml_error("log:\n  decimation: 0\n", "log.decimation", {">= 1"});
   expect_set_error("controller.dead_zone=-0.01", "controller.dead_zone", {">= 0", "-0.01"});
+  // Bounds in the wrong order would make the supervisor trip at once, or never.
+  expect_set_error("safety.position_max=[3, -4]", "safety.position_max",
+                   {"safety.position_max[1]", "> the lower bound -3.14159", "found -4"});
+  expect_set_error("safety.theta_max=[1, 1, 1, -2e3]", "safety.theta_max",
+                   {"safety.theta_max[3]", ">= the lower bound -1000"});
+  expect_set_error("safety.fv_min=[0, 5e3]", "safety.fv_max", {"safety.fv_max[1]"});
 }
 
 TEST(configErrors, NonSymmetricGamma1) {
@@ -556,6 +562,23 @@ TEST(configErrors, FileNamedInMessages) {
   }
   expect_config_error([&] { load_config(file.string()); }, "simulation.substeps",
                       {file.string() + ":3:", "an integer"}, "file origin");
+  // Range checks name the file position of the offending value, or the --set that gave it.
+  {
+    std::ofstream(file) << "sensors:\n  encoder_counts: [0, 100]\n";
+  }
+  expect_config_error([&] { load_config(file.string()); }, "sensors.encoder_counts",
+                      {file.string() + ":2:19: sensors.encoder_counts[0]", "> 0", "found 0"},
+                      "validation, file origin");
+  expect_config_error([&] { load_config(file.string(), {"sensors.encoder_counts=[0, 1]"}); },
+                      "sensors.encoder_counts", {"--set sensors.encoder_counts[0]"},
+                      "validation, --set origin");
+  {
+    std::ofstream(file) << "controller:\n  gains:\n    K_D: [[1, 2], [2, 1]]\n";
+  }
+  expect_config_error([&] { load_config(file.string()); }, "controller.gains.K_D",
+                      {file.string() + ":3:10:", "positive definite", "[[1, 2], [2, 1]]",
+                       "smallest eigenvalue -1"},
+                      "SPD, file origin");
   std::filesystem::remove_all(dir);
 }
 
