@@ -540,6 +540,18 @@ TEST_F(cli, UsageErrorsAreBadInput) {
   EXPECT_EQ(run("simulate --no-such-option").status, 2);
 }
 
+// plant-server and run act on neither faults nor the payload change: they say so.
+TEST_F(cli, PlantServerSaysFaultsAndPayloadAreIgnored) {
+  const Result r = run("plant-server --port 0 --idle 0.1 --set 'faults=[{type: nan, joint: 1, "
+                       "at: 1}]' --set plant.payload.mass=1");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(contains(r.err, "warning: plant-server: faults:")) << r.err;
+  EXPECT_TRUE(contains(r.err, "1 configured fault(s) are ignored")) << r.err;
+  EXPECT_TRUE(contains(r.err, "warning: plant-server: plant.payload:")) << r.err;
+  const Result plain = run("plant-server --port 0 --idle 0.1");
+  EXPECT_FALSE(contains(plain.err, "ignored")) << plain.err;
+}
+
 TEST_F(cli, HelpExitsZero) {
   const Result top = run("--help");
   EXPECT_EQ(top.status, 0) << top.err;

@@ -29,6 +29,19 @@ void install_signal_handlers() {
   sigaction(SIGTERM, &sa, nullptr);
 }
 
+// Parts of a configuration that only `cadapt simulate` acts on: said once on stderr rather than
+// ignored without a word (a configuration written for the twin may well carry them).
+void warn_simulation_only(const Config& cfg, const char* command) {
+  if (!cfg.faults.empty()) {
+    fmt::print(stderr, "warning: {}: faults: fault injection belongs to `cadapt simulate`; the {} "
+               "configured fault(s) are ignored\n", command, cfg.faults.size());
+  }
+  if (cfg.plant.payload.mass > 0.0) {
+    fmt::print(stderr, "warning: {}: plant.payload: the payload change belongs to `cadapt "
+               "simulate`; ignored\n", command);
+  }
+}
+
 std::string counters_json(const udp::ProtocolCounters& c) {
   return fmt::format(
       "{{\"accepted\": {}, \"short\": {}, \"bad_magic\": {}, \"wrong_version\": {}, "
@@ -52,6 +65,7 @@ int cmd_run(const std::string& config_path, const std::vector<std::string>& sets
                                  cfg.simulation.sample_time, cfg.realtime.period));
   }
   Scenario sc = build_scenario(cfg);
+  warn_simulation_only(cfg, "run");
   const int n = sc.model->num_joints();
 
   // The hardware.
@@ -150,6 +164,7 @@ int cmd_plant_server(const std::string& config_path, const std::vector<std::stri
   if (port >= 0) all.push_back(fmt::format("hardware.udp.port={}", port));
   const Config cfg = load_config(config_path, all);
   Scenario sc = build_scenario(cfg);
+  warn_simulation_only(cfg, "plant-server");
   PlantServerOptions po;
   po.port = cfg.hardware.udp.port;
   po.idle_timeout = idle;
