@@ -3,7 +3,7 @@
 //   ControlStep/<type>/<update>[/<option>]  one Controller::update of every controller variant
 //   Regressor/<name>                          Y_SL, Y_p, Y_h and the two control-law forms
 //   SwappingFilter, Trajectory, Sensors       the other parts of one control period
-//   PlantSubstep/<friction>                   one RK4 substep of the plant (friction none, paper)
+//   PlantSubstep/<friction>                   one RK4 substep of the plant (every friction model)
 //   CsvRow                                    formatting one log row (33 numbers) to /dev/null
 //   Simulate60s/<log>                         the whole 60 s paper scenario (log to memory, CSV,
 //                                             none)
@@ -287,6 +287,12 @@ void register_all() {
       {"composite_friction/implicit/regressor_paper", {"controller.regressor=paper"}},
       {"composite_friction/implicit/friction_filter_reference",
        {"controller.friction_filter_argument=reference"}},
+      {"composite_friction/implicit/dead_zone", {"controller.dead_zone=0.002"}},
+      {"composite_friction_lumped/implicit", {"controller.type=composite_friction_lumped"}},
+      {"composite_friction_lumped/euler",
+       {"controller.type=composite_friction_lumped", "controller.update=euler"}},
+      {"pd_gravity", {"controller.type=pd_gravity"}},
+      {"computed_torque", {"controller.type=computed_torque"}},
   };
   for (const auto& v : variants) {
     reps(benchmark::RegisterBenchmark((std::string("ControlStep/") + v.name).c_str(),
@@ -303,7 +309,7 @@ void register_all() {
   reps(benchmark::RegisterBenchmark("SwappingFilter", BM_SwappingFilter));
   reps(benchmark::RegisterBenchmark("Trajectory", BM_Trajectory));
   reps(benchmark::RegisterBenchmark("Sensors", BM_Sensors));
-  for (const char* f : {"none", "paper"}) {
+  for (const char* f : {"none", "paper", "stribeck", "lugre"}) {
     reps(benchmark::RegisterBenchmark((std::string("PlantSubstep/") + f).c_str(), BM_PlantSubstep,
                                       f));
   }

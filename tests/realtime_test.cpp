@@ -140,7 +140,11 @@ INSTANTIATE_TEST_SUITE_P(
                                                "controller.dead_zone=0.01"},
                       std::vector<std::string>{"controller.friction_filter_argument=reference"},
                       std::vector<std::string>{"plant.friction.model=none",
-                                               "sensors.velocity=ideal"}));
+                                               "sensors.velocity=ideal"},
+                      std::vector<std::string>{"plant.friction.model=stribeck"},
+                      std::vector<std::string>{"plant.friction.model=lugre"},
+                      std::vector<std::string>{"plant.friction.model=lugre",
+                                               "plant.friction.variation.type=drift"}));
 
 }  // namespace
 }  // namespace cadapt
