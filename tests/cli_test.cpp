@@ -359,6 +359,24 @@ TEST_F(cli, DefaultOutputFolderIsNewPerRunWithLatestLink) {
   EXPECT_EQ(fs::canonical(latest), fs::canonical(base / newest)) << "latest must be the newest run";
 }
 
+// SIGINT in the middle of `simulate`: the run stops at its next period and keeps everything up to
+// there (log, metrics with status "stopped" and stop_reason "interrupted"), exit status 3.
+TEST_F(cli, SigintStopsSimulateAndKeepsTheResults) {
+  const std::string cmd = quote(CADAPT_CLI) +
+                          " simulate --no-plots -q --out run --set simulation.duration=600 > /dev/null"
+                          " 2> .err < /dev/null";
+  EXPECT_EQ(test::run_and_signal(cmd, dir_.string(), 0.5, SIGINT), 3) << read_file(dir_ / ".err");
+  const YAML::Node m = YAML::LoadFile((dir_ / "run" / "metrics.json").string());
+  EXPECT_EQ(m["status"].as<std::string>(), "stopped");
+  EXPECT_EQ(m["stop_reason"].as<std::string>(), "interrupted");
+  const double t = m["stop_time"].as<double>();
+  EXPECT_GT(t, 0.0);
+  EXPECT_LT(t, 600.0);
+  // One log row per period up to the stop.
+  const auto rows = split(read_file(dir_ / "run" / "log.csv"), '\n');
+  EXPECT_EQ(static_cast<long>(rows.size()) - 1, std::lround(t / 1e-3) + 1);
+}
+
 // Runs started in the same second that end in a different order: each keeps its own folder
 // (a commit once replaced the folder a concurrent run had just moved into place).
 TEST_F(cli, ConcurrentDefaultRunsKeepEveryResult) {

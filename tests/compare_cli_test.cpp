@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "test_support.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -133,6 +135,34 @@ TEST_F(compare_cli, BadInput) {
   ASSERT_EQ(run("compare -c pd_gravity --set simulation.duration=1 --out cmp --no-plots -q").status, 0);
   r = run("compare -c pd_gravity --set simulation.duration=1 --out cmp --no-plots -q");
   EXPECT_EQ(r.status, 2) << "an existing non-empty --out is refused without --force";
+}
+
+// SIGTERM in the middle: the runs in progress stop at their next period, those not started are
+// skipped, and the table, each stopped run's outputs and exit status 3 remain (nothing half-written).
+TEST_F(compare_cli, SigtermStopsTheRunsAndKeepsTheTable) {
+  const std::string cmd = "'" + std::string(CADAPT_CLI) +
+                          "' compare --no-plots -q --jobs 2 --out cmp --set simulation.duration=600"
+                          " > .stdout 2> .stderr < /dev/null";
+  const int status = cadapt::test::run_and_signal(cmd, dir_.string(), 0.7, SIGTERM);
+  EXPECT_EQ(status, 3) << read_file(dir_ / ".stderr");
+  ASSERT_TRUE(fs::is_regular_file(dir_ / "cmp" / "summary.csv")) << read_file(dir_ / ".stderr");
+  const auto lines = split(read_file(dir_ / "cmp" / "summary.csv"), '\n');
+  ASSERT_EQ(lines.size(), 7u);  // header + 6 controllers
+  int stopped = 0, not_run = 0;
+  for (std::size_t r = 1; r < lines.size(); ++r) {
+    const auto cells = split(lines[r], ',');
+    ASSERT_GE(cells.size(), 3u);
+    if (cells[2] == "stopped") {
+      ++stopped;
+      const std::string m = read_file(dir_ / "cmp" / "runs" / cells[0] / cells[1] / "metrics.json");
+      EXPECT_NE(m.find("\"stop_reason\": \"interrupted\""), std::string::npos) << cells[1];
+    }
+    not_run += cells[2] == "not run";
+  }
+  EXPECT_EQ(stopped + not_run, 6) << read_file(dir_ / "cmp" / "summary.csv");
+  for (const auto& e : fs::directory_iterator(dir_)) {
+    EXPECT_EQ(e.path().filename().string().find(".cmp.tmp"), std::string::npos) << e.path();
+  }
 }
 
 }  // namespace

@@ -33,6 +33,7 @@ struct Job {
   fs::path dir;
   RunOutput result;
   std::string error;  // exception text if the run failed
+  bool skipped = false;  // not started: the comparison was interrupted first
 };
 
 bool estimates_friction(const std::string& type) {
@@ -60,7 +61,9 @@ std::vector<Column> columns(int n) {
   c.push_back({"friction", "friction", [](const Job& j) { return j.friction; }});
   c.push_back({"controller", "controller", [](const Job& j) { return j.controller; }});
   c.push_back({"status", "status", [](const Job& j) {
-                 return j.error.empty() ? j.result.metrics.status : std::string("failed");
+                 return j.skipped         ? std::string("not run")
+                        : j.error.empty() ? j.result.metrics.status
+                                          : std::string("failed");
                }});
   for (int i = 0; i < n; ++i) {
     const auto u = static_cast<std::size_t>(i);
@@ -151,7 +154,7 @@ bool overlay_figures(const fs::path& root, const std::vector<Job>& jobs, int n,
         gp << "plot ";
         int c = 0;
         for (const auto& j : jobs) {
-          if (j.friction != f || !j.error.empty()) continue;
+          if (j.friction != f || !j.error.empty() || j.skipped) continue;
           const std::string log = fs::relative(j.dir / "log.csv", fig).string();
           const std::string expr = kind == 0
                                        ? fmt::format("(1000*(column(\"q{0}\")-column(\"qd{0}\")))", i)
@@ -216,12 +219,22 @@ int cmd_compare(const CompareOptions& opt) {
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   const auto workers = static_cast<std::size_t>(
       std::min<std::size_t>(opt.jobs > 0 ? static_cast<std::size_t>(opt.jobs) : cores, jobs.size()));
+  // SIGINT/SIGTERM stop the runs in progress at their next period and skip those not started;
+  // the table and figures are then made from what ran (exit status 3).
+  const StopOnSignals stop_on_signals;
+  const std::atomic<bool>* stop = StopOnSignals::flag();
   std::atomic<std::size_t> next{0};
   auto work = [&] {
     for (std::size_t i; (i = next.fetch_add(1)) < jobs.size();) {
       Job& j = jobs[i];
+      if (stop->load()) {
+        j.skipped = true;
+        std::error_code ec;
+        fs::remove(j.dir, ec);
+        continue;
+      }
       try {
-        j.result = run_into(j.config, j.dir, !opt.run_figures);
+        j.result = run_into(j.config, j.dir, !opt.run_figures, {}, stop);
       } catch (const std::exception& e) {
         j.error = e.what();
       }
@@ -266,7 +279,9 @@ int cmd_compare(const CompareOptions& opt) {
 
   int status = 0;
   for (const auto& j : jobs) {
-    if (!j.error.empty()) {
+    if (j.skipped) {
+      if (status == 0) status = 3;
+    } else if (!j.error.empty()) {
       fmt::print(stderr, "cadapt: error: {} / {}: {}\n", j.friction, j.controller, j.error);
       status = 1;
     } else if (j.result.metrics.status != "completed" && status == 0) {
@@ -283,6 +298,13 @@ int cmd_compare(const CompareOptions& opt) {
                opt.no_plots ? ", figures skipped: --no-plots" : (figures_ok ? ", figures/" : ""));
   }
   if (!figures_ok) fmt::print(stderr, "warning: {}\n", fig_msg);
+  if (stop->load()) {
+    fmt::print(stderr, "cadapt compare: interrupted; the runs in progress stopped, {} not run "
+               "(results up to the stop are kept in {})\n",
+               std::count_if(jobs.begin(), jobs.end(), [](const Job& j) { return j.skipped; }),
+               dir.final_path().string());
+    if (status == 0) status = 3;
+  }
   return status;
 }
 

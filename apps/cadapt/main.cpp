@@ -30,23 +30,6 @@ constexpr int kExitInternal = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitStopped = 3;  // the run ended early: supervisor, divergence, SIGINT/SIGTERM
 
-// SIGINT/SIGTERM ask the running simulation to stop; it then ends like a supervisor stop: the
-// log up to that period, metrics.json with "status": "stopped", exit status 3.
-std::atomic<bool> g_stop_requested{false};
-extern "C" void request_stop(int) { g_stop_requested.store(true); }
-
-struct StopOnSignals {
-  StopOnSignals() {
-    g_stop_requested = false;
-    std::signal(SIGINT, request_stop);
-    std::signal(SIGTERM, request_stop);
-  }
-  ~StopOnSignals() {
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
-  }
-};
-
 // "0.1,0.2" -> vector; UsageError naming the option otherwise.
 Vec parse_list(const std::string& text, const std::string& option, Eigen::Index n) {
   std::vector<double> v;
@@ -116,10 +99,10 @@ int cmd_simulate(const std::string& config_path, const std::vector<std::string>&
                  const std::string& out, bool force, bool no_plots, bool quiet) {
   const Config cfg = load_config(config_path, sets);
   app::OutputDir dir(out, cfg.scenario.name, force);
-  const StopOnSignals stop_on_signals;  // Ctrl-C ends the run early, results kept (exit 3)
+  const app::StopOnSignals stop_on_signals;  // Ctrl-C ends the run early, results kept (exit 3)
   const app::RunOutput run = app::run_into(cfg, dir.staging(), no_plots,
                                            quiet ? ProgressFn{} : terminal_progress("simulating"),
-                                           &g_stop_requested);
+                                           app::StopOnSignals::flag());
   const Metrics& m = run.metrics;
   const std::string& fig_msg = run.figures_message;
   const bool figures_ok = run.figures_ok;

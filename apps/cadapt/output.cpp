@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <ctime>
 #include <fmt/format.h>
 
@@ -10,6 +11,9 @@ namespace fs = std::filesystem;
 
 namespace cadapt::app {
 namespace {
+std::atomic<bool> g_stop_requested{false};
+extern "C" void request_stop(int) { g_stop_requested.store(true); }
+
 std::string timestamp() {
   const std::time_t now = std::time(nullptr);
   std::tm tm{};
@@ -19,6 +23,19 @@ std::string timestamp() {
   return buf;
 }
 }  // namespace
+
+StopOnSignals::StopOnSignals() {
+  g_stop_requested = false;
+  std::signal(SIGINT, request_stop);
+  std::signal(SIGTERM, request_stop);
+}
+
+StopOnSignals::~StopOnSignals() {
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+}
+
+const std::atomic<bool>* StopOnSignals::flag() { return &g_stop_requested; }
 
 OutputDir::OutputDir(const std::string& out, const std::string& scenario, bool force) {
   if (out.empty()) {

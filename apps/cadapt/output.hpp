@@ -2,6 +2,7 @@
 // Output folders that are never half-written and never overwrite a user's results: a run writes
 // into a hidden temporary folder next to its destination and renames it into place at the end.
 
+#include <atomic>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -11,6 +12,20 @@ namespace cadapt::app {
 /// Bad command-line input (exit status 2).
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
+};
+
+/// While one is alive, SIGINT and SIGTERM set flag() instead of ending the process: the running
+/// simulations stop at their next period and end like a supervisor stop (the log up to that
+/// period, metrics.json with "status": "stopped", exit status 3). The default handlers are back
+/// after it.
+class StopOnSignals {
+ public:
+  StopOnSignals();
+  ~StopOnSignals();
+  StopOnSignals(const StopOnSignals&) = delete;
+  StopOnSignals& operator=(const StopOnSignals&) = delete;
+  /// True once a signal came (what simulate's stop_request reads).
+  static const std::atomic<bool>* flag();
 };
 
 /// A run's output folder.
