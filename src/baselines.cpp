@@ -3,6 +3,8 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <stdexcept>
+#include <string>
+#include <tuple>
 
 #include "fast_tanh.hpp"
 #include "law_steps.hpp"
@@ -141,10 +143,17 @@ LumpedCompositeController::LumpedCompositeController(std::shared_ptr<const Robot
     throw std::invalid_argument("controller.initial: wrong number of initial estimates");
   }
   if (o_.project) {
-    const auto sized = [](const Vec& v, Eigen::Index k) { return v.size() == k; };
-    if (!sized(o_.theta_min, p_) || !sized(o_.theta_max, p_) || !sized(o_.fc_min, n_) ||
-        !sized(o_.fc_max, n_) || !sized(o_.fv_min, n_) || !sized(o_.fv_max, n_)) {
-      throw std::invalid_argument("controller.projection: wrong number of bounds");
+    for (const auto& [v, k, key] :
+         {std::tuple{&o_.theta_min, p_, "controller.projection.theta_min"},
+          {&o_.theta_max, p_, "controller.projection.theta_max"},
+          {&o_.fc_min, n_, "controller.projection.fc_min"},
+          {&o_.fc_max, n_, "controller.projection.fc_max"},
+          {&o_.fv_min, n_, "controller.projection.fv_min"},
+          {&o_.fv_max, n_, "controller.projection.fv_max"}}) {
+      if (v->size() != k) {
+        throw std::invalid_argument(std::string(key) + ": expected " + std::to_string(k) +
+                                    " values, found " + std::to_string(v->size()));
+      }
     }
     lo_ = Vec(m_);
     hi_ = Vec(m_);

@@ -69,13 +69,12 @@ TEST(SlotineLi, TrackingErrorGoesToZeroWithoutFriction) {
 // estimates at every step of a closed loop (to rounding: the sums are formed in another order).
 // κ = 0.1 I: with κ = I forward Euler with the composite friction terms diverges at t ≈ 3 s
 // (SPEC §6: forward Euler sits at its stability edge with the paper's gains).
-TEST(LumpedComposite, EqualsThePapersSchemeWithEqualGains) {
-  const std::vector<std::string> common{"controller.update=euler",
-                                        "controller.composite_friction_terms=true",
-                                        "controller.gains.kappa=[0.1, 0.1]",
-                                        "simulation.duration=3"};
+// The lock-step check of the two laws with the settings `extra` on top of `common`.
+void expect_lumped_equals_paper(const std::vector<std::string>& common,
+                                const std::vector<std::string>& extra) {
   auto with = [&](const char* type) {
     auto s = common;
+    s.insert(s.end(), extra.begin(), extra.end());
     s.push_back(std::string("controller.type=") + type);
     return build_scenario(parse_config("", s));
   };
@@ -111,6 +110,23 @@ TEST(LumpedComposite, EqualsThePapersSchemeWithEqualGains) {
   }
   EXPECT_LT(worst_tau, 1e-9);
   EXPECT_LT(worst_est, 1e-9);
+}
+
+TEST(LumpedComposite, EqualsThePapersSchemeWithEqualGains) {
+  const std::vector<std::string> common{"controller.update=euler",
+                                        "controller.composite_friction_terms=true",
+                                        "controller.gains.kappa=[0.1, 0.1]",
+                                        "simulation.duration=3"};
+  expect_lumped_equals_paper(common, {});
+  // With a dead zone on s in both (the lumped law's tracking term sees s_Δ as well).
+  expect_lumped_equals_paper(common, {"controller.dead_zone=0.05"});
+  auto lumped = [&](const char* dz) {
+    auto s = common;
+    s.push_back("controller.type=composite_friction_lumped");
+    s.push_back(std::string("controller.dead_zone=") + dz);
+    return simulate(parse_config("", s));
+  };
+  EXPECT_NE(lumped("0").fc_final[0], lumped("0.05").fc_final[0]) << "the dead zone does not act";
   // And the option matters: without it the paper's scheme is a different law.
   const Metrics with_terms = simulate(parse_config("", common));
   const Metrics without = simulate(parse_config(

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
 #include <cmath>
 
 #include "cadapt/controller.hpp"
@@ -23,9 +24,11 @@ Vec dead_zoned(const Vec& s, double delta) {
   return out;
 }
 
-// Second step of the law (forward Euler, so that every update is one explicit formula) with δ
-// between |s_1| and |s_2|: one joint inside the zone, one outside.
-TEST(DeadZone, UpdateLawsUseTheDeadZonedSlidingVariable) {
+// Second step of the law, both discretizations, with δ between |s_1| and |s_2|: one joint inside
+// the zone, one outside.
+class DeadZoneStep : public ::testing::TestWithParam<UpdateMethod> {};
+
+TEST_P(DeadZoneStep, UpdateLawsUseTheDeadZonedSlidingVariable) {
   auto arm = std::make_shared<TwoLinkArm>();
   const CompositeGains g = paper_gains();
   std::mt19937_64 rng(test::seed());
@@ -44,7 +47,7 @@ TEST(DeadZone, UpdateLawsUseTheDeadZonedSlidingVariable) {
   ASSERT_GT(std::abs(s[1]), delta);
 
   CompositeOptions o;
-  o.update = UpdateMethod::kEuler;
+  o.update = GetParam();
   o.torque_limits = Eigen::Vector2d(1e6, 1e6);
   o.theta0 = Eigen::Vector4d(0.7, 0.1, 0.05, 2.0);
   o.fc0 = Eigen::Vector2d(5.0, 1.0);
@@ -70,22 +73,34 @@ TEST(DeadZone, UpdateLawsUseTheDeadZonedSlidingVariable) {
   const auto& f = c.filter();
   const Vec e = f.W() * theta + f.W_C().cwiseProduct(fc) + f.W_v().cwiseProduct(fv) - f.y();
   const double Ts = 1e-3;
-  const Vec theta_next =
-      theta - Ts * g.Gamma1 * (Y.transpose() * sd + f.W().transpose() * g.kappa * e);
+  const Mat& W = f.W();
+  Vec theta_next;
+  if (GetParam() == UpdateMethod::kEuler) {
+    theta_next = theta - Ts * g.Gamma1 * (Y.transpose() * sd + W.transpose() * g.kappa * e);
+  } else {
+    // SPEC §6: (I + T_s Γ1 Wᵀ κ W) θ⁺ = θ − T_s Γ1 (Yᵀ s_Δ + Wᵀ κ (W_C θ_C + W_v θ_v − y)).
+    const Mat A = Mat::Identity(4, 4) + Ts * g.Gamma1 * W.transpose() * g.kappa * W;
+    const Vec rest = f.W_C().cwiseProduct(fc) + f.W_v().cwiseProduct(fv) - f.y();
+    theta_next = A.partialPivLu().solve(
+        theta - Ts * g.Gamma1 * (Y.transpose() * sd + W.transpose() * g.kappa * rest));
+  }
   EXPECT_LE(test::max_abs_diff(c.diagnostics().theta, theta_next), 1e-12);
   EXPECT_LE(test::max_abs_diff(c.diagnostics().fc, fc - Ts * g.Gamma2 * yc.cwiseProduct(sd)), 1e-12);
   EXPECT_LE(test::max_abs_diff(c.diagnostics().fv, fv - Ts * g.Gamma3 * dqr.cwiseProduct(sd)), 1e-12);
 }
 
-TEST(DeadZone, ZeroWidthIsTheLawWithoutIt) {
+INSTANTIATE_TEST_SUITE_P(BothUpdates, DeadZoneStep,
+                         ::testing::Values(UpdateMethod::kEuler, UpdateMethod::kImplicit));
+
+// A vanishing zone (1e-300 rad/s, s_Δ = s in every period) takes the generic path; it must give
+// the law without a zone (the default, on the two-link fast path) to the last bit.
+TEST(DeadZone, VanishingWidthIsTheLawWithoutIt) {
   const Metrics a = simulate(parse_config("", {"simulation.duration=3"}));
-  // A zone of zero width takes the same (fast) path; a tiny one the generic path with s_Δ ≈ s.
-  const Metrics b = simulate(parse_config("", {"simulation.duration=3", "controller.dead_zone=0"}));
   const Metrics c =
       simulate(parse_config("", {"simulation.duration=3", "controller.dead_zone=1e-300"}));
-  EXPECT_EQ(a.theta_final, b.theta_final);
-  EXPECT_EQ(a.rms_error, b.rms_error);
-  for (int j = 0; j < 4; ++j) EXPECT_NEAR(c.theta_final[j], a.theta_final[j], 1e-12);
+  EXPECT_EQ(c.theta_final, a.theta_final);
+  EXPECT_EQ(c.fc_final, a.fc_final);
+  EXPECT_EQ(c.rms_error, a.rms_error);
 }
 
 TEST(DeadZone, WiderThanAnySFreezesTheTrackingDrivenEstimates) {

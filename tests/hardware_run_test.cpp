@@ -103,7 +103,11 @@ TEST(RunOnHardware, NoAllocationInsideThePeriodAndTheOfflineResult) {
   EXPECT_EQ(r.metrics.max_abs_tau, offline.max_abs_tau);
   EXPECT_EQ(r.metrics.energy, offline.energy);
   EXPECT_EQ(r.metrics.V_max_increase, offline.V_max_increase);
-  EXPECT_EQ(r.metrics.settle_time.size(), offline.settle_time.size());
+  ASSERT_EQ(r.metrics.settle_time.size(), offline.settle_time.size());
+  for (std::size_t i = 0; i < offline.settle_time.size(); ++i) {  // NaN (never settled) or equal
+    EXPECT_TRUE(r.metrics.settle_time[i] == offline.settle_time[i] ||
+                (std::isnan(r.metrics.settle_time[i]) && std::isnan(offline.settle_time[i])));
+  }
   EXPECT_TRUE(std::isnan(r.metrics.pe_min_eig));  // the PE report is simulate's only
 }
 
