@@ -44,6 +44,7 @@ void visit_config(Config& c, V& v) {
   v.field("robot.torque_limits", c.robot.torque_limits, "N m", "Actuator limits per joint; the controller saturates to them and the plant clips to them.");
 
   v.choice("plant.backend", c.plant.backend, {"analytic", "mujoco"}, "Physics of the simulated plant: our RK4 on the analytic model, or MuJoCo (docs/mujoco.md).");
+  v.choice("plant.mujoco_integrator", c.plant.mujoco_integrator, {"rk4", "euler", "implicit"}, "mujoco: MuJoCo's integrator (opt.integrator, whatever the model file says): classical RK4, semi-implicit Euler, or implicit in velocity; the step is sample_time / substeps.");
   v.field("plant.model_file", c.plant.model_file, "", "mujoco: MJCF file of the plant (2 hinge joints); empty: generated from robot.* (models/two_link.xml).");
   v.field("plant.initial_q", c.plant.initial_q, "rad", "Initial joint positions q(0).");
   v.field("plant.initial_dq", c.plant.initial_dq, "rad/s", "Initial joint velocities dq(0).");
@@ -749,6 +750,11 @@ void validate(const Config& c) {
   }
   size_is(c.robot.torque_limits, n, "robot.torque_limits");
   all_positive(c.robot.torque_limits, "robot.torque_limits");
+  if (c.plant.mujoco_integrator != "rk4" && c.plant.backend != "mujoco") {
+    throw ConfigError("plant.mujoco_integrator",
+                      "plant.mujoco_integrator: only used with plant.backend: mujoco (found "
+                      "backend '" + c.plant.backend + "')");
+  }
   if (!c.plant.model_file.empty() && c.plant.backend != "mujoco") {
     throw ConfigError("plant.model_file",
                       "plant.model_file: only used with plant.backend: mujoco (found backend '" +

@@ -119,6 +119,12 @@ MujocoPlant::MujocoPlant(std::unique_ptr<Impl> impl, std::shared_ptr<const Frict
 
 MujocoPlant::~MujocoPlant() = default;
 
+void MujocoPlant::set_integrator(MujocoIntegrator integrator) {
+  impl_->m->opt.integrator = integrator == MujocoIntegrator::kEuler      ? mjINT_EULER
+                             : integrator == MujocoIntegrator::kImplicit ? mjINT_IMPLICIT
+                                                                         : mjINT_RK4;
+}
+
 void MujocoPlant::reset(const VecCRef& q0, const VecCRef& dq0, double t0) {
   mjData* d = impl_->d;
   mj_resetData(impl_->m, d);

@@ -41,5 +41,6 @@ MujocoPlant::~MujocoPlant() = default;
 void MujocoPlant::reset(const VecCRef&, const VecCRef&, double) { no_mujoco(); }
 void MujocoPlant::step(const VecCRef&, double, int) { no_mujoco(); }
 void MujocoPlant::dynamics(const VecCRef&, const VecCRef&, MatRef, VecRef) { no_mujoco(); }
+void MujocoPlant::set_integrator(MujocoIntegrator) { no_mujoco(); }
 
 }  // namespace cadapt

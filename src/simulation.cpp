@@ -415,9 +415,14 @@ Scenario build_scenario(const Config& config) {
   if (config.plant.backend == "mujoco") {
     // MuJoCo physics, on the MJCF twin generated from robot.* or on the user's model.
     const std::string& file = config.plant.model_file;
-    sc.plant = file.empty() ? std::make_unique<MujocoPlant>(mjcf_two_link(two_link_parameters(config)),
-                                                            sc.friction, config.robot.torque_limits)
-                            : MujocoPlant::from_file(file, sc.friction, config.robot.torque_limits);
+    auto mj = file.empty() ? std::make_unique<MujocoPlant>(mjcf_two_link(two_link_parameters(config)),
+                                                           sc.friction, config.robot.torque_limits)
+                           : MujocoPlant::from_file(file, sc.friction, config.robot.torque_limits);
+    const std::string& integ = config.plant.mujoco_integrator;
+    mj->set_integrator(integ == "euler"      ? MujocoIntegrator::kEuler
+                       : integ == "implicit" ? MujocoIntegrator::kImplicit
+                                             : MujocoIntegrator::kRK4);
+    sc.plant = std::move(mj);
   } else {
     sc.plant = std::make_unique<SimulatedPlant>(sc.model, sc.friction, config.robot.torque_limits);
   }

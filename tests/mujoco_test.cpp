@@ -186,12 +186,14 @@ TEST(MujocoBackend, RigidBodyTermsAgreeWithAnalyticModel) {
 
 // One second of open-loop torque (zero-order held at 1 kHz) from a swinging start on both
 // backends; returns the max-norm of the difference of the final states (q, q̇).
-double open_loop_difference(const std::string& friction, int substeps) {
+double open_loop_difference(const std::string& friction, int substeps,
+                            const std::string& integrator = "rk4") {
   Config c = parse_config("", {"plant.friction.model=" + friction});
   c.plant.initial_q = Eigen::Vector2d(0.3, -0.5);
   c.plant.initial_dq = Eigen::Vector2d(0.5, 1.0);
   Config cm = c;
   cm.plant.backend = "mujoco";
+  cm.plant.mujoco_integrator = integrator;
   Scenario a = build_scenario(c), m = build_scenario(cm);
   a.plant->reset(c.plant.initial_q, c.plant.initial_dq);
   m.plant->reset(c.plant.initial_q, c.plant.initial_dq);
@@ -234,6 +236,20 @@ TEST(MujocoBackend, OpenLoopWithFrictionConvergesWithTheStep) {
     }
     prev = d;
   }
+}
+
+// plant.mujoco_integrator reaches MuJoCo: its semi-implicit and implicit Euler integrators are
+// first order, so against our RK4 the difference halves with the step (and is far above RK4's).
+TEST(MujocoBackend, IntegratorIsSetFromTheConfiguration) {
+  SKIP_WITHOUT_MUJOCO();
+  for (const char* integ : {"euler", "implicit"}) {
+    const double d10 = open_loop_difference("none", 10, integ);
+    const double d20 = open_loop_difference("none", 20, integ);
+    std::printf("%s: h = 1e-4 s: %.3g, h = 5e-5 s: %.3g\n", integ, d10, d20);
+    EXPECT_GT(d10, 1e-6) << integ;
+    EXPECT_NEAR(d20 / d10, 0.5, 0.1) << integ;
+  }
+  EXPECT_THROW(parse_config("", {"plant.mujoco_integrator=euler"}), ConfigError);  // analytic
 }
 
 TEST(MujocoBackend, UserModelFileIsLoaded) {

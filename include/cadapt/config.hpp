@@ -52,6 +52,7 @@ struct Config {
   struct Plant {
     std::string backend = "analytic";  ///< Physics of the plant: analytic | mujoco.
     std::string model_file;            ///< mujoco: MJCF of the plant; empty: generated from robot.
+    std::string mujoco_integrator = "rk4";  ///< mujoco: rk4 | euler | implicit.
     Vec initial_q = Vec::Zero(2);      ///< q(0) [rad].
     Vec initial_dq = Vec::Zero(2);     ///< q̇(0) [rad/s].
     struct Payload {

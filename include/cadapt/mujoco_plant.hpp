@@ -33,10 +33,17 @@ bool mujoco_available();
 /// armature or friction (friction is applied as a joint torque by MujocoPlant).
 std::string mjcf_two_link(const TwoLinkParameters& p = {});
 
+/// MuJoCo's integrators (mjtIntegrator), as `plant.mujoco_integrator` names them.
+enum class MujocoIntegrator {
+  kRK4,       ///< Classical 4th-order Runge–Kutta (default; the analytic plant's method).
+  kEuler,     ///< Semi-implicit Euler.
+  kImplicit,  ///< Implicit in velocity.
+};
+
 /// A plant whose physics is MuJoCo's: the torque (clipped to the limits) minus the friction truth
 /// model's torque goes in through qfrc_applied, the state comes out of qpos/qvel, and each
 /// control period runs `substeps` mj_step calls with opt.timestep = dt / substeps and the RK4
-/// integrator. The friction torque is evaluated from the velocity at the start of each MuJoCo
+/// integrator (another with set_integrator). The friction torque is evaluated from the velocity at the start of each MuJoCo
 /// step and held over its four RK4 stages (docs/mujoco.md discusses the effect). Actuators of a
 /// user model are disabled (mjDSBL_ACTUATION): the torque is applied directly to the joints.
 class MujocoPlant final : public Plant {
@@ -73,6 +80,10 @@ class MujocoPlant final : public Plant {
   /// the bias qfrc_bias = C(q, q̇) q̇ + g(q) (n) [N·m], after mj_forward. Leaves the plant's
   /// state unchanged. Not real-time safe (for tests and cross-checks).
   void dynamics(const VecCRef& q, const VecCRef& dq, MatRef M, VecRef bias);
+
+  /// Selects MuJoCo's integrator (RK4 unless set; the model file's choice is overridden either
+  /// way). Not real-time safe; call before the run.
+  void set_integrator(MujocoIntegrator integrator);
 
  private:
   struct Impl;
