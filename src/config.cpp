@@ -377,8 +377,17 @@ struct Reader {
                                             from, kp));
         }
       }
-      if (!f["type"]) fail(from, fp + ".type", "nan | glitch | dropout | torque_loss | noise", f);
-      if (!f["at"]) fail(from, fp + ".at", "the start time in seconds", f);
+      // Required keys: a missing one is named as missing, not as the mapping it is missing from.
+      for (const auto& [key, expected] :
+           {std::pair{"type", "nan | glitch | dropout | torque_loss | noise"},
+            {"at", "the start time in seconds"}}) {
+        if (!f[key]) {
+          const std::string kp = fp + "." + key;
+          throw ConfigError(kp, fmt::format("{}: missing (expected {})",
+                                            from == "--set" ? "--set " + kp : from + ": " + kp,
+                                            expected));
+        }
+      }
       out.push_back(fault);
     }
     x = out;

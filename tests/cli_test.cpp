@@ -524,6 +524,51 @@ TEST_F(cli, UnknownSetKeyIsBadInput) {
   EXPECT_EQ(c.out, "");
 }
 
+// One bad value per class of SPEC-level checks, through the command line: exit status 2, the
+// key path and what was expected in the one-line message, and nothing written.
+TEST_F(cli, EveryRejectedInputClassIsBadInputNamingTheKey) {
+  struct Case {
+    std::string set, key, fragment;
+  };
+  const std::vector<Case> cases{
+      {"simulation.duration=0", "simulation.duration", "> 0"},
+      {"simulation.sample_time=-1e-3", "simulation.sample_time", "> 0"},
+      {"simulation.substeps=0", "simulation.substeps", ">= 1"},
+      {"simulation.duration=.inf", "simulation.duration", "finite"},
+      {"sensors.encoder_counts=[0, 1000]", "sensors.encoder_counts[0]", "> 0"},
+      {"robot.torque_limits=[200, 0]", "robot.torque_limits[1]", "> 0"},
+      {"controller.gains.K_D=[[1, 2], [2, 1]]", "controller.gains.K_D", "positive definite"},
+      {"controller.gains.Gamma1=[1, 1]", "controller.gains.Gamma1", "4x4"},
+      {"controller.update=rk4", "controller.update", "implicit"},
+      {"controller.dead_zone=-1", "controller.dead_zone", ">= 0"},
+      {"safety.position_max=[-4, 4]", "safety.position_max[0]", "lower bound"},
+      {"faults=[{joint: 1, at: 1}]", "faults[0].type", "missing (expected nan | glitch"},
+      {"faults=[{type: nan, joint: 3, at: 1}]", "faults[0].joint", "1..2, found 3"},
+      {"faults=[{type: melt, joint: 1, at: 1}]", "faults[0].type", "found 'melt'"},
+      {"plant.model_file=arm.xml", "plant.model_file", "plant.backend: mujoco"},
+      {"faults=[{type: nan, joint: 1}]", "faults[0].at", "missing (expected the start time"},
+  };
+  for (const auto& c : cases) {
+    const fs::path out = dir_ / "run";
+    const Result r = run("simulate --no-plots --out " + quote(out.string()) + " --set " +
+                         quote(c.set));
+    EXPECT_EQ(r.status, 2) << c.set << ": " << r.err;
+    EXPECT_TRUE(contains(r.err, c.key)) << c.set << ": " << r.err;
+    EXPECT_TRUE(contains(r.err, c.fragment)) << c.set << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
+    EXPECT_FALSE(fs::exists(out)) << c.set;
+  }
+  // An unreadable file (not testable as root, who reads everything).
+  if (::geteuid() != 0) {
+    const fs::path locked = dir_ / "locked.yaml";
+    std::ofstream(locked) << "simulation:\n  duration: 1\n";
+    fs::permissions(locked, fs::perms::none);
+    const Result r = run("simulate --no-plots " + quote(locked.string()));
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_TRUE(contains(r.err, "cannot open")) << r.err;
+  }
+}
+
 TEST_F(cli, MalformedConfigFileIsBadInput) {
   const fs::path bad = dir_ / "bad.yaml";
   std::ofstream(bad) << "simulation:\n  duration: [1, 2\nrobot: {\n";
