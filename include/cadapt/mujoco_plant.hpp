@@ -43,8 +43,9 @@ enum class MujocoIntegrator {
 /// A plant whose physics is MuJoCo's: the torque (clipped to the limits) minus the friction truth
 /// model's torque goes in through qfrc_applied, the state comes out of qpos/qvel, and each
 /// control period runs `substeps` mj_step calls with opt.timestep = dt / substeps and the RK4
-/// integrator (another with set_integrator). The friction torque is evaluated from the velocity at the start of each MuJoCo
-/// step and held over its four RK4 stages (docs/mujoco.md discusses the effect). Actuators of a
+/// integrator (another with set_integrator). The friction torque is evaluated from the velocity
+/// at the start of each MuJoCo step and held over its four RK4 stages (docs/mujoco.md discusses
+/// the effect). Actuators of a
 /// user model are disabled (mjDSBL_ACTUATION): the torque is applied directly to the joints.
 class MujocoPlant final : public Plant {
  public:
