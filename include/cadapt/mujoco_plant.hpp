@@ -45,8 +45,8 @@ enum class MujocoIntegrator {
 /// control period runs `substeps` mj_step calls with opt.timestep = dt / substeps and the RK4
 /// integrator (another with set_integrator). The friction torque is evaluated from the velocity
 /// at the start of each MuJoCo step and held over its four RK4 stages (docs/mujoco.md discusses
-/// the effect). Actuators of a
-/// user model are disabled (mjDSBL_ACTUATION): the torque is applied directly to the joints.
+/// the effect). Actuators of a user model are disabled (mjDSBL_ACTUATION): the torque is applied
+/// directly to the joints.
 class MujocoPlant final : public Plant {
  public:
   /// Loads the MJCF text `xml`; `origin` names it in error messages. The model must have exactly
