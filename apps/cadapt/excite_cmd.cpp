@@ -25,42 +25,24 @@ struct ExciteArgs {
   std::string config, out;
   std::vector<std::string> sets;
   std::vector<double> max_acceleration;
-  double margin = 0.1, sample_time = 0.01;
+  double margin = 0.1, speed_fraction = 0.8, sample_time = 0.01;
   int evaluations = 2000;
   bool force = false, no_plots = false, quiet = false;
 };
 
-// The configured trajectory in the multisine form.
+// The configured trajectory in the multisine form (q_d(0) = q(0), as the run's trajectory).
 SmoothMultisineParameters configured(const Config& cfg) {
-  const auto& t = cfg.trajectory;
-  SmoothMultisineParameters p;
-  p.b = t.b;
-  p.c = t.c;
-  p.d = t.d;
-  p.omega = t.omega;
-  p.start = cfg.plant.initial_q;  // q_d(0) = q(0), as the run's trajectory
-  const auto n = t.b.size();
-  if (t.type == Config::Trajectory::Type::kMultisine) {
-    p.harmonic_amplitude.resize(n, 3);
-    p.harmonic_amplitude << t.c, t.c3, t.c5;
-    p.harmonic_phase.resize(n, 3);
-    p.harmonic_phase << t.phase1, t.phase3, t.phase5;
-  } else if (t.type == Config::Trajectory::Type::kSine) {
-    p.harmonic_amplitude = Mat::Zero(n, 3);
-    p.harmonic_amplitude.col(0) = t.c;
-    p.harmonic_phase = Mat::Zero(n, 3);
-  }
-  return as_multisine(p);
+  return as_multisine(trajectory_parameters(cfg.trajectory, cfg.plant.initial_q));
 }
 
-ExcitationLimits limits_of(const Config& cfg, const ExciteArgs& a, const TrajectoryExtremes& e) {
+ExcitationLimits limits_of(const Config& cfg, const ExciteArgs& a, const TrajectoryBounds& b) {
   const auto n = cfg.trajectory.b.size();
   ExcitationLimits l;
   l.q_min = cfg.safety.position_min.array() + a.margin;
   l.q_max = cfg.safety.position_max.array() - a.margin;
-  l.dq_max = cfg.safety.velocity_max;
+  l.dq_max = a.speed_fraction * cfg.safety.velocity_max;
   if (a.max_acceleration.empty()) {
-    l.ddq_max = e.ddq_max;  // no more violent than the configured trajectory
+    l.ddq_max = b.ddq_max;  // no more violent than the configured trajectory may be
   } else if (static_cast<Eigen::Index>(a.max_acceleration.size()) == n) {
     l.ddq_max = Eigen::Map<const Vec>(a.max_acceleration.data(), n);
   } else {
@@ -92,17 +74,24 @@ std::string report(const ExciteResult& r, const ExcitationLimits& l, const Excit
   std::string s = fmt::format(
       "# Exciting trajectory\n\nCondition number of the column-scaled stacked regressor "
       "[Y(q_d, dq_d, ddq_d) | tanh(k dq_d) | dq_d] (samples every {:g} s): **{:.6g}** for the "
-      "configured trajectory, **{:.6g}** optimized ({} evaluations, COBYLA: {}).\n\n"
-      "| joint | q range [rad] | limits | max abs dq [rad/s] | limit | max abs ddq [rad/s²] | "
-      "limit |\n|---|---|---|---|---|---|---|\n",
-      a.sample_time, r.condition_initial, r.condition_optimized, r.evaluations, r.stop_reason);
+      "configured trajectory, **{:.6g}** optimized ({} evaluations, NLopt subplex: {}).\n\n"
+      "{}The optimized trajectory's bounds over all t (the ones `cadapt simulate` validates) "
+      "are kept within the limits; the extremes at the samples are shown beside them.\n\n"
+      "| joint | q range [rad] | bound | limits | max abs dq [rad/s] | bound | limit | "
+      "max abs ddq [rad/s²] | bound | limit |\n|---|---|---|---|---|---|---|---|---|---|\n",
+      a.sample_time, r.condition_initial, r.condition_optimized, r.evaluations, r.stop_reason,
+      r.initial_within_limits ? ""
+                              : "The configured trajectory's bounds in the multisine form "
+                                "(sum over the harmonics of |A_h| h^j) leave these limits: the "
+                                "search started from it scaled into them.\n\n");
   const TrajectoryExtremes& e = r.extremes_optimized;
+  const TrajectoryBounds& b = r.bounds_optimized;
   for (Eigen::Index i = 0; i < e.q_min.size(); ++i) {
     s += fmt::format(
-        "| {} | [{:.4g}, {:.4g}] | [{:.4g}, {:.4g}] | {:.4g} | {:.4g} | {:.4g} | "
-        "{:.4g} |\n",
-        i + 1, e.q_min[i], e.q_max[i], l.q_min[i], l.q_max[i], e.dq_max[i], l.dq_max[i],
-        e.ddq_max[i], l.ddq_max[i]);
+        "| {} | [{:.4g}, {:.4g}] | [{:.4g}, {:.4g}] | [{:.4g}, {:.4g}] | {:.4g} | {:.4g} | "
+        "{:.4g} | {:.4g} | {:.4g} | {:.4g} |\n",
+        i + 1, e.q_min[i], e.q_max[i], b.q_min[i], b.q_max[i], l.q_min[i], l.q_max[i], e.dq_max[i],
+        b.dq_max[i], l.dq_max[i], e.ddq_max[i], b.ddq_max[i], l.ddq_max[i]);
   }
   return s + "\nFiles: excitation.yaml (trajectory.*), motion.csv, figures/.\n";
 }
@@ -156,8 +145,11 @@ FiguresResult motion_figures(const fs::path& dir, int n) {
 }
 
 int cmd_excite(const ExciteArgs& a) {
-  if (!(a.sample_time > 0.0) || !(a.margin >= 0.0) || a.evaluations < 1) {
-    throw UsageError("--sample-time must be > 0, --margin >= 0 and --evaluations >= 1");
+  if (!(a.sample_time > 0.0) || !(a.margin >= 0.0) || a.evaluations < 1 ||
+      !(a.speed_fraction > 0.0 && a.speed_fraction <= 1.0)) {
+    throw UsageError(
+        "--sample-time must be > 0, --margin >= 0, --speed-fraction in (0, 1] and --evaluations "
+        ">= 1");
   }
   const Config cfg = load_config(a.config, a.sets);
   const Robot robot = make_robot(cfg);
@@ -167,8 +159,7 @@ int cmd_excite(const ExciteArgs& a) {
   o.tanh_slope = cfg.controller.tanh_slope;
   o.max_evaluations = a.evaluations;
   const SmoothMultisineParameters start = configured(cfg);
-  const ExcitationLimits l =
-      limits_of(cfg, a, trajectory_extremes(SmoothMultisineTrajectory(start), o));
+  const ExcitationLimits l = limits_of(cfg, a, trajectory_bounds(start));
   const ExciteResult r = excite(*robot.controller, start, l, o);
   OutputDir dir(a.out, "excite", a.force, print_notice);
   const FiguresResult f = dir.writing([&] {
@@ -185,6 +176,12 @@ int cmd_excite(const ExciteArgs& a) {
         "  results: {}\n",
         r.condition_initial, r.condition_optimized, r.evaluations, r.stop_reason,
         dir.final_path().string());
+  }
+  if (!r.initial_within_limits && !a.quiet) {
+    // Often so for (51): its multisine-form bounds (Σ_h |A_h| h^j) exceed its own sharper ones.
+    fmt::print(
+        "  note: the configured trajectory's bounds in the multisine form leave the limits: the "
+        "search started from it scaled into them (report.md)\n");
   }
   if (!f.ok) fmt::print(stderr, "warning: {}\n", f.message);
   return kExitOk;
@@ -203,10 +200,12 @@ Subcommand add_excite(CLI::App& app) {
       ->check(CLI::ExistingFile);
   c->add_option("--out,-o", a->out, "Output folder (default: a new out/excite/<date-time>/)");
   c->add_option("--max-acceleration", a->max_acceleration,
-                "Limit of |ddq| per joint [rad/s^2] (default: the configured trajectory's peak)")
+                "Limit of |ddq| per joint [rad/s^2] (default: the configured trajectory's bound)")
       ->delimiter(',');
   c->add_option("--margin", a->margin,
                 "Distance kept from safety.position_min/max [rad] (default 0.1)");
+  c->add_option("--speed-fraction", a->speed_fraction,
+                "Fraction of safety.velocity_max the speed bound may reach (default 0.8)");
   c->add_option("--sample-time", a->sample_time,
                 "Spacing of the samples the condition number stacks [s] (default 0.01)");
   c->add_option("--evaluations", a->evaluations, "Budget of the optimizer (default 2000)");

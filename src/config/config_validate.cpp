@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cadapt/config/factory.hpp"
 #include "cadapt/control/trajectory.hpp"
 #include "config/config_bounds.hpp"
 
@@ -218,21 +219,15 @@ void validate(const Config::Controller& c, const Dims& d) {
 // all t, so that no run can cross them, whatever its duration).
 void within_limits(const Config::Trajectory& t, const Vec& q0, const Dims& d) {
   if (d.limits.empty()) return;
-  SmoothMultisineParameters p;
-  p.b = t.b;
-  p.c = t.c;
-  p.d = t.d;
-  p.omega = t.omega;
-  p.start = q0;
-  p.single_sine = t.type == Config::Trajectory::Type::kSine;
-  const TrajectoryBounds b = trajectory_bounds(p);
+  const TrajectoryBounds b = trajectory_bounds(trajectory_parameters(t, q0));
   for (std::size_t i = 0; i < d.limits.size(); ++i) {
     const JointLimits& l = d.limits[i];
     const auto k = static_cast<Eigen::Index>(i);
     const std::string& joint = d.joints[i];
     const auto crossed = [&](const char* key, const std::string& what) {
       throw ConfigError(key, fmt::format("{}: the trajectory of joint {} ({}) {} (from "
-                                         "trajectory.b, c, d, omega and plant.initial_q; "
+                                         "trajectory.b, c, d, omega, the multisine's "
+                                         "c3, c5 and plant.initial_q; "
                                          "docs/theory.md §7.1)",
                                          key, i + 1, joint, what));
     };

@@ -175,23 +175,28 @@ SafetyLimits safety_limits(const Config& config) {
   return lim;
 }
 
-namespace {
-std::unique_ptr<Trajectory> make_trajectory(const Config& config) {
+SmoothMultisineParameters trajectory_parameters(const Config::Trajectory& t, const Vec& start) {
   SmoothMultisineParameters tp;
-  tp.b = config.trajectory.b;
-  tp.c = config.trajectory.c;
-  tp.d = config.trajectory.d;
-  tp.omega = config.trajectory.omega;
-  tp.start = config.plant.initial_q;  // q_d(0) = q(0)
-  tp.single_sine = config.trajectory.type == Config::Trajectory::Type::kSine;
-  if (config.trajectory.type == Config::Trajectory::Type::kMultisine) {
-    const auto& t = config.trajectory;
+  tp.b = t.b;
+  tp.c = t.c;
+  tp.d = t.d;
+  tp.omega = t.omega;
+  tp.start = start;
+  tp.single_sine = t.type == Config::Trajectory::Type::kSine;
+  if (t.type == Config::Trajectory::Type::kMultisine) {
     tp.harmonic_amplitude.resize(t.b.size(), 3);
     tp.harmonic_amplitude << t.c, t.c3, t.c5;
     tp.harmonic_phase.resize(t.b.size(), 3);
     tp.harmonic_phase << t.phase1, t.phase3, t.phase5;
   }
-  return std::make_unique<SmoothMultisineTrajectory>(tp);
+  return tp;
+}
+
+namespace {
+std::unique_ptr<Trajectory> make_trajectory(const Config& config) {
+  // q_d(0) = q(0)
+  return std::make_unique<SmoothMultisineTrajectory>(
+      trajectory_parameters(config.trajectory, config.plant.initial_q));
 }
 
 // The plant of `plant.backend`: RK4 on the truth model, or MuJoCo on the robot's MJCF (or the

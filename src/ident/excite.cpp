@@ -16,7 +16,9 @@ namespace {
 
 constexpr double kHalfPi = 1.5707963267948966;
 
-long sample_count(const ExciteOptions& o) {
+}  // namespace
+
+long excite_sample_count(const ExciteOptions& o) {
   if (!(o.duration > 0.0) || !(o.sample_time > 0.0) || o.duration / o.sample_time > 1e7) {
     throw std::invalid_argument(
         fmt::format("excite: duration {} s and sample time {} s: both > 0, at most 1e7 samples",
@@ -25,15 +27,13 @@ long sample_count(const ExciteOptions& o) {
   return static_cast<long>(std::floor(o.duration / o.sample_time + 1e-9)) + 1;
 }
 
-}  // namespace
-
 double excitation_condition_number(const RobotModel& model, const Trajectory& trajectory,
                                    const ExciteOptions& o) {
   const int n = model.num_joints(), p = model.num_parameters(), P = p + 2 * n;
   auto data = model.make_data();
   TrajectoryPoint x(n);
   Mat Y(n, p), A = Mat::Zero(n, P), G = Mat::Zero(P, P);
-  const long K = sample_count(o);
+  const long K = excite_sample_count(o);
   for (long k = 0; k < K; ++k) {
     trajectory.evaluate(static_cast<double>(k) * o.sample_time, x);
     model.regressor(*data, x.q, x.dq, x.dq, x.ddq, Y);
@@ -61,7 +61,7 @@ TrajectoryExtremes trajectory_extremes(const Trajectory& trajectory, const Excit
   e.q_min = Vec::Constant(n, std::numeric_limits<double>::infinity());
   e.q_max = -e.q_min;
   e.dq_max = e.ddq_max = Vec::Zero(n);
-  const long K = sample_count(o);
+  const long K = excite_sample_count(o);
   for (long k = 0; k < K; ++k) {
     trajectory.evaluate(static_cast<double>(k) * o.sample_time, x);
     e.q_min = e.q_min.cwiseMin(x.q);
@@ -80,15 +80,23 @@ bool within(const TrajectoryExtremes& e, const ExcitationLimits& l) {
          le(e.ddq_max, l.ddq_max);
 }
 
+bool within(const TrajectoryBounds& b, const ExcitationLimits& l) {
+  return within(TrajectoryExtremes{b.q_min, b.q_max, b.dq_max, b.ddq_max}, l);
+}
+
 SmoothMultisineParameters as_multisine(SmoothMultisineParameters p) {
-  p.single_sine = false;
   if (p.harmonic_amplitude.size() == 0) {
     const auto n = p.b.size();
-    p.harmonic_amplitude.resize(n, 3);
-    p.harmonic_amplitude << p.c, p.c, p.c;
+    p.harmonic_amplitude = Mat::Zero(n, 3);
     p.harmonic_phase = Mat::Zero(n, 3);
-    p.harmonic_phase.col(1).setConstant(kHalfPi);  // cos 3ωt = sin(3ωt + π/2)
+    p.harmonic_amplitude.col(0) = p.c;
+    if (!p.single_sine) {  // (51): sin ωt + cos 3ωt + sin 5ωt, cos 3ωt = sin(3ωt + π/2)
+      p.harmonic_amplitude.col(1) = p.c;
+      p.harmonic_amplitude.col(2) = p.c;
+      p.harmonic_phase.col(1).setConstant(kHalfPi);
+    }
   }
+  p.single_sine = false;
   return p;
 }
 

@@ -1,5 +1,6 @@
-// excite(): the multisine's amplitudes and phases by NLopt's COBYLA (derivative-free, inequality
-// constraints), or a clear error when cadapt was built without NLopt.
+// excite(): the multisine's amplitudes and phases by NLopt's subplex (derivative-free, bounds),
+// each point scaled into the joint limits before it is scored, or a clear error when cadapt was
+// built without NLopt.
 
 #include <fmt/format.h>
 
@@ -34,18 +35,55 @@ void check_limits(const ExcitationLimits& l, Eigen::Index n) {
   }
 }
 
+}  // namespace
+
+// The bounds of docs/theory.md §7.1 are affine in a joint's amplitude scale s ≥ 0 (Σ_h |s A_ih|
+// h^j = s Σ_h |A_ih| h^j), but for the position's min/max with the start q0, which does not
+// depend on s: q_d ∈ [min(q0, b − s a0), max(q0, b + s a0)], a0 = Σ_h |A_ih|.
+Vec largest_amplitude_scales(const SmoothMultisineParameters& p, const ExcitationLimits& l) {
+  SmoothMultisineParameters still = p;
+  still.harmonic_amplitude.setZero();
+  const TrajectoryBounds b1 = trajectory_bounds(p), b0 = trajectory_bounds(still);
+  const auto n = p.b.size();
+  check_limits(l, n);
+  Vec s = Vec::Ones(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double q0 = p.start.size() > 0 ? p.start[i] : 0.0;
+    const double a0 = p.harmonic_amplitude.row(i).cwiseAbs().sum();
+    const char* broken = nullptr;
+    // u + s v ≤ c with u ≤ c (else nothing fits): s ≤ (c − u) / v for v > 0.
+    auto upper = [&](double u, double v, double c, const char* what) {
+      if (!(u <= c)) broken = what;
+      if (v > 0.0) s[i] = std::min(s[i], (c - u) / v);
+    };
+    upper(std::max(q0, p.b[i]), 0.0, l.q_max[i], "upper position");
+    upper(-std::min(q0, p.b[i]), 0.0, -l.q_min[i], "lower position");
+    upper(p.b[i], a0, l.q_max[i], "upper position");
+    upper(-p.b[i], a0, -l.q_min[i], "lower position");
+    upper(b0.dq_max[i], b1.dq_max[i] - b0.dq_max[i], l.dq_max[i], "velocity");
+    upper(b0.ddq_max[i], b1.ddq_max[i] - b0.ddq_max[i], l.ddq_max[i], "acceleration");
+    if (broken) {
+      throw std::invalid_argument(fmt::format(
+          "excite: joint {}: the trajectory's offset b, start q0 and smooth start d alone reach "
+          "beyond its {} limit, whatever the amplitudes",
+          i + 1, broken));
+    }
+  }
+  // 1e-9 below the exact factor: the bounds recomputed from the scaled amplitudes round, and
+  // validation compares them with the limits strictly.
+  return (s * (1.0 - 1e-9)).cwiseMax(0.0);
+}
+
+namespace {
+
 #ifdef CADAPT_HAS_NLOPT
-// x = (A column-major n × 3, φ column-major n × 3).
+// x = (A column-major n × 3, φ column-major n × 3); every x is evaluated at its feasible scale.
 struct Problem {
   const RobotModel& model;
   SmoothMultisineParameters base;
   const ExcitationLimits& limits;
   ExciteOptions options;
   int evaluations = 0;
-  // The last objective evaluation, and the best point seen within the limits (COBYLA's iterates
-  // may leave the feasible set, and its last one need not be back inside).
-  std::vector<double> last_x, best_x;
-  double last_f = 0.0, best_f = std::numeric_limits<double>::infinity();
 
   SmoothMultisineParameters at(const double* x) const {
     SmoothMultisineParameters p = base;
@@ -54,39 +92,20 @@ struct Problem {
     p.harmonic_phase = Eigen::Map<const Mat>(x + 3 * n, n, 3);
     return p;
   }
+  // at(x) with each joint's amplitudes scaled into the limits.
+  SmoothMultisineParameters feasible_at(const double* x) const {
+    SmoothMultisineParameters p = at(x);
+    p.harmonic_amplitude = largest_amplitude_scales(p, limits).asDiagonal() * p.harmonic_amplitude;
+    return p;
+  }
 };
 
 double objective(unsigned, const double* x, double*, void* data) {
   auto& pr = *static_cast<Problem*>(data);
   ++pr.evaluations;
-  const double c =
-      excitation_condition_number(pr.model, SmoothMultisineTrajectory(pr.at(x)), pr.options);
-  const double f = std::isfinite(c) ? std::log(c) : 1e3;
-  pr.last_x.assign(x, x + 6 * pr.base.b.size());
-  pr.last_f = f;
-  return f;
-}
-
-// 4n constraints ≤ 0 (scaled by the limit's size): max q − q_max, q_min − min q, max|q̇| − q̇_max,
-// max|q̈| − q̈_max.
-void constraints(unsigned m, double* out, unsigned, const double* x, double*, void* data) {
-  auto& pr = *static_cast<Problem*>(data);
-  const TrajectoryExtremes e = trajectory_extremes(SmoothMultisineTrajectory(pr.at(x)), pr.options);
-  const auto n = e.q_max.size();
-  const ExcitationLimits& l = pr.limits;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const double range = l.q_max[i] - l.q_min[i];
-    out[i] = (e.q_max[i] - l.q_max[i]) / range;
-    out[n + i] = (l.q_min[i] - e.q_min[i]) / range;
-    out[2 * n + i] = e.dq_max[i] / l.dq_max[i] - 1.0;
-    out[3 * n + i] = e.ddq_max[i] / l.ddq_max[i] - 1.0;
-  }
-  const bool feasible = std::all_of(out, out + m, [](double g) { return g <= 0.0; });
-  if (feasible && pr.last_f < pr.best_f && !pr.last_x.empty() &&
-      std::equal(pr.last_x.begin(), pr.last_x.end(), x)) {
-    pr.best_f = pr.last_f;
-    pr.best_x = pr.last_x;
-  }
+  const double c = excitation_condition_number(
+      pr.model, SmoothMultisineTrajectory(pr.feasible_at(x)), pr.options);
+  return std::isfinite(c) ? std::log(c) : 1e3;
 }
 
 const char* reason(nlopt_result r) {
@@ -128,15 +147,19 @@ ExciteResult excite(const RobotModel& model, const SmoothMultisineParameters& in
   const SmoothMultisineTrajectory start(r.initial);
   r.condition_initial = excitation_condition_number(model, start, options);
   r.extremes_initial = trajectory_extremes(start, options);
+  r.bounds_initial = trajectory_bounds(r.initial);
+  r.initial_within_limits = within(r.bounds_initial, limits);
+  // Throws here, not inside the optimizer's callbacks, when no amplitude fits (the offset, the
+  // start and the smooth start, which every candidate shares, cross a limit).
+  static_cast<void>(largest_amplitude_scales(r.initial, limits));
 #ifndef CADAPT_HAS_NLOPT
   throw std::runtime_error(
       "cadapt excite needs NLopt, and this cadapt was built without it: install libnlopt-dev "
       "(scripts/install-deps.sh) and rebuild");
 #else
-  Problem pr{
-      model, r.initial, limits, options, 0, {}, {}, 0.0, std::numeric_limits<double>::infinity()};
+  Problem pr{model, r.initial, limits, options, 0};
   const auto dim = static_cast<unsigned>(6 * n);
-  std::vector<double> x(dim), lo(dim), hi(dim);
+  std::vector<double> x(dim), lo(dim), hi(dim), step(dim, 0.1);
   Eigen::Map<Mat>(x.data(), n, 3) = r.initial.harmonic_amplitude;
   Eigen::Map<Mat>(x.data() + 3 * n, n, 3) = r.initial.harmonic_phase;
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -150,15 +173,18 @@ ExciteResult excite(const RobotModel& model, const SmoothMultisineParameters& in
       hi[jp] = 4.0 * M_PI;
       x[ja] = std::clamp(x[ja], lo[ja], hi[ja]);
       x[jp] = std::clamp(x[jp], lo[jp], hi[jp]);
+      // First steps: a tenth of each amplitude (at least 0.01 rad), 0.1 rad of phase.
+      step[ja] = std::max(0.1 * std::abs(x[ja]), 0.01);
     }
   }
-  nlopt_opt opt = nlopt_create(NLOPT_LN_COBYLA, dim);
+  // Every point is scaled into the limits before it is scored, so only the bounds remain: a
+  // derivative-free method for bound constraints (Rowan's subplex) searches amplitudes and phases.
+  nlopt_opt opt = nlopt_create(NLOPT_LN_SBPLX, dim);
   if (!opt) throw std::runtime_error("excite: NLopt could not create the optimizer");
   nlopt_set_lower_bounds(opt, lo.data());
   nlopt_set_upper_bounds(opt, hi.data());
   nlopt_set_min_objective(opt, objective, &pr);
-  const std::vector<double> tol(static_cast<std::size_t>(4 * n), 1e-6);
-  nlopt_add_inequality_mconstraint(opt, static_cast<unsigned>(4 * n), constraints, &pr, tol.data());
+  nlopt_set_initial_step(opt, step.data());
   nlopt_set_maxeval(opt, options.max_evaluations);
   nlopt_set_xtol_rel(opt, 1e-6);
   double f = 0.0;
@@ -166,26 +192,23 @@ ExciteResult excite(const RobotModel& model, const SmoothMultisineParameters& in
   nlopt_destroy(opt);
   r.evaluations = pr.evaluations;
   r.stop_reason = reason(res);
-  r.optimized = pr.at(pr.best_x.empty() ? x.data() : pr.best_x.data());
-  if (!pr.best_x.empty() &&
-      !within(trajectory_extremes(SmoothMultisineTrajectory(pr.at(x.data())), options), limits)) {
-    r.stop_reason += "; the last iterate left the limits: the best one within them is kept";
-  } else if (!pr.best_x.empty() && f <= pr.best_f) {
-    r.optimized = pr.at(x.data());
-  }
+  r.optimized = pr.feasible_at(x.data());
   // Phases in (−π, π] (the same trajectory, up to rounding).
   r.optimized.harmonic_phase =
       r.optimized.harmonic_phase.unaryExpr([](double p) { return std::remainder(p, 2.0 * M_PI); });
   const SmoothMultisineTrajectory best(r.optimized);
   r.condition_optimized = excitation_condition_number(model, best, options);
   r.extremes_optimized = trajectory_extremes(best, options);
-  const bool start_ok = within(r.extremes_initial, limits);
-  if (!within(r.extremes_optimized, limits) ||
-      (start_ok && !(r.condition_optimized < r.condition_initial))) {
-    r.stop_reason += "; the result was not better within the limits: the start is kept";
+  r.bounds_optimized = trajectory_bounds(r.optimized);
+  if (!within(r.bounds_optimized, limits)) {  // not expected: the scales are exact
+    throw std::runtime_error("excite: the optimized trajectory leaves the limits (internal error)");
+  }
+  if (r.initial_within_limits && !(r.condition_optimized < r.condition_initial)) {
+    r.stop_reason += "; not better than the configured trajectory: it is kept";
     r.optimized = r.initial;
     r.condition_optimized = r.condition_initial;
     r.extremes_optimized = r.extremes_initial;
+    r.bounds_optimized = r.bounds_initial;
   }
   return r;
 #endif

@@ -154,6 +154,14 @@ TEST(UrdfConfig, BadInputNamesTheKeyTheJointsAndTheLimit) {
   expect_config_error([] { urdf_config(kPanda, {"trajectory.omega=[3, 1, 1, 1, 1, 1, 1]"}); },
                       "trajectory.omega",
                       {"joint 1 (panda_joint1)", "above its velocity limit 2.175"});
+  // The multisine is checked with its own harmonics' amplitudes (5ω weighs 5 in the speed).
+  const std::string c5 = "trajectory.c5=[0.3, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1]";
+  expect_config_error(
+      [&] {
+        urdf_config(kPanda, {"trajectory.type=multisine", c5});
+      },
+      "trajectory.omega", {"joint 1 (panda_joint1)", "above its velocity limit 2.175"});
+  EXPECT_NO_THROW(urdf_config(kPanda, {"trajectory.type=smooth_multisine", c5}));  // c5 unused
 }
 
 TEST(UrdfConfig, ArmatureReachesTheModel) {

@@ -57,6 +57,18 @@ TEST(Excite, ConditionNumberIsThatOfTheColumnScaledStack) {
   EXPECT_NEAR(excitation_condition_number(*model, traj, o), expected, 1e-8 * expected);
 }
 
+// Limits the paper's trajectory keeps: its own acceleration bound, wide positions and speeds.
+ExcitationLimits roomy_limits(const SmoothMultisineParameters& start) {
+  ExcitationLimits l;
+  l.q_min = Vec::Constant(2, -3.0);
+  l.q_max = Vec::Constant(2, 3.0);
+  l.dq_max = Vec::Constant(2, 10.0);
+  // As violent as the paper's may be, no more (its bound in the multisine form, Σ_h |A_ih| h²,
+  // is what excite() checks: above the sharper bound of (51) itself).
+  l.ddq_max = trajectory_bounds(as_multisine(start)).ddq_max;
+  return l;
+}
+
 TEST(Excite, LowersTheConditionNumberWithinEveryLimit) {
   if (!excite_available()) GTEST_SKIP() << "built without NLopt";
   ExciteOptions o;
@@ -65,15 +77,13 @@ TEST(Excite, LowersTheConditionNumberWithinEveryLimit) {
   o.max_evaluations = 400;
   const auto model = twin();
   const SmoothMultisineParameters start = paper_trajectory_parameters();
-  const TrajectoryExtremes e0 = trajectory_extremes(SmoothMultisineTrajectory(start), o);
-  ExcitationLimits l;
-  l.q_min = Vec::Constant(2, -3.0);
-  l.q_max = Vec::Constant(2, 3.0);
-  l.dq_max = Vec::Constant(2, 10.0);
-  l.ddq_max = e0.ddq_max;  // as violent as the paper's, no more
+  const ExcitationLimits l = roomy_limits(start);
   const ExciteResult r = excite(*model, start, l, o);
+  EXPECT_TRUE(r.initial_within_limits);
   EXPECT_LT(r.condition_optimized, 0.9 * r.condition_initial)
       << r.condition_initial << " -> " << r.condition_optimized << " (" << r.stop_reason << ")";
+  // The bounds over all t keep the limits, and so do the extremes at the samples.
+  EXPECT_TRUE(within(trajectory_bounds(r.optimized), l));
   EXPECT_TRUE(within(r.extremes_optimized, l));
   // The extremes reported are the optimized trajectory's.
   const TrajectoryExtremes e = trajectory_extremes(SmoothMultisineTrajectory(r.optimized), o);
@@ -83,6 +93,77 @@ TEST(Excite, LowersTheConditionNumberWithinEveryLimit) {
   // b, d and ω are kept.
   EXPECT_EQ(r.optimized.b, start.b);
   EXPECT_EQ(r.optimized.omega, start.omega);
+}
+
+TEST(Excite, AStartBeyondTheLimitsIsScaledIntoThem) {
+  if (!excite_available()) GTEST_SKIP() << "built without NLopt";
+  ExciteOptions o;
+  o.duration = 10.0;
+  o.sample_time = 0.02;
+  o.max_evaluations = 50;
+  const SmoothMultisineParameters start = paper_trajectory_parameters();
+  ExcitationLimits l = roomy_limits(start);
+  l.ddq_max *= 0.5;
+  const ExciteResult r = excite(*twin(), start, l, o);
+  EXPECT_FALSE(r.initial_within_limits);
+  EXPECT_FALSE(within(r.bounds_initial, l));
+  EXPECT_TRUE(within(r.bounds_optimized, l));
+}
+
+// The scale is the largest that keeps the bounds: 1e-6 more crosses a limit of that joint.
+TEST(Excite, AmplitudeScalesAreTheLargestWithinTheBounds) {
+  SmoothMultisineParameters p = as_multisine(paper_trajectory_parameters());
+  p.harmonic_amplitude.col(2) *= 3.0;
+  ExcitationLimits l = roomy_limits(p);
+  l.q_max = Vec::Constant(2, 1.6);      // joint 1: b = π/3, room 0.55 rad above
+  l.dq_max = Vec::Constant(2, 2.0);     // joint 2 (ω = 1) reaches 5·3·π/16 ≈ 2.9 in ψ' alone
+  l.ddq_max = Vec::Constant(2, 100.0);  // not binding
+  const Vec s = largest_amplitude_scales(p, l);
+  for (Eigen::Index i = 0; i < 2; ++i) {
+    ASSERT_GT(s[i], 0.0);
+    ASSERT_LT(s[i], 1.0) << "joint " << i + 1 << " should be limited";
+    auto scaled = [&](double f) {
+      SmoothMultisineParameters q = p;
+      q.harmonic_amplitude.row(i) *= f * s[i];
+      const TrajectoryBounds b = trajectory_bounds(q);
+      return b.q_max[i] <= l.q_max[i] && b.q_min[i] >= l.q_min[i] && b.dq_max[i] <= l.dq_max[i] &&
+             b.ddq_max[i] <= l.ddq_max[i];
+    };
+    EXPECT_TRUE(scaled(1.0)) << "joint " << i + 1;
+    EXPECT_FALSE(scaled(1.0 + 1e-6)) << "joint " << i + 1;
+  }
+  // An offset beyond the limit: no amplitude fits, the joint and the limit named.
+  l.q_max[0] = 1.0;
+  try {
+    largest_amplitude_scales(p, l);
+    ADD_FAILURE() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("joint 1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("upper position"), std::string::npos) << e.what();
+  }
+}
+
+// A 7-joint arm: the search must leave the start (every amplitude on its bound) and still keep
+// the limits that configuration validation checks.
+TEST(Excite, LowersThePandasConditionNumber) {
+  if (!excite_available()) GTEST_SKIP() << "built without NLopt";
+  const Config cfg = load_config(std::string(CADAPT_SOURCE_DIR) + "/configs/panda.yaml", {});
+  const Robot panda = make_robot(cfg);
+  ExciteOptions o;
+  o.duration = 10.0;
+  o.sample_time = 0.02;
+  o.max_evaluations = 100;
+  const SmoothMultisineParameters start =
+      as_multisine(trajectory_parameters(cfg.trajectory, cfg.plant.initial_q));
+  ExcitationLimits l;
+  l.q_min = cfg.safety.position_min.array() + 0.1;
+  l.q_max = cfg.safety.position_max.array() - 0.1;
+  l.dq_max = 0.8 * cfg.safety.velocity_max;
+  l.ddq_max = trajectory_bounds(start).ddq_max;
+  const ExciteResult r = excite(*panda.controller, start, l, o);
+  EXPECT_LT(r.condition_optimized, 0.5 * r.condition_initial)
+      << r.condition_initial << " -> " << r.condition_optimized << " (" << r.stop_reason << ")";
+  EXPECT_TRUE(within(r.bounds_optimized, l));
 }
 
 TEST(Excite, RefusesEmptyRanges) {

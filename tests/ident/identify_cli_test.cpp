@@ -162,5 +162,21 @@ TEST_F(IdentifyCli, ExciteWritesABetterConditionedTrajectoryARunAccepts) {
   EXPECT_FALSE(fs::exists(dir_ / "ex2"));
 }
 
+// On a 7-joint arm the trajectory excite writes is one that configuration validation (the
+// bounds over all t against the URDF's limits) accepts.
+TEST_F(IdentifyCli, ExciteOnThePandaWritesATrajectoryItsRunAccepts) {
+  const std::string panda = std::string(CADAPT_SOURCE_DIR) + "/configs/panda.yaml";
+  const auto r = run({"excite", panda, "--out", "ex", "--no-plots", "--evaluations", "60", "--set",
+                      "simulation.duration=5"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::regex re("condition number ([0-9.e+-]+) -> ([0-9.e+-]+)");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.out, m, re)) << r.out;
+  EXPECT_LT(std::stod(m[2].str()), std::stod(m[1].str()));
+  const auto s = run({"simulate", panda, "ex/excitation.yaml", "--out", "run", "--no-plots",
+                      "--quiet", "--set", "simulation.duration=0.5"});
+  EXPECT_EQ(s.status, 0) << s.err;
+}
+
 }  // namespace
 }  // namespace cadapt

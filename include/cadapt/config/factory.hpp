@@ -40,6 +40,10 @@ void resolve(Config& config, const Robot& robot);
 // The functions below read a configuration's per-joint keys; given a raw Config (keys left
 // empty), they resolve a copy first.
 
+/// The desired trajectory `t` (trajectory.*) started at `start` (plant.initial_q; q_d(0) = q(0)):
+/// (51), its single-sine variant, or the multisine with an amplitude and a phase per harmonic.
+SmoothMultisineParameters trajectory_parameters(const Config::Trajectory& t, const Vec& start);
+
 /// The closed loop's settings of a configuration (durations, initial state, limits).
 RunSettings run_settings(const Config& config);
 

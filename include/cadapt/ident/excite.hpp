@@ -3,7 +3,7 @@
 /// Exciting trajectories (docs/identification.md, "Exciting trajectories"): the amplitudes and
 /// phases of the multisine q_di = σ_i (b_i + Σ_h A_ih sin(h ω_i t + φ_ih)), h = 1, 3, 5, chosen to
 /// minimize the condition number of the stacked regressor of identification, under joint
-/// position, velocity and acceleration limits. Solved with NLopt (COBYLA) when cadapt was built
+/// position, velocity and acceleration limits. Solved with NLopt (subplex) when cadapt was built
 /// with it (`excite_available()`).
 
 #include <string>
@@ -13,7 +13,8 @@
 
 namespace cadapt {
 
-/// What the motion may reach, per joint (n each).
+/// What the motion may reach, per joint (n each): excite() keeps the trajectory's bounds over all
+/// t within them (and so its extremes at the samples).
 struct ExcitationLimits {
   Vec q_min, q_max;  ///< Positions [rad].
   Vec dq_max;        ///< |q̇| [rad/s].
@@ -33,6 +34,10 @@ struct TrajectoryExtremes {
   Vec q_min, q_max, dq_max, ddq_max;
 };
 
+/// The number of samples scored, t_k = k · sample_time over [0, duration]. Throws
+/// std::invalid_argument unless both are > 0 and there are at most 1e7 samples.
+long excite_sample_count(const ExciteOptions& options);
+
 /// Condition number of the stacked [Y(q_d, q̇_d, q̈_d) | tanh(k q̇_d) | q̇_d] (the rigid-body
 /// regressor (11) and the friction columns), each column scaled to unit norm — the matrix
 /// identification stacks, up to the filter, if the arm tracked q_d exactly.
@@ -45,11 +50,24 @@ TrajectoryExtremes trajectory_extremes(const Trajectory& trajectory, const Excit
 /// Whether `e` lies within `limits` (to 1e-9 relative).
 bool within(const TrajectoryExtremes& e, const ExcitationLimits& limits);
 
+/// Whether the bounds `b` over all t (docs/theory.md §7.1) lie within `limits` (to 1e-9 relative).
+bool within(const TrajectoryBounds& b, const ExcitationLimits& limits);
+
+/// Per joint, the largest factor s ∈ [0, 1] by which the harmonic amplitudes of `p` (multisine
+/// form) can be scaled so that the trajectory's bounds over all t (docs/theory.md §7.1, the ones
+/// a configuration is validated with) stay within `limits`. Throws std::invalid_argument naming
+/// the joint and the limit when even s = 0 (the offset and the smooth start alone) crosses one.
+Vec largest_amplitude_scales(const SmoothMultisineParameters& p, const ExcitationLimits& limits);
+
 /// What excite() found.
 struct ExciteResult {
   SmoothMultisineParameters initial, optimized;  ///< Both in the multisine form.
   double condition_initial = 0.0, condition_optimized = 0.0;
+  /// The extremes at the samples, and the bounds over all t, of both trajectories.
   TrajectoryExtremes extremes_initial, extremes_optimized;
+  TrajectoryBounds bounds_initial, bounds_optimized;
+  /// Whether `initial` keeps the limits; if not, the search starts from it scaled into them.
+  bool initial_within_limits = true;
   int evaluations = 0;
   std::string stop_reason;  ///< NLopt's.
 };
@@ -57,14 +75,16 @@ struct ExciteResult {
 /// Whether cadapt was built with NLopt (else excite() throws std::runtime_error saying so).
 bool excite_available();
 
-/// `initial` in the multisine form (its harmonic amplitudes and phases filled from c and the
-/// phases of (51) if it has none).
+/// `initial` in the multisine form: its harmonic amplitudes and phases filled, if it has none,
+/// from c and the phases of (51), or (c, 0, 0) and zero phases for the single sine.
 SmoothMultisineParameters as_multisine(SmoothMultisineParameters initial);
 
 /// Minimizes the condition number over the n × 3 amplitudes and phases of `initial` (b, d, ω
-/// kept) subject to `limits`. The result is never worse than the start: if the optimizer ends
-/// outside the limits or higher than a feasible start, the start is returned. Throws
-/// std::invalid_argument for limits of the wrong size or an empty range.
+/// kept) subject to `limits`: every candidate has each joint's amplitudes scaled by
+/// largest_amplitude_scales() before it is scored, so the result's bounds keep the limits.
+/// It is never worse than a start within the limits (that start is returned if nothing better
+/// was found). Throws std::invalid_argument for limits of the wrong size or an empty range, and
+/// when a joint's motion without its multisine (offset and smooth start) already leaves a limit.
 ExciteResult excite(const RobotModel& model, const SmoothMultisineParameters& initial,
                     const ExcitationLimits& limits, const ExciteOptions& options = {});
 
