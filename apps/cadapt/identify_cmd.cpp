@@ -6,11 +6,9 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
-#include "cadapt/config/config.hpp"
-#include "cadapt/config/factory.hpp"
-#include "cadapt/ident/feasible.hpp"
-#include "cadapt/ident/report.hpp"
+#include "cadapt/experiment/identification.hpp"
 #include "cadapt/io/output_dir.hpp"
 #include "cli.hpp"
 
@@ -30,9 +28,8 @@ struct IdentifyArgs {
 // CONFIG, else the config.yaml next to the log (as simulate and run write it), else the defaults.
 Config identification_config(const IdentifyArgs& a) {
   if (!a.config.empty()) return load_config(a.config, a.sets);
-  const fs::path beside = fs::path(a.log).parent_path() / "config.yaml";
-  std::error_code ec;
-  if (fs::is_regular_file(beside, ec)) {
+  const fs::path beside = log_configuration(a.log);
+  if (!beside.empty()) {
     print_notice(fmt::format("configuration: {} (the log's)", beside.string()));
     return load_config(beside.string(), a.sets);
   }
@@ -40,27 +37,10 @@ Config identification_config(const IdentifyArgs& a) {
   return load_config("", a.sets);
 }
 
-IdentifyOptions identify_options(const Config& cfg, const IdentifyArgs& a) {
-  IdentifyOptions o;
-  o.lambda_f = cfg.controller.gains.lambda_f;
-  o.tanh_slope = cfg.controller.tanh_slope;
-  o.asymmetric_coulomb = a.asymmetric;
-  o.settle = a.settle;
-  return o;
-}
-
 LogSignals parse_signals(const std::string& s) {
   if (s == "measured") return LogSignals::kMeasured;
   if (s == "true") return LogSignals::kTrue;
   throw UsageError(fmt::format("--signals '{}': expected measured or true", s));
-}
-
-// The log's velocities, or the positions' zero-phase derivative (the default).
-LogData read_identification_log(const std::string& path, const RobotModel& model,
-                                LogSignals signals, const IdentifyArgs& a) {
-  LogData log = read_log(path, model.num_joints(), model.num_parameters(), signals);
-  if (a.velocity == "central") differentiate_positions(log, a.velocity_cutoff);
-  return log;
 }
 
 void print_feasible(const FeasibleResult& f) {
@@ -102,7 +82,8 @@ void print_result(const IdentificationReport& r, const fs::path& folder, const F
 }
 
 int cmd_identify(const IdentifyArgs& a) {
-  const LogSignals signals = parse_signals(a.signals);
+  IdentifySettings settings;
+  settings.signals = parse_signals(a.signals);
   if (a.velocity != "central" && a.velocity != "log") {
     throw UsageError(fmt::format("--velocity '{}': expected central or log", a.velocity));
   }
@@ -110,37 +91,18 @@ int cmd_identify(const IdentifyArgs& a) {
     throw UsageError(
         fmt::format("--velocity-cutoff {}: expected a finite number >= 0 [Hz]", a.velocity_cutoff));
   }
+  settings.central_velocity = a.velocity == "central";
+  settings.velocity_cutoff = a.velocity_cutoff;
+  settings.asymmetric = a.asymmetric;
+  settings.feasible = a.feasible;
+  settings.settle = a.settle;
   const Config cfg = identification_config(a);
   const Robot robot = make_robot(cfg);
-  const RobotModel& model = *robot.controller;
-  IdentificationReport r;
-  r.options = identify_options(cfg, a);
-  r.model = model.name();
-  r.log_file = a.log;
-  const LogData log = read_identification_log(a.log, model, signals, a);
-  r.signals = fmt::format("{}, {}, tau", log.position_prefix, log.velocity_prefix);
-  r.result = identify(log, model, r.options);
-  if (a.feasible) {
-    // Without NLopt, feasible_fit says so (std::runtime_error: exit status 1, as excite).
-    // The configured robot's inertias fill what the data do not determine (theory.md §11.6).
-    r.feasible = feasible_fit(r.result, standard_map(*robot.truth));
-  }
-  r.fit = predict(log, model, r.result, r.options);
-  r.theta_online = log.theta_online;
-  r.fc_online = log.fc_online;
-  r.fv_online = log.fv_online;
-  if (std::abs(log.sample_time - cfg.simulation.sample_time) > 1e-6 * log.sample_time) {
-    r.result.warnings.push_back(fmt::format(
-        "the log's spacing {:g} s is not the control period {:g} s of the configuration (a "
-        "decimated log?): the torque is then not constant between samples and the filtered "
-        "torque is approximate",
-        log.sample_time, cfg.simulation.sample_time));
-  }
-  if (!a.validate.empty()) {
-    const LogData second = read_identification_log(a.validate, model, signals, a);
-    r.validation_file = a.validate;
-    r.validation = predict(second, model, r.result, r.options);
-  }
+  const LogData log = identification_log(a.log, *robot.controller, settings);
+  std::optional<LogData> second;
+  if (!a.validate.empty()) second = identification_log(a.validate, *robot.controller, settings);
+  const IdentificationReport r = identify_configured(
+      cfg, robot, log, a.log, second ? &*second : nullptr, a.validate, settings);
   // Everything read and computed: only now is a folder made (bad input writes nothing).
   OutputDir dir(a.out, "identify", a.force, print_notice);
   const FiguresResult f =

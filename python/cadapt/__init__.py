@@ -12,7 +12,9 @@ The C++ library from Python, with NumPy arrays in and out (float64; lists work t
   ``MujocoPlant``, ``make_plant(config)``), every object of a run (``build_scenario(config)``);
 * whole runs: ``simulate(config, overrides)`` (the supervisor's trip in ``.safety``; faults
   and ``safety.*`` through the configuration), ``compare(...)``, ``default_config()``,
-  ``config_keys()``.
+  ``config_keys()``;
+* offline identification: ``identify(log, config)`` (a log.csv or a ``simulate()`` result: base
+  parameters and friction by least squares with uncertainties, a fragment to start a run from).
 
 A configuration is a path to a YAML file, a dict (nested like the file, or dotted keys), or None
 (the built-in paper experiment); overrides a dict ``{"controller.update": "euler"}``. Bad input
@@ -48,6 +50,7 @@ from ._cadapt import (  # noqa: F401  (the public names of the C++ module)
     MujocoPlant,
     mujoco_available,
     Scenario,
+    feasible_available,
 )
 from ._runs import (  # noqa: F401
     SimulationResult,
@@ -62,4 +65,5 @@ from ._runs import (  # noqa: F401
     make_friction,
     make_plant,
 )
+from ._ident import IdentificationResult, identify  # noqa: F401
 ConfigError.__module__ = "cadapt"  # as users spell it: cadapt.ConfigError

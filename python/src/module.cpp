@@ -33,4 +33,5 @@ PYBIND11_MODULE(_cadapt, m) {
   cadapt::python::bind_control(m);
   cadapt::python::bind_plants(m);
   cadapt::python::bind_runs(m);
+  cadapt::python::bind_ident(m);
 }

@@ -133,11 +133,16 @@ void check_times(const std::string& file, LogData& log) {
 
 LogData read_log(const std::filesystem::path& path, int joints, int parameters,
                  LogSignals signals) {
-  const std::string file = path.string();
   const std::regex wanted("t|(qm|dqm|q|dq|tau|theta|fc|fv)[0-9]+");
   const CsvColumns csv =
       read_csv(path, [&](const std::string& name) { return std::regex_match(name, wanted); });
-  if (!has_column(csv.header, "t")) {
+  return log_from_columns(csv, path.string(), joints, parameters, signals);
+}
+
+LogData log_from_columns(const CsvColumns& csv, const std::string& source, int joints,
+                         int parameters, LogSignals signals) {
+  const std::string& file = source;
+  if (!has_column(csv.header, "t") || csv.find("t") < 0) {
     throw LogError(
         fmt::format("{}: no column 't' (time [s]); a log has the columns t, q1 …, "
                     "dq1 …, tau1 … (docs/cli.md)",

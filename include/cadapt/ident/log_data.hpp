@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "cadapt/io/csv_read.hpp"
 #include "cadapt/types.hpp"
 
 namespace cadapt {
@@ -61,5 +62,12 @@ void differentiate_positions(LogData& log, double cutoff);
 /// than 3 rows, or times that are not increasing with one spacing (to 1e-4 relative).
 LogData read_log(const std::filesystem::path& path, int joints, int parameters,
                  LogSignals signals = LogSignals::kMeasured);
+
+/// What read_log does after reading the file, on a table already in memory (e.g. a run's log
+/// kept by the Python module): the same checks and messages, `source` naming the table in them
+/// (its "line" numbers are those of the same table as a CSV file, the header line 1). Every
+/// column of `csv.header` a check names must be among its kept columns.
+LogData log_from_columns(const CsvColumns& csv, const std::string& source, int joints,
+                         int parameters, LogSignals signals = LogSignals::kMeasured);
 
 }  // namespace cadapt

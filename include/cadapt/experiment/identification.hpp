@@ -1,0 +1,50 @@
+#pragma once
+/// @file identification.hpp
+/// `cadapt identify` on a configuration (docs/identification.md): the configuration's robot and
+/// filter turned into the options of the ident layer, the log read and its velocity formed, the
+/// report assembled — what the command line and the Python module both call, so that they agree
+/// by construction.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "cadapt/config/config.hpp"
+#include "cadapt/config/factory.hpp"
+#include "cadapt/ident/report.hpp"
+
+namespace cadapt {
+
+/// How a log is read and identified (`cadapt identify`'s options).
+struct IdentifySettings {
+  LogSignals signals = LogSignals::kMeasured;  ///< --signals measured | true.
+  /// --velocity central (true: the positions' zero-phase derivative, differentiate_positions)
+  /// or log (false: the log's velocity columns).
+  bool central_velocity = true;
+  double velocity_cutoff = 100.0;  ///< --velocity-cutoff [Hz] (0: no low-pass).
+  bool asymmetric = false;         ///< --asymmetric.
+  bool feasible = false;           ///< --feasible (needs NLopt, else std::runtime_error).
+  double settle = -1.0;            ///< --settle [s] (< 0: 5/λ_f).
+};
+
+/// The configuration a log is identified with when none is given: the `config.yaml` next to
+/// the log (as simulate and run write it), or empty (the built-in defaults).
+std::filesystem::path log_configuration(const std::filesystem::path& log);
+
+/// The log as identification reads it for `model`: read_log (or log_from_columns on `table`),
+/// then the velocity `settings` ask for. Throws LogError / CsvError (bad input).
+LogData identification_log(const std::filesystem::path& path, const RobotModel& model,
+                           const IdentifySettings& settings);
+LogData identification_log(const CsvColumns& table, const std::string& source,
+                           const RobotModel& model, const IdentifySettings& settings);
+
+/// Everything `cadapt identify` reports on `log` (and predicts of `validation`), with the
+/// configuration's controller model, filter bandwidth and tanh slope; `log_file` and
+/// `validation_file` name them in the report. Throws std::invalid_argument for a velocity
+/// cutoff that is negative or not finite, LogError for a log too short for its settling.
+IdentificationReport identify_configured(const Config& cfg, const Robot& robot, const LogData& log,
+                                         const std::string& log_file, const LogData* validation,
+                                         const std::string& validation_file,
+                                         const IdentifySettings& settings);
+
+}  // namespace cadapt

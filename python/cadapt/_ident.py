@@ -1,0 +1,188 @@
+"""Offline identification from Python: identify()."""
+
+import math
+import os
+
+from . import _cadapt
+from ._runs import SimulationResult, _source
+
+# The arrays of identified.json that become NumPy arrays (null: NaN, not identifiable).
+_ARRAYS = ("estimates", "rel_std", "theta", "theta_std", "fc", "fc_std", "fc_pos", "fc_pos_std",
+           "fc_neg", "fc_neg_std", "fv", "fv_std", "singular_values", "joint_sigma",
+           "residual_rms", "validation_rms")
+_FEASIBLE_ARRAYS = ("estimates", "theta", "fc", "fc_pos", "fc_neg", "fv", "residual_rms",
+                    "ls_residual_rms", "min_eigenvalue", "ls_min_eigenvalue", "standard")
+
+
+def _numbers(values):
+    import numpy as np
+
+    return np.array([math.nan if v is None else v for v in values], dtype=np.float64)
+
+
+def _log_argument(log, name):
+    """A log as _cadapt takes it: a path (str), or (name, columns, buffer) of a run in memory."""
+    if isinstance(log, SimulationResult):
+        return (f"{name} (a SimulationResult)", list(log._columns), log._buffer)
+    if isinstance(log, (str, os.PathLike)):
+        path = os.fspath(log)
+        if not path:
+            raise ValueError(f"{name}: expected a file name, got ''")
+        return path
+    raise ValueError(f"{name}: expected a path to a log.csv or a cadapt.SimulationResult, got "
+                     f"{type(log).__name__}")
+
+
+def _choice(value, name, choices):
+    if value not in choices:
+        raise ValueError(f"{name} {value!r}: expected " + " or ".join(choices))
+    return value
+
+
+def _number(value, name, minimum=None, positive=False):
+    """A finite float (>= minimum, > 0 if positive); ValueError naming `name` otherwise."""
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected a number, got {value!r}") from None
+    if not math.isfinite(x) or (minimum is not None and x < minimum) or (positive and x <= 0):
+        bound = " > 0" if positive else f" >= {minimum:g}" if minimum is not None else ""
+        raise ValueError(f"{name} {value!r}: expected a finite number{bound}")
+    return x
+
+
+def _out(out):
+    if out is None:
+        return ""
+    out = os.fspath(out)
+    if not out:
+        raise ValueError("out: expected a folder name, got ''")
+    return out
+
+
+class IdentificationResult:
+    """What identify() returns: identified.json as attributes.
+
+    Shapes: p = the model's base parameters, n = joints, u = the unknowns (p + 2 n, or p + 3 n
+    with asymmetric=True); arrays are float64, NaN where a value is not identifiable.
+
+    Attributes:
+        names: the u unknowns' names (the model's base parameters, then "fc1", ..., "fv1", ...;
+            "fc_pos1", ..., "fc_neg1", ... with asymmetric=True).
+        estimates (u,), rel_std (u,), excited (list of u bool): every unknown in that order.
+        theta, theta_std (p,): base parameters and their standard deviations [SI].
+        fc, fc_std (n,): Coulomb levels [N m] (the means of fc_pos and fc_neg when asymmetric).
+        fc_pos, fc_pos_std, fc_neg, fc_neg_std (n,): asymmetric=True only, else None.
+        fv, fv_std (n,): viscous coefficients [N m s/rad].
+        covariance (u, u): the estimates' covariance (NaN rows/columns: not identifiable).
+        condition_number: of the weighted stacked regressor, columns scaled to unit norm.
+        rank: its numerical rank (of u); singular_values (u,).
+        residual_rms (n,): RMS of y - y_hat per joint of the fit [N m]; joint_sigma (n,).
+        samples: samples stacked (after the settling time); sample_time [s].
+        validation_rms (n,): with validate, the RMS error of the second log's prediction
+            [N m], else None.
+        unexcited: the combinations of parameters the data do not determine (text).
+        warnings: everything to know before trusting the numbers (rank deficiency, parameters
+            poorly excited, a decimated log), one string each.
+        feasible: with feasible=True, the physically consistent fit: a dict as identified.json's
+            "feasible" (estimates, theta, fc, fv, residual_rms, min_eigenvalue per body, ...,
+            arrays as NumPy), else None.
+        fit: dict t (K,) [s], y and y_hat (n, K) [N m] (the filtered torque and its prediction),
+            rms (n,); validation: the same for the validation log, or None.
+        fragment: identified.yaml as a dict ({"controller": {"initial": {"theta", "fc", "fv"}}}),
+            for simulate(config, overrides=result.fragment).
+        json: identified.json (text); report: report.md (text); table: the command line's table.
+        config: the configuration file used ("" for the built-in defaults or a dict).
+        folder: the results folder, None unless identify() was given out.
+    """
+
+    def __init__(self, raw):
+        import json
+
+        data = json.loads(raw["json"])
+        self.json = raw["json"]
+        for key, value in data.items():
+            if key in _ARRAYS:
+                value = _numbers(value)
+            setattr(self, key, value)
+        for key in ("fc_pos", "fc_pos_std", "fc_neg", "fc_neg_std", "validation_rms",
+                    "validation_log", "feasible"):
+            if not hasattr(self, key):
+                setattr(self, key, None)
+        if self.feasible is not None:
+            self.feasible = {k: _numbers(v) if k in _FEASIBLE_ARRAYS else v
+                             for k, v in self.feasible.items()}
+        self.covariance = raw["covariance"]
+        self.fit = raw["fit"]
+        self.validation = raw["validation"]
+        self.fragment = raw["fragment"]
+        self.report = raw["markdown"]
+        self.table = raw["table"]
+        self.config = raw["config"]
+        self.folder = raw["folder"]
+        self.figures_message = raw["figures_message"]
+
+    def __repr__(self):
+        return (f"<cadapt.IdentificationResult {len(self.names)} unknowns, rank {self.rank}, "
+                f"condition number {self.condition_number:.4g}, {len(self.warnings)} warnings>")
+
+
+def identify(log, config=None, overrides=None, validate=None, feasible=False, asymmetric=False,
+             signals="measured", velocity="central", velocity_cutoff=100.0, settle=None,
+             out=None, plots=False, force=False):
+    """Identifies the base parameters and the friction of a log, as ``cadapt identify`` does.
+
+    The log's positions, velocities and torques go through the controller's swapping filter
+    (docs/theory.md §4); the stacked regression is solved by least squares, weighted per joint
+    (docs/identification.md).
+
+    Args:
+        log: a log.csv (path) of ``cadapt simulate`` or ``cadapt run`` or any CSV with the
+            columns t, q1.., dq1.., tau1..; or a SimulationResult of simulate() (its log in
+            memory, full precision; nothing is written).
+        config: the robot and the filter: a path, a dict or None. None: for a path, the
+            config.yaml next to the log if there is one, else the built-in defaults; for a
+            SimulationResult, its configuration.
+        overrides: dict {"key": value} applied after config (the command line's --set).
+        validate: a second log (path or SimulationResult) whose filtered torque is predicted
+            with the identified values (validation_rms).
+        feasible: also fit physically consistent values (realizable bodies, friction >= 0;
+            NLopt); the fragment then carries them.
+        asymmetric: separate Coulomb levels for positive and negative velocity.
+        signals: "measured" (qm/dqm when the log has them, else q/dq) or "true" (q/dq: a
+            simulation's true state).
+        velocity: "central" (the positions' zero-phase derivative) or "log" (the log's velocity
+            columns); velocity_cutoff: its low-pass cut-off [Hz] (0: none).
+        settle: seconds at the start that run the filter but are not fitted (None: 5/lambda_f).
+        out: results folder (identified.json, identified.yaml, report.md, fit.csv, ...,
+            figures/ with plots=True), written as the command line writes it; None: nothing is
+            written.
+        plots: render figures/ (only with out); force: replace a non-empty out.
+
+    Returns:
+        IdentificationResult.
+
+    Raises:
+        ValueError: a bad log with the command line's message (a missing column, a log of
+            another robot, NaN rows, too few rows or a log shorter than the filter's settling,
+            uneven times, a file that cannot be read), a bad argument; cadapt.ConfigError
+            (a ValueError): a bad configuration. RuntimeError: feasible=True without NLopt
+            (cadapt.feasible_available()).
+        OSError: a results folder that cannot be written.
+
+    The GIL is released while C++ runs.
+    """
+    log_arg = _log_argument(log, "log")
+    validate_arg = None if validate is None else _log_argument(validate, "validate")
+    if config is None and isinstance(log, SimulationResult):
+        config = log.config
+    log_config = config is None and isinstance(log_arg, str)
+    path, sets = _source(config, overrides)
+    _choice(signals, "signals", ("measured", "true"))
+    _choice(velocity, "velocity", ("central", "log"))
+    cutoff = _number(velocity_cutoff, "velocity_cutoff", 0.0)
+    settle = -1.0 if settle is None else _number(settle, "settle", 0.0)
+    raw = _cadapt._identify(log_arg, validate_arg, path, sets, log_config, signals, velocity,
+                            cutoff, bool(asymmetric), bool(feasible), settle, _out(out),
+                            bool(force), bool(plots))
+    return IdentificationResult(raw)
