@@ -14,7 +14,8 @@ The C++ library from Python, with NumPy arrays in and out (float64; lists work t
   and ``safety.*`` through the configuration), ``compare(...)``, ``default_config()``,
   ``config_keys()``;
 * offline identification: ``identify(log, config)`` (a log.csv or a ``simulate()`` result: base
-  parameters and friction by least squares with uncertainties, a fragment to start a run from).
+  parameters and friction by least squares with uncertainties, a fragment to start a run from)
+  and ``excite(config)`` (a better-conditioned exciting trajectory).
 
 A configuration is a path to a YAML file, a dict (nested like the file, or dotted keys), or None
 (the built-in paper experiment); overrides a dict ``{"controller.update": "euler"}``. Bad input
@@ -51,6 +52,7 @@ from ._cadapt import (  # noqa: F401  (the public names of the C++ module)
     mujoco_available,
     Scenario,
     feasible_available,
+    excite_available,
 )
 from ._runs import (  # noqa: F401
     SimulationResult,
@@ -66,4 +68,5 @@ from ._runs import (  # noqa: F401
     make_plant,
 )
 from ._ident import IdentificationResult, identify  # noqa: F401
+from ._excite import ExcitationResult, excite  # noqa: F401
 ConfigError.__module__ = "cadapt"  # as users spell it: cadapt.ConfigError

@@ -9,7 +9,8 @@ void bind_models(pybind11::module_& m);  // models.cpp: RobotModel, TwoLinkArm, 
 void bind_friction_models(pybind11::module_& m);  // friction.cpp: Stribeck, LuGre, sigmoid
 void bind_control(pybind11::module_& m);          // control.cpp: trajectories, sensors, controllers
 void bind_plants(pybind11::module_& m);           // plants.cpp: the simulated plant
-void bind_runs(pybind11::module_& m);   // runs.cpp: configurations, scenarios, simulate, compare
-void bind_ident(pybind11::module_& m);  // ident.cpp: identify
+void bind_runs(pybind11::module_& m);    // runs.cpp: configurations, scenarios, simulate, compare
+void bind_ident(pybind11::module_& m);   // ident.cpp: identify
+void bind_excite(pybind11::module_& m);  // excite.cpp: excite
 
 }  // namespace cadapt::python

@@ -1,0 +1,55 @@
+#pragma once
+/// @file excitation.hpp
+/// `cadapt excite` on a configuration (docs/identification.md, "Exciting trajectories"): the
+/// configured trajectory as a multisine, the limits from the safety keys, the optimization and
+/// the files — what the command line and the Python module both call.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "cadapt/config/config.hpp"
+#include "cadapt/config/factory.hpp"
+#include "cadapt/ident/excite.hpp"
+#include "cadapt/io/figures.hpp"
+
+namespace cadapt {
+
+/// `cadapt excite`'s options.
+struct ExciteSettings {
+  /// |q̈| limit per joint [rad/s²] (empty: the configured trajectory's peak).
+  std::vector<double> max_acceleration;
+  double margin = 0.1;         ///< Distance kept from safety.position_min/max [rad].
+  double sample_time = 0.01;   ///< Spacing of the samples stacked [s].
+  int max_evaluations = 2000;  ///< The optimizer's budget.
+};
+
+/// What `cadapt excite` found for a configuration.
+struct Excitation {
+  ExciteOptions options;
+  ExcitationLimits limits;
+  ExciteResult result;
+  bool limits_hold = false;  ///< The optimized trajectory within `limits` (within()).
+};
+
+/// The configured trajectory (trajectory.*: multisine or sine, starting at plant.initial_q) in
+/// the multisine form.
+SmoothMultisineParameters configured_multisine(const Config& cfg);
+
+/// Optimizes the configured trajectory's amplitudes and phases for `cfg`'s controller model
+/// over simulation.duration (excite()). Throws std::invalid_argument for settings out of range
+/// or a max_acceleration of another length than the joints ("max-acceleration: 3 values for 2
+/// joints"), std::runtime_error without NLopt.
+Excitation excite_configured(const Config& cfg, const Robot& robot, const ExciteSettings& settings);
+
+/// excitation.yaml: the optimized trajectory.* keys, as `cadapt simulate CONFIG
+/// excitation.yaml` reads them.
+std::string excitation_yaml(const ExciteResult& r);
+/// report.md of an excitation.
+std::string excitation_markdown(const Excitation& e);
+/// Writes excitation.yaml, report.md, motion.csv (t, q, dq, ddq of both trajectories every
+/// 0.02 s) and, when `figures`, figures/ into `dir`. Throws OutputError if a file cannot be
+/// written; a missing or failing gnuplot is the FiguresResult.
+FiguresResult write_excitation(const std::filesystem::path& dir, const Excitation& e, bool figures);
+
+}  // namespace cadapt

@@ -1,0 +1,94 @@
+"""Exciting trajectories from Python: excite()."""
+
+from . import _cadapt
+from ._ident import _number, _out
+from ._runs import _source
+
+
+class ExcitationResult:
+    """What excite() returns. n = joints; the multisine has the harmonics h = 1, 3, 5.
+
+    Attributes:
+        condition_initial, condition_optimized: the condition number of the column-scaled
+            stacked regressor [Y | tanh(k dq_d) | dq_d] of the configured and the optimized
+            trajectory.
+        amplitudes, phases (n, 3): the optimized amplitudes A_ih [rad] and phases [rad]
+            (columns h = 1, 3, 5: trajectory.c, c3, c5 and phase1, phase3, phase5);
+            amplitudes_initial, phases_initial (n, 3): the configured trajectory's.
+        limits: dict q_min, q_max (n,) [rad], dq_max (n,) [rad/s], ddq_max (n,) [rad/s^2].
+        extremes, extremes_initial: the same keys, what each trajectory reaches.
+        limits_hold: whether the optimized trajectory stays within the limits.
+        evaluations, stop_reason: the optimizer's (NLopt COBYLA).
+        fragment: excitation.yaml as a dict ({"trajectory": {"type": "multisine", "c": ...}}),
+            for simulate(config, overrides=result.fragment); yaml: its text.
+        report: report.md (text). folder: the results folder, None unless given out.
+    """
+
+    def __init__(self, raw):
+        self.condition_initial = raw["condition_initial"]
+        self.condition_optimized = raw["condition_optimized"]
+        self.amplitudes = raw["amplitudes"]
+        self.phases = raw["phases"]
+        self.amplitudes_initial = raw["amplitudes_initial"]
+        self.phases_initial = raw["phases_initial"]
+        self.limits = raw["limits"]
+        self.extremes = raw["extremes"]
+        self.extremes_initial = raw["extremes_initial"]
+        self.limits_hold = raw["limits_hold"]
+        self.evaluations = raw["evaluations"]
+        self.stop_reason = raw["stop_reason"]
+        self.fragment = raw["fragment"]
+        self.yaml = raw["yaml"]
+        self.report = raw["markdown"]
+        self.folder = raw["folder"]
+        self.figures_message = raw["figures_message"]
+
+    def __repr__(self):
+        limits = "hold" if self.limits_hold else "BROKEN"
+        return (f"<cadapt.ExcitationResult condition number {self.condition_initial:.4g} -> "
+                f"{self.condition_optimized:.4g}, limits {limits}>")
+
+
+def excite(config=None, overrides=None, max_evaluations=2000, max_acceleration=None, margin=0.1,
+           sample_time=0.01, out=None, plots=False, force=False):
+    """Optimizes the trajectory's multisine for identification, as ``cadapt excite`` does.
+
+    The amplitudes and phases of the configured trajectory (trajectory.*, frequencies kept) that
+    minimize the condition number of the identification regressor over simulation.duration,
+    within safety.position_min/max (less margin), safety.velocity_max and the acceleration
+    limit (docs/identification.md, "Exciting trajectories").
+
+    Args:
+        config, overrides: as simulate().
+        max_evaluations: the optimizer's budget (the command line's --evaluations).
+        max_acceleration: |ddq| limit per joint (n,) [rad/s^2]; None: the configured
+            trajectory's peak.
+        margin: distance kept from safety.position_min/max [rad].
+        sample_time: spacing of the samples the condition number stacks [s].
+        out: results folder (excitation.yaml, report.md, motion.csv, figures/ with plots=True);
+            None: nothing is written. plots, force: as identify().
+
+    Returns:
+        ExcitationResult.
+
+    Raises:
+        ValueError (cadapt.ConfigError for the configuration) for bad input; RuntimeError
+        without NLopt (cadapt.excite_available()). The GIL is released while C++ runs.
+    """
+    path, sets = _source(config, overrides)
+    if isinstance(max_evaluations, bool) or not isinstance(max_evaluations, int) \
+            or max_evaluations < 1:
+        raise ValueError(f"max_evaluations {max_evaluations!r}: expected an integer >= 1")
+    accel = []
+    if max_acceleration is not None:
+        import numpy as np
+
+        a = np.asarray(max_acceleration, dtype=np.float64)
+        if a.ndim != 1 or not np.all(np.isfinite(a)):
+            raise ValueError(f"max_acceleration: expected a finite array of shape (n,), got "
+                             f"{max_acceleration!r}")
+        accel = a.tolist()
+    raw = _cadapt._excite(path, sets, accel, _number(margin, "margin", 0.0),
+                          _number(sample_time, "sample_time", positive=True),
+                          int(max_evaluations), _out(out), bool(force), bool(plots))
+    return ExcitationResult(raw)

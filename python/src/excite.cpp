@@ -1,0 +1,98 @@
+// Exciting trajectories (docs/identification.md, "Exciting trajectories"): excite() over the
+// experiment layer the command line calls, the GIL released while C++ runs.
+
+#include <fmt/format.h>
+#include <pybind11/stl.h>
+#include <yaml-cpp/yaml.h>
+
+#include <string>
+#include <vector>
+
+#include "arrays.hpp"
+#include "bindings.hpp"
+#include "cadapt/experiment/excitation.hpp"
+#include "cadapt/io/output_dir.hpp"
+#include "yaml_object.hpp"
+
+namespace cadapt::python {
+namespace {
+
+py::dict extremes_dict(const TrajectoryExtremes& e) {
+  py::dict d;
+  d["q_min"] = to_numpy(e.q_min);
+  d["q_max"] = to_numpy(e.q_max);
+  d["dq_max"] = to_numpy(e.dq_max);
+  d["ddq_max"] = to_numpy(e.ddq_max);
+  return d;
+}
+
+py::dict excite_impl(const std::string& config_path, const std::vector<std::string>& sets,
+                     const ExciteSettings& settings, const std::string& out, bool force,
+                     bool plots) {
+  Excitation e;
+  FiguresResult figures;
+  std::string folder;
+  {
+    py::gil_scoped_release release;
+    const Config cfg = load_config(config_path, sets);
+    const Robot robot = make_robot(cfg);
+    if (!settings.max_acceleration.empty() &&
+        static_cast<Eigen::Index>(settings.max_acceleration.size()) != cfg.trajectory.b.size()) {
+      throw std::invalid_argument(fmt::format("max_acceleration: {} values for {} joints",
+                                              settings.max_acceleration.size(),
+                                              cfg.trajectory.b.size()));
+    }
+    e = excite_configured(cfg, robot, settings);
+    if (!out.empty()) {
+      OutputDir dir(out, "excite", force);
+      figures = dir.writing([&] { return write_excitation(dir.staging(), e, plots); });
+      dir.commit();
+      folder = dir.final_path().string();
+    }
+  }
+  const ExciteResult& r = e.result;
+  py::dict d;
+  d["condition_initial"] = r.condition_initial;
+  d["condition_optimized"] = r.condition_optimized;
+  d["amplitudes_initial"] = to_numpy(r.initial.harmonic_amplitude);
+  d["phases_initial"] = to_numpy(r.initial.harmonic_phase);
+  d["amplitudes"] = to_numpy(r.optimized.harmonic_amplitude);
+  d["phases"] = to_numpy(r.optimized.harmonic_phase);
+  d["extremes_initial"] = extremes_dict(r.extremes_initial);
+  d["extremes"] = extremes_dict(r.extremes_optimized);
+  py::dict limits;
+  limits["q_min"] = to_numpy(e.limits.q_min);
+  limits["q_max"] = to_numpy(e.limits.q_max);
+  limits["dq_max"] = to_numpy(e.limits.dq_max);
+  limits["ddq_max"] = to_numpy(e.limits.ddq_max);
+  d["limits"] = limits;
+  d["limits_hold"] = e.limits_hold;
+  d["evaluations"] = r.evaluations;
+  d["stop_reason"] = r.stop_reason;
+  const std::string yaml = excitation_yaml(r);
+  d["yaml"] = yaml;
+  d["fragment"] = from_yaml(YAML::Load(yaml));
+  d["markdown"] = excitation_markdown(e);
+  d["folder"] = folder.empty() ? py::object(py::none()) : py::object(py::str(folder));
+  d["figures_message"] = figures.ok ? std::string() : figures.message;
+  return d;
+}
+
+}  // namespace
+
+void bind_excite(py::module_& m) {
+  m.def("_excite",
+        [](const std::string& config_path, const std::vector<std::string>& sets,
+           const std::vector<double>& max_acceleration, double margin, double sample_time,
+           int max_evaluations, const std::string& out, bool force, bool plots) {
+          ExciteSettings s;
+          s.max_acceleration = max_acceleration;
+          s.margin = margin;
+          s.sample_time = sample_time;
+          s.max_evaluations = max_evaluations;
+          return excite_impl(config_path, sets, s, out, force, plots);
+        });
+  m.def("excite_available", &excite_available, "Whether this build has NLopt (excite() needs it).");
+}
+
+}  // namespace cadapt::python

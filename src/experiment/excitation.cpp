@@ -1,0 +1,175 @@
+// `cadapt excite` on a configuration: the configured trajectory as a multisine, the limits from
+// the safety keys, the optimization, and the files (docs/identification.md, "Exciting
+// trajectories"), for the command line and the Python module alike.
+
+#include "cadapt/experiment/excitation.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "cadapt/io/checked_write.hpp"
+
+namespace fs = std::filesystem;
+
+namespace cadapt {
+namespace {
+
+ExcitationLimits limits_of(const Config& cfg, const ExciteSettings& a,
+                           const TrajectoryExtremes& e) {
+  const auto n = cfg.trajectory.b.size();
+  ExcitationLimits l;
+  l.q_min = cfg.safety.position_min.array() + a.margin;
+  l.q_max = cfg.safety.position_max.array() - a.margin;
+  l.dq_max = cfg.safety.velocity_max;
+  if (a.max_acceleration.empty()) {
+    l.ddq_max = e.ddq_max;  // no more violent than the configured trajectory
+  } else if (static_cast<Eigen::Index>(a.max_acceleration.size()) == n) {
+    l.ddq_max = Eigen::Map<const Vec>(a.max_acceleration.data(), n);
+  } else {
+    throw std::invalid_argument(
+        fmt::format("max-acceleration: {} values for {} joints", a.max_acceleration.size(), n));
+  }
+  return l;
+}
+
+std::string list(const Vec& v) {
+  std::string s = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + fmt::format("{}", v[i]);
+  return s + "]";
+}
+
+// t, q_i, dq_i, ddq_i of the configured (0) and optimized (1) trajectory.
+std::string motion_csv(const ExciteResult& r, double duration, double dt) {
+  const SmoothMultisineTrajectory t0(r.initial), t1(r.optimized);
+  const int n = t0.num_joints();
+  TrajectoryPoint x0(n), x1(n);
+  std::string s = "t";
+  for (const char* k : {"q", "dq", "ddq"}) {
+    for (int v = 0; v < 2; ++v) {
+      for (int i = 1; i <= n; ++i) s += fmt::format(",{}{}_{}", k, i, v);
+    }
+  }
+  s += '\n';
+  for (long k = 0; static_cast<double>(k) * dt <= duration + 1e-9; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    t0.evaluate(t, x0);
+    t1.evaluate(t, x1);
+    s += fmt::format("{}", t);
+    for (const Vec* v : {&x0.q, &x1.q, &x0.dq, &x1.dq, &x0.ddq, &x1.ddq}) {
+      for (int i = 0; i < n; ++i) s += fmt::format(",{}", (*v)[i]);
+    }
+    s += '\n';
+  }
+  return s;
+}
+
+FiguresResult motion_figures(const fs::path& dir, int n) {
+  const fs::path fig = dir / "figures";
+  create_folder(fig);
+  std::string gp =
+      "set datafile separator ','\nset grid lc rgb '#dddddd'\nset encoding utf8\n"
+      "set key top right box opaque\nset xlabel 't [s]'\n";
+  for (const char* ext : {"png", "svg"}) {
+    gp += std::string(ext) == "png"
+              ? "set terminal pngcairo size 1000,520 enhanced font 'DejaVu Sans,11'\n"
+              : "set terminal svg size 1000,520 enhanced dynamic font 'DejaVu Sans,11'\n";
+    for (int i = 1; i <= n; ++i) {
+      gp += fmt::format(
+          "set output 'motion_q{0}.{1}'\nset title 'Joint {0}: desired position'\n"
+          "set ylabel 'q_{{d{0}}} [rad]'\nplot '../motion.csv' using 't':'q{0}_0' "
+          "with lines lw 1 lc rgb '#7f7f7f' title 'configured', '' using 't':"
+          "'q{0}_1' with lines lw 1.5 lc rgb '#1f77b4' title 'optimized'\n",
+          i, ext);
+    }
+  }
+  write_text_file(fig / "figures.gp", gp);
+  return run_gnuplot(fig, "figures.gp");
+}
+
+}  // namespace
+
+SmoothMultisineParameters configured_multisine(const Config& cfg) {
+  const auto& t = cfg.trajectory;
+  SmoothMultisineParameters p;
+  p.b = t.b;
+  p.c = t.c;
+  p.d = t.d;
+  p.omega = t.omega;
+  p.start = cfg.plant.initial_q;  // q_d(0) = q(0), as the run's trajectory
+  const auto n = t.b.size();
+  if (t.type == Config::Trajectory::Type::kMultisine) {
+    p.harmonic_amplitude.resize(n, 3);
+    p.harmonic_amplitude << t.c, t.c3, t.c5;
+    p.harmonic_phase.resize(n, 3);
+    p.harmonic_phase << t.phase1, t.phase3, t.phase5;
+  } else if (t.type == Config::Trajectory::Type::kSine) {
+    p.harmonic_amplitude = Mat::Zero(n, 3);
+    p.harmonic_amplitude.col(0) = t.c;
+    p.harmonic_phase = Mat::Zero(n, 3);
+  }
+  return as_multisine(p);
+}
+
+Excitation excite_configured(const Config& cfg, const Robot& robot, const ExciteSettings& s) {
+  if (!(s.sample_time > 0.0) || !std::isfinite(s.sample_time) || !(s.margin >= 0.0) ||
+      !std::isfinite(s.margin) || s.max_evaluations < 1) {
+    throw std::invalid_argument(
+        fmt::format("excite: sample time {} must be > 0, margin {} >= 0 and evaluations {} >= 1",
+                    s.sample_time, s.margin, s.max_evaluations));
+  }
+  Excitation e;
+  e.options.duration = cfg.simulation.duration;
+  e.options.sample_time = s.sample_time;
+  e.options.tanh_slope = cfg.controller.tanh_slope;
+  e.options.max_evaluations = s.max_evaluations;
+  const SmoothMultisineParameters start = configured_multisine(cfg);
+  e.limits = limits_of(cfg, s, trajectory_extremes(SmoothMultisineTrajectory(start), e.options));
+  e.result = excite(*robot.controller, start, e.limits, e.options);
+  e.limits_hold = within(e.result.extremes_optimized, e.limits);
+  return e;
+}
+
+std::string excitation_yaml(const ExciteResult& r) {
+  const Mat& A = r.optimized.harmonic_amplitude;
+  const Mat& F = r.optimized.harmonic_phase;
+  return fmt::format(
+      "# cadapt excite: condition number {:.6g} (the configured trajectory: {:.6g}).\n"
+      "# Use: cadapt simulate CONFIG excitation.yaml\n"
+      "trajectory:\n  type: multisine\n  c: {}\n  c3: {}\n  c5: {}\n  phase1: {}\n"
+      "  phase3: {}\n  phase5: {}\n",
+      r.condition_optimized, r.condition_initial, list(A.col(0)), list(A.col(1)), list(A.col(2)),
+      list(F.col(0)), list(F.col(1)), list(F.col(2)));
+}
+
+std::string excitation_markdown(const Excitation& x) {
+  const ExciteResult& r = x.result;
+  const ExcitationLimits& l = x.limits;
+  std::string s = fmt::format(
+      "# Exciting trajectory\n\nCondition number of the column-scaled stacked regressor "
+      "[Y(q_d, dq_d, ddq_d) | tanh(k dq_d) | dq_d] (samples every {:g} s): **{:.6g}** for the "
+      "configured trajectory, **{:.6g}** optimized ({} evaluations, COBYLA: {}).\n\n"
+      "| joint | q range [rad] | limits | max abs dq [rad/s] | limit | max abs ddq [rad/s²] | "
+      "limit |\n|---|---|---|---|---|---|---|\n",
+      x.options.sample_time, r.condition_initial, r.condition_optimized, r.evaluations,
+      r.stop_reason);
+  const TrajectoryExtremes& e = r.extremes_optimized;
+  for (Eigen::Index i = 0; i < e.q_min.size(); ++i) {
+    s += fmt::format(
+        "| {} | [{:.4g}, {:.4g}] | [{:.4g}, {:.4g}] | {:.4g} | {:.4g} | {:.4g} | "
+        "{:.4g} |\n",
+        i + 1, e.q_min[i], e.q_max[i], l.q_min[i], l.q_max[i], e.dq_max[i], l.dq_max[i],
+        e.ddq_max[i], l.ddq_max[i]);
+  }
+  return s + "\nFiles: excitation.yaml (trajectory.*), motion.csv, figures/.\n";
+}
+
+FiguresResult write_excitation(const fs::path& dir, const Excitation& e, bool figures) {
+  write_text_file(dir / "excitation.yaml", excitation_yaml(e.result));
+  write_text_file(dir / "report.md", excitation_markdown(e));
+  write_text_file(dir / "motion.csv", motion_csv(e.result, e.options.duration, 0.02));
+  return figures ? motion_figures(dir, static_cast<int>(e.limits.q_min.size())) : FiguresResult{};
+}
+
+}  // namespace cadapt

@@ -1,0 +1,67 @@
+"""excite() against the command line: the same trajectory, the same files, a fragment that
+starts a run; bad arguments; nothing written without out."""
+
+import os
+
+import numpy as np
+import pytest
+
+import cadapt
+from conftest import run_cli
+
+
+def files(folder):
+    return sorted(os.path.relpath(os.path.join(d, f), folder)
+                  for d, _, names in os.walk(folder) for f in names)
+
+
+def read(path):
+    with open(path, "rb") as f:
+        return f.read()
+
+
+def test_excite_equals_the_command_line(tmp_path, monkeypatch):
+    if not cadapt.excite_available():
+        with pytest.raises(RuntimeError, match="NLopt"):
+            cadapt.excite()
+        return
+    sets = {"simulation.duration": 5.0}
+    cli = tmp_path / "cli"
+    run_cli("excite", "--out", str(cli), "--no-plots", "--quiet", "--evaluations", "300",
+            "--set", "simulation.duration=5")
+    monkeypatch.chdir(tmp_path)
+    e = cadapt.excite(overrides=sets, max_evaluations=300)
+    assert sorted(os.listdir(tmp_path)) == ["cli"]  # nothing written without out
+    assert e.yaml.encode() == read(cli / "excitation.yaml")
+    assert e.report.encode() == read(cli / "report.md")
+    assert e.amplitudes.shape == e.phases.shape == (2, 3)
+    t = e.fragment["trajectory"]
+    assert t["type"] == "multisine"
+    assert t["c"] == e.amplitudes[:, 0].tolist() and t["phase5"] == e.phases[:, 2].tolist()
+    # The optimizer moved (3.30 -> 2.53 when written) and stayed within every limit.
+    assert e.condition_optimized < e.condition_initial and e.limits_hold
+    assert not np.array_equal(e.amplitudes, e.amplitudes_initial)
+    assert 0 < e.evaluations <= 300
+    for k in ("q_min", "q_max", "dq_max", "ddq_max"):
+        assert e.limits[k].shape == e.extremes[k].shape == (2,), k
+    assert np.all(e.extremes["dq_max"] <= e.limits["dq_max"] * (1 + 1e-9))
+    e2 = cadapt.excite(overrides=sets, max_evaluations=300, out=tmp_path / "py")
+    assert files(tmp_path / "py") == files(cli)
+    for name in files(cli):
+        assert read(tmp_path / "py" / name) == read(cli / name), name
+    run = cadapt.simulate(overrides={**e2.fragment, "simulation.duration": 0.5})
+    assert run.status == "completed"
+
+
+def test_bad_arguments_raise_value_error(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    for kwargs, what in [(dict(max_acceleration=[1.0, 2.0, 3.0]),
+                          "max_acceleration: 3 values for 2 joints"),
+                         (dict(max_evaluations=0), "max_evaluations 0: expected an integer >= 1"),
+                         (dict(sample_time=0.0), "sample_time 0.0: expected a finite number > 0"),
+                         (dict(margin=-1.0), "margin -1.0: expected a finite number >= 0"),
+                         (dict(overrides={"trajectory.omega": [1.0]}), "trajectory.omega")]:
+        with pytest.raises(ValueError) as e:
+            cadapt.excite(**kwargs)
+        assert what in str(e.value), (kwargs, str(e.value))
+    assert os.listdir(tmp_path) == []
