@@ -67,6 +67,9 @@ class IdentificationResult:
     with asymmetric=True); arrays are float64, NaN where a value is not identifiable.
 
     Attributes:
+        log, validation_log: the logs as given (a path, or "log (a SimulationResult)");
+            signals: the columns read ("qm, d(qm), tau"); model: the model's name; lambda_f
+            [rad/s], tanh_slope [s/rad], asymmetric_coulomb, unknowns (u): the settings.
         names: the u unknowns' names (the model's base parameters, then "fc1", ..., "fv1", ...;
             "fc_pos1", ..., "fc_neg1", ... with asymmetric=True).
         estimates (u,), rel_std (u,), excited (list of u bool): every unknown in that order.
