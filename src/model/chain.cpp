@@ -133,6 +133,9 @@ ChainData::ChainData(const ChainModel& model) : n(model.num_joints()) {
   ddq.setZero(n);
   M.setZero(n, n);
   L.setZero(n, n);
+  ldl_d.setZero(n);
+  ldl_d_inv.setZero(n);
+  ldl_row.setZero(n);
   C.setZero(n, n);
   Y_SL.setZero(n, p);
   Y_p.setZero(n, p);

@@ -186,32 +186,48 @@ const Eigen::VectorXd& forward_dynamics_cholesky(const ChainModel& model, ChainD
   crba(model, data, q);
   detail::assert_sizes(data, dq);
   rnea_into<true>(model, data, q, dq, data.zero, data.nle);
-  // M = L Lᵀ (lower triangle of data.L); a non-positive pivot gives NaN accelerations.
-  Eigen::MatrixXd& L = data.L;
+  // M = L D Lᵀ (L unit lower triangular, its strictly lower part in data.L; D in data.ldl_d); a
+  // non-positive pivot gives NaN accelerations. The factorization and the two solves are chains
+  // of dependent operations: without square roots, and with one division per column (its
+  // reciprocal multiplies the rest), they are shorter than a Cholesky factor's n square roots and
+  // n (n + 1) / 2 + 2 n divisions (at n = 7 those were a third of the forward dynamics).
+  // Raw column-major pointers: the stores into L cannot alias M, the inputs or the sizes.
+  const double* __restrict Mp = data.M.data();
+  double* __restrict Lp = data.L.data();
+  double* __restrict D = data.ldl_d.data();
+  double* __restrict Dinv = data.ldl_d_inv.data();
+  double* __restrict t = data.ldl_row.data();
   for (int j = 0; j < n; ++j) {
-    double d = data.M(j, j);
-    for (int k = 0; k < j; ++k) d -= L(j, k) * L(j, k);
+    // t_k = L_jk D_k, so D_j = M_jj − Σ_k t_k L_jk and L_ij = (M_ij − Σ_k L_ik t_k) / D_j.
+    double d = Mp[j + j * n];
+    for (int k = 0; k < j; ++k) {
+      t[k] = Lp[j + k * n] * D[k];
+      d -= t[k] * Lp[j + k * n];
+    }
     if (!(d > 0.0)) {
       data.ddq.setConstant(std::numeric_limits<double>::quiet_NaN());
       return data.ddq;
     }
-    L(j, j) = std::sqrt(d);
+    const double r = 1.0 / d;
+    D[j] = d;
+    Dinv[j] = r;
     for (int i = j + 1; i < n; ++i) {
-      double s = data.M(i, j);
-      for (int k = 0; k < j; ++k) s -= L(i, k) * L(j, k);
-      L(i, j) = s / L(j, j);
+      double s = Mp[i + j * n];
+      for (int k = 0; k < j; ++k) s -= Lp[i + k * n] * t[k];
+      Lp[i + j * n] = s * r;
     }
   }
-  // L y = tau − nle, then Lᵀ ddq = y.
+  // L y = tau − nle, then Lᵀ ddq = D⁻¹ y.
+  double* __restrict x = data.ddq.data();
   for (int i = 0; i < n; ++i) {
     double s = tau[i] - data.nle[i];
-    for (int k = 0; k < i; ++k) s -= L(i, k) * data.ddq[k];
-    data.ddq[i] = s / L(i, i);
+    for (int k = 0; k < i; ++k) s -= Lp[i + k * n] * x[k];
+    x[i] = s;
   }
   for (int i = n - 1; i >= 0; --i) {
-    double s = data.ddq[i];
-    for (int k = i + 1; k < n; ++k) s -= L(k, i) * data.ddq[k];
-    data.ddq[i] = s / L(i, i);
+    double s = x[i] * Dinv[i];
+    for (int k = i + 1; k < n; ++k) s -= Lp[k + i * n] * x[k];
+    x[i] = s;
   }
   return data.ddq;
 }

@@ -111,9 +111,31 @@ TEST_P(ChainIdentities, ForwardDynamicsInvertsInverseDynamics) {
     EXPECT_LE(rel(forward_dynamics(model, d, s.q, s.dq, d.tau), s.a), 1e-9);
     rnea(model, d, s.q, s.dq, s.a);
     EXPECT_LE(rel(aba(model, d, s.q, s.dq, d.tau), s.a), 1e-9);
-    // The Cholesky factor reproduces M.
-    const MatrixXd L = d.L.triangularView<Eigen::Lower>();
-    EXPECT_LE(rel(L * L.transpose(), d.M), 1e-12);
+    // The factors reproduce M = L D Lᵀ (L unit lower triangular), D's reciprocal is stored.
+    const MatrixXd L = d.L.triangularView<Eigen::StrictlyLower>().toDenseMatrix() +
+                       MatrixXd::Identity(d.n, d.n);
+    EXPECT_LE(rel(L * d.ldl_d.asDiagonal() * L.transpose(), d.M), 1e-12);
+    EXPECT_LE(rel(d.ldl_d.cwiseProduct(d.ldl_d_inv), VectorXd::Ones(d.n)), 1e-15);
+  }
+}
+
+TEST_P(ChainIdentities, CompositeInertiasAreTheCongruenceSums) {
+  // The CRBA's I^c_i (ten parameters, carried to the parent joint by joint) against the plain
+  // 6×6 formula I^c_i = Σ_{k ≥ i} (ᵏX_i)ᵀ I_k ᵏX_i with ᵏX_i = X_k ⋯ X_{i+1} as motion matrices.
+  std::mt19937_64 rng(test::seed() + 400u + static_cast<unsigned>(GetParam()));
+  for (int c = 0; c < test::cases(20); ++c) {
+    const ChainModel model(test::random_chain_spec(rng, GetParam()));
+    ChainData d(model);
+    const int n = model.num_joints();
+    crba(model, d, random_state(rng, n).q);
+    for (int i = 0; i < n; ++i) {
+      spatial::Matrix6 want = spatial::Matrix6::Zero(), X = spatial::Matrix6::Identity();
+      for (int k = i; k < n; ++k) {
+        if (k > i) X = d.X[k].motion_matrix() * X;
+        want += X.transpose() * spatial::inertia_matrix(model.body(k).inertia) * X;
+      }
+      EXPECT_LE(rel(spatial::inertia_matrix(d.Ic[i]), want), 1e-12) << "body " << i;
+    }
   }
 }
 

@@ -128,9 +128,9 @@ class ChainModel {
 
 /// Workspace and outputs of the algorithms, sized once for one ChainModel. Not shared between
 /// threads: give every thread its own. An algorithm writes its own output and may overwrite
-/// others it uses on the way (forward_dynamics and forward_dynamics_cholesky also write M, L and
-/// nle) and the workspace (every algorithm writes X); an input may be another algorithm's output
-/// (e.g. forward_dynamics(model, data, q, dq, data.tau)) but not one of its own.
+/// others it uses on the way (forward_dynamics and forward_dynamics_cholesky also write M, L,
+/// ldl_* and nle) and the workspace (every algorithm writes X); an input may be another
+/// algorithm's output (e.g. forward_dynamics(model, data, q, dq, data.tau)) but not one of its own.
 struct ChainData {
   /// Sizes everything for `model` (allocates; not real-time).
   explicit ChainData(const ChainModel& model);
@@ -154,7 +154,11 @@ struct ChainData {
   Eigen::VectorXd nle;  ///< nonlinear_effects: C(q, dq) dq + g(q) (n).
   Eigen::VectorXd ddq;  ///< forward_dynamics: M⁻¹(tau − C dq − g) (n) [rad/s² or m/s²].
   Eigen::MatrixXd M;    ///< crba: M(q) (n×n, both triangles) [kg·m²].
-  Eigen::MatrixXd L;    ///< forward_dynamics_cholesky: lower Cholesky factor of M (n×n).
+  /// forward_dynamics_cholesky: M = L D Lᵀ, L unit lower triangular; its strictly lower part
+  /// (n×n; the diagonal and upper part are not used).
+  Eigen::MatrixXd L;
+  Eigen::VectorXd ldl_d, ldl_d_inv;  ///< forward_dynamics_cholesky: D and 1/D (n).
+  Eigen::VectorXd ldl_row;           ///< forward_dynamics_cholesky workspace (n).
   Eigen::MatrixXd C;    ///< coriolis_matrix: C(q, dq), Christoffel form (n×n).
   /// Regressors (n × p_std). Entries that are structurally zero (row k, body i < k; the
   /// armature columns off the diagonal) are set at construction and never written.
@@ -198,8 +202,8 @@ const Eigen::VectorXd& forward_dynamics(const ChainModel& model, ChainData& data
 const Eigen::VectorXd& aba(const ChainModel& model, ChainData& data, const VectorCRef& q,
                            const VectorCRef& dq, const VectorCRef& tau);
 
-/// Forward dynamics by CRBA, RNEA (ddq = 0) and a Cholesky solve; leaves M in data.M and its
-/// factor in data.L. Returns data.ddq.
+/// Forward dynamics by CRBA, RNEA (ddq = 0) and a square-root-free Cholesky (L D Lᵀ) solve;
+/// leaves M in data.M and its factors in data.L and data.ldl_d. Returns data.ddq.
 const Eigen::VectorXd& forward_dynamics_cholesky(const ChainModel& model, ChainData& data,
                                                  const VectorCRef& q, const VectorCRef& dq,
                                                  const VectorCRef& tau);

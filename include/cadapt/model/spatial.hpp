@@ -285,25 +285,45 @@ CADAPT_SPATIAL_INLINE Params10 phi_transpose_times(const Vector6& s, const Vecto
 }
 
 /// π of a body expressed in frame A, from its π in frame B and X = ᴮX_A (I_A = Xᵀ I_B X): the
-/// linear map used to merge a fixed child into its parent and to build composite inertias.
-inline Params10 inertia_to_parent(const Transform& X, const Params10& pi) {
-  const Matrix3 R = X.E.transpose();  // B's axes in A coordinates
+/// linear map used to merge a fixed child into its parent and to build composite inertias (the
+/// CRBA's step to the parent, on every stage of the plant). Written out on scalars and on the six
+/// distinct entries of the symmetric Ī (≈ 80 multiplications instead of 6×6 products).
+CADAPT_SPATIAL_INLINE Params10 inertia_to_parent(const Transform& X, const Params10& pi) {
+  // With R = Eᵀ (B's axes in A coordinates), p = r, h_R = R h and w = h_R + m p / 2:
+  //   m_A = m, h_A = h_R + m p,
+  //   Ī_A = R Ī_B Rᵀ + m S(p)ᵀS(p) + S(h_R)ᵀS(p) + S(p)ᵀS(h_R)
+  //       = R Ī_B Rᵀ + 2 (pᵀw) 1 − (p wᵀ + w pᵀ)           (S(a)ᵀS(b) = aᵀb 1 − b aᵀ).
+  const Matrix3& E = X.E;
   const Vector3& p = X.r;
   const double m = pi[0];
-  const Vector3 hr = R * pi.segment<3>(1);
-  // Ī_A = R Ī_B Rᵀ + m S(p)ᵀS(p) + S(R h)ᵀS(p) + S(p)ᵀS(R h), with S(a)ᵀS(b) = aᵀb·1 − b aᵀ.
-  Matrix3 I = R * rotational_inertia(pi) * R.transpose();
-  I += (m * p.squaredNorm() + 2.0 * hr.dot(p)) * Matrix3::Identity();
-  I -= m * p * p.transpose() + p * hr.transpose() + hr * p.transpose();
+  const double hr0 = E(0, 0) * pi[1] + E(1, 0) * pi[2] + E(2, 0) * pi[3];
+  const double hr1 = E(0, 1) * pi[1] + E(1, 1) * pi[2] + E(2, 1) * pi[3];
+  const double hr2 = E(0, 2) * pi[1] + E(1, 2) * pi[2] + E(2, 2) * pi[3];
+  const double hm = 0.5 * m;
+  const double w0 = hr0 + hm * p[0], w1 = hr1 + hm * p[1], w2 = hr2 + hm * p[2];
+  const double pw2 = 2.0 * (p[0] * w0 + p[1] * w1 + p[2] * w2);
+  // T = Ī_B E (so Tᵀ = R Ī_B), then (R Ī_B Rᵀ)_ij = Σ_k E(k, i) T(k, j) on the lower triangle.
+  const double Ixx = pi[4], Ixy = pi[5], Iyy = pi[6], Ixz = pi[7], Iyz = pi[8], Izz = pi[9];
+  double T[3][3];
+  for (int j = 0; j < 3; ++j) {
+    T[0][j] = Ixx * E(0, j) + Ixy * E(1, j) + Ixz * E(2, j);
+    T[1][j] = Ixy * E(0, j) + Iyy * E(1, j) + Iyz * E(2, j);
+    T[2][j] = Ixz * E(0, j) + Iyz * E(1, j) + Izz * E(2, j);
+  }
+  const auto rot = [&](int i, int j) {
+    return E(0, i) * T[0][j] + E(1, i) * T[1][j] + E(2, i) * T[2][j];
+  };
   Params10 out;
   out[0] = m;
-  out.segment<3>(1) = hr + m * p;
-  out[4] = I(0, 0);
-  out[5] = I(0, 1);
-  out[6] = I(1, 1);
-  out[7] = I(0, 2);
-  out[8] = I(1, 2);
-  out[9] = I(2, 2);
+  out[1] = hr0 + m * p[0];
+  out[2] = hr1 + m * p[1];
+  out[3] = hr2 + m * p[2];
+  out[4] = rot(0, 0) + pw2 - 2.0 * p[0] * w0;
+  out[5] = rot(0, 1) - (p[0] * w1 + w0 * p[1]);
+  out[6] = rot(1, 1) + pw2 - 2.0 * p[1] * w1;
+  out[7] = rot(0, 2) - (p[0] * w2 + w0 * p[2]);
+  out[8] = rot(1, 2) - (p[1] * w2 + w1 * p[2]);
+  out[9] = rot(2, 2) + pw2 - 2.0 * p[2] * w2;
   return out;
 }
 
