@@ -112,8 +112,8 @@ TEST_P(ChainIdentities, ForwardDynamicsInvertsInverseDynamics) {
     rnea(model, d, s.q, s.dq, s.a);
     EXPECT_LE(rel(aba(model, d, s.q, s.dq, d.tau), s.a), 1e-9);
     // The factors reproduce M = L D Lᵀ (L unit lower triangular), D's reciprocal is stored.
-    const MatrixXd L = d.L.triangularView<Eigen::StrictlyLower>().toDenseMatrix() +
-                       MatrixXd::Identity(d.n, d.n);
+    const MatrixXd L =
+        d.L.triangularView<Eigen::StrictlyLower>().toDenseMatrix() + MatrixXd::Identity(d.n, d.n);
     EXPECT_LE(rel(L * d.ldl_d.asDiagonal() * L.transpose(), d.M), 1e-12);
     EXPECT_LE(rel(d.ldl_d.cwiseProduct(d.ldl_d_inv), VectorXd::Ones(d.n)), 1e-15);
   }

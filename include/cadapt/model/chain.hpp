@@ -159,7 +159,7 @@ struct ChainData {
   Eigen::MatrixXd L;
   Eigen::VectorXd ldl_d, ldl_d_inv;  ///< forward_dynamics_cholesky: D and 1/D (n).
   Eigen::VectorXd ldl_row;           ///< forward_dynamics_cholesky workspace (n).
-  Eigen::MatrixXd C;    ///< coriolis_matrix: C(q, dq), Christoffel form (n×n).
+  Eigen::MatrixXd C;                 ///< coriolis_matrix: C(q, dq), Christoffel form (n×n).
   /// Regressors (n × p_std). Entries that are structurally zero (row k, body i < k; the
   /// armature columns off the diagonal) are set at construction and never written.
   Eigen::MatrixXd Y_SL;  ///< Y_SL π = M a + C(q, dq) v + g.
