@@ -17,6 +17,7 @@
 namespace cadapt::python {
 namespace {
 
+// Extremes at the samples or bounds over all t (the same type).
 py::dict extremes_dict(const TrajectoryExtremes& e) {
   py::dict d;
   d["q_min"] = to_numpy(e.q_min);
@@ -24,10 +25,6 @@ py::dict extremes_dict(const TrajectoryExtremes& e) {
   d["dq_max"] = to_numpy(e.dq_max);
   d["ddq_max"] = to_numpy(e.ddq_max);
   return d;
-}
-
-py::dict bounds_dict(const TrajectoryBounds& b) {
-  return extremes_dict(TrajectoryExtremes{b.q_min, b.q_max, b.dq_max, b.ddq_max});
 }
 
 py::dict excite_impl(const std::string& config_path, const std::vector<std::string>& sets,
@@ -64,8 +61,8 @@ py::dict excite_impl(const std::string& config_path, const std::vector<std::stri
   d["phases"] = to_numpy(r.optimized.harmonic_phase);
   d["extremes_initial"] = extremes_dict(r.extremes_initial);
   d["extremes"] = extremes_dict(r.extremes_optimized);
-  d["bounds_initial"] = bounds_dict(r.bounds_initial);
-  d["bounds"] = bounds_dict(r.bounds_optimized);
+  d["bounds_initial"] = extremes_dict(r.bounds_initial);
+  d["bounds"] = extremes_dict(r.bounds_optimized);
   d["initial_within_limits"] = r.initial_within_limits;
   py::dict limits;
   limits["q_min"] = to_numpy(e.limits.q_min);

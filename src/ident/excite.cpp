@@ -80,10 +80,6 @@ bool within(const TrajectoryExtremes& e, const ExcitationLimits& l) {
          le(e.ddq_max, l.ddq_max);
 }
 
-bool within(const TrajectoryBounds& b, const ExcitationLimits& l) {
-  return within(TrajectoryExtremes{b.q_min, b.q_max, b.dq_max, b.ddq_max}, l);
-}
-
 SmoothMultisineParameters as_multisine(SmoothMultisineParameters p) {
   if (p.harmonic_amplitude.size() == 0) {
     const auto n = p.b.size();

@@ -57,6 +57,15 @@ TEST(Excite, ConditionNumberIsThatOfTheColumnScaledStack) {
   EXPECT_NEAR(excitation_condition_number(*model, traj, o), expected, 1e-8 * expected);
 }
 
+// Samples every 20 ms over `duration` [s], a budget of `evaluations`.
+ExciteOptions optimizing(double duration, int evaluations) {
+  ExciteOptions o;
+  o.duration = duration;
+  o.sample_time = 0.02;
+  o.max_evaluations = evaluations;
+  return o;
+}
+
 // Limits the paper's trajectory keeps: its own acceleration bound, wide positions and speeds.
 ExcitationLimits roomy_limits(const SmoothMultisineParameters& start) {
   ExcitationLimits l;
@@ -71,10 +80,7 @@ ExcitationLimits roomy_limits(const SmoothMultisineParameters& start) {
 
 TEST(Excite, LowersTheConditionNumberWithinEveryLimit) {
   if (!excite_available()) GTEST_SKIP() << "built without NLopt";
-  ExciteOptions o;
-  o.duration = 20.0;
-  o.sample_time = 0.02;
-  o.max_evaluations = 400;
+  const ExciteOptions o = optimizing(20.0, 400);
   const auto model = twin();
   const SmoothMultisineParameters start = paper_trajectory_parameters();
   const ExcitationLimits l = roomy_limits(start);
@@ -97,10 +103,7 @@ TEST(Excite, LowersTheConditionNumberWithinEveryLimit) {
 
 TEST(Excite, AStartBeyondTheLimitsIsScaledIntoThem) {
   if (!excite_available()) GTEST_SKIP() << "built without NLopt";
-  ExciteOptions o;
-  o.duration = 10.0;
-  o.sample_time = 0.02;
-  o.max_evaluations = 50;
+  const ExciteOptions o = optimizing(10.0, 50);
   const SmoothMultisineParameters start = paper_trajectory_parameters();
   ExcitationLimits l = roomy_limits(start);
   l.ddq_max *= 0.5;
@@ -149,10 +152,7 @@ TEST(Excite, LowersThePandasConditionNumber) {
   if (!excite_available()) GTEST_SKIP() << "built without NLopt";
   const Config cfg = load_config(std::string(CADAPT_SOURCE_DIR) + "/configs/panda.yaml", {});
   const Robot panda = make_robot(cfg);
-  ExciteOptions o;
-  o.duration = 10.0;
-  o.sample_time = 0.02;
-  o.max_evaluations = 100;
+  const ExciteOptions o = optimizing(10.0, 100);
   const SmoothMultisineParameters start =
       as_multisine(trajectory_parameters(cfg.trajectory, cfg.plant.initial_q));
   ExcitationLimits l;

@@ -1,6 +1,7 @@
 """Shared helpers of the Python tests: the command line (the oracle) and seeded states."""
 
 import json
+import math
 import os
 import subprocess
 
@@ -28,6 +29,23 @@ def run_cli(*args, check=True):
 
 def cli_json(*args):
     return json.loads(run_cli(*args).stdout)
+
+
+def same(a, b):
+    """Equality of JSON values with NaN (None in JSON) equal to NaN."""
+    if isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b):
+        return True
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(same(a[k], b[k]) for k in a)
+    if isinstance(a, list) and isinstance(b, list):
+        return len(a) == len(b) and all(same(x, y) for x, y in zip(a, b))
+    return a == b
+
+
+def files(folder):
+    """The files below `folder`, as sorted relative paths."""
+    return sorted(os.path.relpath(os.path.join(d, f), folder)
+                  for d, _, names in os.walk(folder) for f in names)
 
 
 def csv_list(x):

@@ -7,12 +7,7 @@ import numpy as np
 import pytest
 
 import cadapt
-from conftest import run_cli
-
-
-def files(folder):
-    return sorted(os.path.relpath(os.path.join(d, f), folder)
-                  for d, _, names in os.walk(folder) for f in names)
+from conftest import files, run_cli
 
 
 def read(path):

@@ -10,25 +10,9 @@ import numpy as np
 import pytest
 
 import cadapt
-from conftest import run_cli
+from conftest import files, run_cli, same
 
 DURATION = 4.0  # s: a short run of the twin, enough to determine its 8 unknowns
-
-
-def same(a, b):
-    """Equality of JSON values with NaN (None in JSON) equal to NaN."""
-    if isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b):
-        return True
-    if isinstance(a, dict) and isinstance(b, dict):
-        return a.keys() == b.keys() and all(same(a[k], b[k]) for k in a)
-    if isinstance(a, list) and isinstance(b, list):
-        return len(a) == len(b) and all(same(x, y) for x, y in zip(a, b))
-    return a == b
-
-
-def files(folder):
-    return sorted(os.path.relpath(os.path.join(d, f), folder)
-                  for d, _, names in os.walk(folder) for f in names)
 
 
 def read(path):

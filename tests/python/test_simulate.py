@@ -1,7 +1,6 @@
 """Whole runs from Python against the command line: same metrics, same log."""
 
 import json
-import math
 import os
 import signal
 import threading
@@ -10,18 +9,7 @@ import numpy as np
 import pytest
 
 import cadapt
-from conftest import run_cli
-
-
-def same(a, b):
-    """Equality of JSON values with NaN equal to NaN."""
-    if isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b):
-        return True
-    if isinstance(a, dict) and isinstance(b, dict):
-        return a.keys() == b.keys() and all(same(a[k], b[k]) for k in a)
-    if isinstance(a, list) and isinstance(b, list):
-        return len(a) == len(b) and all(same(x, y) for x, y in zip(a, b))
-    return a == b
+from conftest import run_cli, same
 
 
 def read_log(path):

@@ -29,10 +29,9 @@ struct ExciteOptions {
   int max_evaluations = 2000;  ///< Of the objective.
 };
 
-/// The extremes of a trajectory over [0, duration] at the samples (n each).
-struct TrajectoryExtremes {
-  Vec q_min, q_max, dq_max, ddq_max;
-};
+/// The extremes of a trajectory over [0, duration] at the samples (n each): the same four
+/// per-joint values as its bounds over all t (docs/theory.md §7.1).
+using TrajectoryExtremes = TrajectoryBounds;
 
 /// The number of samples scored, t_k = k · sample_time over [0, duration]. Throws
 /// std::invalid_argument unless both are > 0 and there are at most 1e7 samples.
@@ -47,11 +46,9 @@ double excitation_condition_number(const RobotModel& model, const Trajectory& tr
 /// The extremes of `trajectory` at the samples of `options`.
 TrajectoryExtremes trajectory_extremes(const Trajectory& trajectory, const ExciteOptions& options);
 
-/// Whether `e` lies within `limits` (to 1e-9 relative).
+/// Whether `e` (extremes at the samples, or the bounds over all t) lies within `limits` (to
+/// 1e-9 relative).
 bool within(const TrajectoryExtremes& e, const ExcitationLimits& limits);
-
-/// Whether the bounds `b` over all t (docs/theory.md §7.1) lie within `limits` (to 1e-9 relative).
-bool within(const TrajectoryBounds& b, const ExcitationLimits& limits);
 
 /// Per joint, the largest factor s ∈ [0, 1] by which the harmonic amplitudes of `p` (multisine
 /// form) can be scaled so that the trajectory's bounds over all t (docs/theory.md §7.1, the ones
