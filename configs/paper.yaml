@@ -141,18 +141,18 @@ realtime:
 
 hardware:
   udp:
-    host: 127.0.0.1  # IPv4 address of the robot or simulator (udp hardware).
+    host: 127.0.0.1  # IPv4 address of the robot or simulator (udp hardware): a unicast address in dotted decimal; names such as localhost are not resolved.
     port: 47000  # Its UDP port (cadapt run --port overrides).
-    timeout: 0.0005  # Longest wait for the state reply at the start of a period; a missed reply is a fault. [s]
+    timeout: 0.0005  # Longest wait for the state reply at the start of a period, at most realtime.period; a missed reply is a fault. [s]
     max_missed: 0  # Consecutive missed replies tolerated (the measurement is held); one more trips the supervisor.
   comedi:
     device: /dev/comedi0  # Comedi device file of the DAQ card.
-    ao_subdevice: 1  # Analog-output sub-device (torque commands).
-    ao_range: 0  # Analog-output range index (comedi_get_range).
-    counter_subdevice: 5  # Encoder-counter sub-device (joint positions).
-    ao_channels: [0, 1]  # Analog-output channel of each joint.
-    counter_channels: [0, 1]  # Counter channel of each joint.
-    volts_per_nm: [0.05, 0.3]  # Amplifier scaling: output volts per commanded N m (sign included). [V/(N m)]
+    ao_subdevice: 1  # Analog-output sub-device (torque commands), 0..255.
+    ao_range: 0  # Analog-output range index (comedi_get_range), 0..255.
+    counter_subdevice: 5  # Encoder-counter sub-device (joint positions), 0..255, not the analog-output one.
+    ao_channels: [0, 1]  # Analog-output channel of each joint: integers in 0..65535, each once.
+    counter_channels: [0, 1]  # Counter channel of each joint: integers in 0..65535, each once.
+    volts_per_nm: [0.05, 0.3]  # Amplifier scaling: output volts per commanded N m (sign included), non-zero. [V/(N m)]
     counts_per_rev: [1024000, 655360]  # Encoder counts per joint revolution as the counter counts them (after quadrature decoding). [counts/rev]
     encoder_sign: [1, 1]  # +1 or -1 per joint: direction of the counter relative to q.
     counter_bits: 24  # Width of the hardware counters (wrap-around is unwrapped). [bits]

@@ -26,7 +26,14 @@ namespace cadapt::app {
 namespace {
 
 std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int) { g_stop.store(true); }
+std::atomic<int> g_signal{0};  // the first signal received (for the message)
+extern "C" void on_signal(int sig) {
+  int none = 0;
+  g_signal.compare_exchange_strong(none, sig);
+  g_stop.store(true);
+}
+
+const char* signal_name(int sig) { return sig == SIGINT ? "SIGINT (Ctrl-C)" : "SIGTERM"; }
 
 void install_signal_handlers() {
   struct sigaction sa {};
@@ -102,6 +109,7 @@ Hardware make_hardware(const std::string& hardware, const Config& cfg, int n) {
     uo.host = cfg.hardware.udp.host;
     uo.port = cfg.hardware.udp.port;
     uo.timeout = cfg.hardware.udp.timeout;
+    uo.stop = &g_stop;  // Ctrl-C ends the wait for the peer's first answer too
     auto u = std::make_unique<UdpHardware>(n, uo);
     h.udp_hw = u.get();
     h.hw = std::move(u);
@@ -159,15 +167,26 @@ HardwareRunResult run_into_dir(OutputDir& dir, Scenario& sc, const Config& cfg, 
   }
   try {
     r = run_on_hardware(sc, *h.hw, ro, &*log, &g_stop);
+  } catch (const StartInterrupted&) {
+    throw;  // a signal before the hardware answered: cmd_run says so (exit status 3)
   } catch (const std::runtime_error& e) {
     // The hardware did not start (no answer, no device): not a bug, exit status 2.
     throw UsageError(e.what());
   }
-  dir.writing([&] {
-    write_text_file(stage / "metrics.json", to_json(r.metrics));
-    write_text_file(stage / "timing.json", timing_json(r, h, ro));
-    log->check();
-  });
+  // Every file is attempted and every failure named (on a full disk log.csv is cut short and
+  // metrics.json and timing.json fail alike): one message, what was written is kept.
+  std::string failed;
+  const auto attempt = [&failed](const auto& write) {
+    try {
+      write();
+    } catch (const OutputError& e) {
+      failed += (failed.empty() ? "" : "; ") + std::string(e.what());
+    }
+  };
+  attempt([&] { log->check(); });
+  attempt([&] { write_text_file(stage / "metrics.json", to_json(r.metrics)); });
+  attempt([&] { write_text_file(stage / "timing.json", timing_json(r, h, ro)); });
+  if (!failed.empty()) dir.writing([&] { throw OutputError(failed); });
   return r;
 }
 
@@ -175,10 +194,24 @@ int cmd_run(const HardwareArgs& a) {
   const Config cfg = run_config(a);
   Scenario sc = build_scenario(cfg);
   warn_simulation_only(cfg, "run");
-  Hardware h = make_hardware(a.hardware, cfg, sc.model->num_joints());
+  Hardware h;
+  try {
+    h = make_hardware(a.hardware, cfg, sc.model->num_joints());
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());  // no socket, no route, no Comedi in this build: not a bug
+  }
   const HardwareRunOptions ro = hardware_run_options(cfg);
   OutputDir dir(a.out, cfg.scenario.name, a.force, print_notice);
-  const HardwareRunResult r = run_into_dir(dir, sc, cfg, h, ro, a.quiet);
+  HardwareRunResult r;
+  try {
+    r = run_into_dir(dir, sc, cfg, h, ro, a.quiet);
+  } catch (const StartInterrupted& e) {
+    fmt::print(stderr,
+               "cadapt: run stopped by {} before the hardware answered ({}); nothing was run, no "
+               "results\n",
+               signal_name(g_signal.load()), e.what());
+    return kExitStopped;
+  }
   dir.commit();
   for (const auto& w : r.timing.warnings) fmt::print(stderr, "warning: {}\n", w);
   if (!a.quiet) {
@@ -195,10 +228,14 @@ int cmd_run(const HardwareArgs& a) {
     fmt::print("  results: {}\n", dir.final_path().string());
   }
   if (r.metrics.status != "completed") {
+    const std::string by =
+        r.safety.reason == SafetyReason::kInterrupted
+            ? fmt::format("by {} (stop_reason interrupted)", signal_name(g_signal.load()))
+            : fmt::format("by the safety supervisor: {}", r.stop_detail);
     fmt::print(stderr,
-               "cadapt: run stopped at t = {:.3f} s by the safety supervisor: {}; safe torque "
-               "written, hardware stopped (results up to the stop are kept)\n",
-               r.metrics.stop_time, r.stop_detail);
+               "cadapt: run stopped at t = {:.3f} s {}; safe torque written, hardware stopped "
+               "(results up to the stop are kept)\n",
+               r.metrics.stop_time, by);
     return kExitStopped;
   }
   return kExitOk;
@@ -290,8 +327,16 @@ Subcommand add_plant_server(CLI::App& app) {
       ->check(CLI::ExistingFile);
   server->add_option("--port", a->port, "UDP port on 127.0.0.1; 0 picks a free one")
       ->check(CLI::Range(0, 65535));
-  server->add_option("--idle", a->idle, "End when nothing arrives for this long [s]")
-      ->check(CLI::PositiveNumber)
+  server->add_option("--idle", a->idle, "End when nothing arrives for this long [s], at most a day")
+      ->check(CLI::Validator(
+          [](const std::string& text) -> std::string {
+            double v = 0.0;
+            const bool number = CLI::detail::lexical_cast(text, v);
+            if (number && v > 0.0 && v <= PlantServerOptions::kMaxIdle) return {};  // not nan
+            return fmt::format("expected a time in (0, {}] s, found '{}'",
+                               PlantServerOptions::kMaxIdle, text);
+          },
+          "TIME", "in (0, 86400]"))
       ->capture_default_str();
   server->add_option("--set,-s", a->sets, "Override one configuration key (repeatable)")
       ->allow_extra_args(false);

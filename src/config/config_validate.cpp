@@ -4,6 +4,7 @@
 
 #include "config/config_validate.hpp"
 
+#include <arpa/inet.h>
 #include <fmt/format.h>
 
 #include <Eigen/Cholesky>
@@ -299,13 +300,85 @@ void validate(const Config::Realtime& rt) {
   int_in(rt.log_ring, 16, 1 << 24, "realtime.log_ring");
 }
 
-void validate(const Config::Hardware& h, const Dims& d) {
+// hardware.udp.host: a unicast IPv4 address in dotted decimal, checked here so that `config`
+// refuses what `run` could not use. No name is resolved: a DNS lookup has no place before a
+// real-time run, and its answer could differ between the check and the run.
+void ipv4_unicast(const std::string& host, const char* key) {
+  in_addr a{};
+  const auto bad = [&](const char* why) {
+    throw ConfigError(key, fmt::format("{}: expected a unicast IPv4 address in dotted decimal "
+                                       "(e.g. 127.0.0.1; names such as localhost are not "
+                                       "resolved), found '{}'{}",
+                                       key, host, why));
+  };
+  if (::inet_pton(AF_INET, host.c_str(), &a) != 1) bad("");
+  const std::uint32_t first = ntohl(a.s_addr) >> 24;
+  if (first == 0) bad(" (0.x.x.x is no host)");
+  if (first >= 224) bad(" (multicast, reserved or broadcast)");
+}
+
+// Comedi channel numbers (one per joint): integers that CR_PACK's 16 bits hold, each once (two
+// joints on one output would add their torques; on one counter, read the same encoder).
+void comedi_channels(const Vec& v, const char* key) {
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    if (!(v[i] >= 0.0 && v[i] <= 65535.0 && v[i] == std::floor(v[i]))) {
+      throw ConfigError(key, fmt::format("{}[{}]: expected a channel number, an integer in "
+                                         "[0, 65535], found {}",
+                                         key, i, v[i]));
+    }
+    for (Eigen::Index j = 0; j < i; ++j) {
+      if (v[j] == v[i]) {
+        throw ConfigError(key, fmt::format("{}: channel {} is given to joints {} and {}; expected "
+                                           "one channel per joint",
+                                           key, v[i], j + 1, i + 1));
+      }
+    }
+  }
+}
+
+void validate(const Config::Hardware& h, const Config::Realtime& rt, const Dims& d) {
   check_sizes(h, d);
+  ipv4_unicast(h.udp.host, "hardware.udp.host");
   int_in(h.udp.port, 0, 65535, "hardware.udp.port");
-  positive(h.udp.timeout, "hardware.udp.timeout");
+  // The reply to a period's command is due by the next period; waiting longer only delays that
+  // period's command (an overrun) and the supervisor's stop, and keeps a signal waiting.
+  if (!(h.udp.timeout > 0.0 && h.udp.timeout <= rt.period)) {
+    throw ConfigError("hardware.udp.timeout",
+                      fmt::format("hardware.udp.timeout: expected a time in (0, realtime.period = "
+                                  "{} s] (a reply later than one period is a missed reply), "
+                                  "found {}",
+                                  rt.period, h.udp.timeout));
+  }
   int_in(h.udp.max_missed, 0, 1000000, "hardware.udp.max_missed");
-  all_positive(h.comedi.counts_per_rev, "hardware.comedi.counts_per_rev");
-  int_in(h.comedi.counter_bits, 8, 32, "hardware.comedi.counter_bits");
+  const auto& c = h.comedi;
+  int_in(c.ao_subdevice, 0, 255, "hardware.comedi.ao_subdevice");
+  int_in(c.counter_subdevice, 0, 255, "hardware.comedi.counter_subdevice");
+  if (c.counter_subdevice == c.ao_subdevice) {
+    throw ConfigError("hardware.comedi.counter_subdevice",
+                      fmt::format("hardware.comedi.counter_subdevice: expected another sub-device "
+                                  "than hardware.comedi.ao_subdevice, found {} for both",
+                                  c.ao_subdevice));
+  }
+  int_in(c.ao_range, 0, 255, "hardware.comedi.ao_range");
+  comedi_channels(c.ao_channels, "hardware.comedi.ao_channels");
+  comedi_channels(c.counter_channels, "hardware.comedi.counter_channels");
+  for (Eigen::Index i = 0; i < c.volts_per_nm.size(); ++i) {
+    if (c.volts_per_nm[i] == 0.0) {
+      throw ConfigError("hardware.comedi.volts_per_nm",
+                        fmt::format("hardware.comedi.volts_per_nm[{}]: expected a non-zero "
+                                    "scaling (joint {} could not be driven), found 0",
+                                    i, i + 1));
+    }
+  }
+  all_positive(c.counts_per_rev, "hardware.comedi.counts_per_rev");
+  for (Eigen::Index i = 0; i < c.encoder_sign.size(); ++i) {
+    if (c.encoder_sign[i] != 1.0 && c.encoder_sign[i] != -1.0) {
+      throw ConfigError("hardware.comedi.encoder_sign",
+                        fmt::format("hardware.comedi.encoder_sign[{}]: expected 1 or -1, found {}",
+                                    i, c.encoder_sign[i]));
+    }
+  }
+  int_in(c.counter_bits, 8, 32, "hardware.comedi.counter_bits");
 }
 
 }  // namespace
@@ -335,7 +408,7 @@ void validate(const Config& c, const Dims& d) {
   validate(c.safety, d);
   validate(c.faults, d);
   validate(c.realtime);
-  validate(c.hardware, d);
+  validate(c.hardware, c.realtime, d);
   validate_bounds(c, d.n, d.p);
 }
 

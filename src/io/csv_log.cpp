@@ -33,9 +33,18 @@ void CsvLogWriter::write(const char* data, std::size_t size) {
   }
 }
 
-void CsvLogWriter::flush() {
+void CsvLogWriter::write_buffer() {
   write(buf_.data(), used_);
   used_ = 0;
+}
+
+void CsvLogWriter::flush() {
+  if (!file_) return;  // after end()
+  write_buffer();
+  if (!failed_ && std::fflush(file_) != 0) {
+    failed_ = true;
+    errno_ = errno;
+  }
 }
 
 void CsvLogWriter::begin(const std::vector<std::string>& columns) {
@@ -154,7 +163,7 @@ char* write_g10(char* p, double v) {
 void CsvLogWriter::row(const double* values, std::size_t count) {
   // A value takes at most 25 characters, and write_g10 may scribble 24 bytes past a value's
   // start; flush first if a row might not fit.
-  if (used_ + count * 26 + 32 > buf_.size()) flush();
+  if (used_ + count * 26 + 32 > buf_.size()) write_buffer();
   char* p = buf_.data() + used_;
   for (std::size_t i = 0; i < count; ++i) {
     if (i) *p++ = ',';
@@ -166,7 +175,7 @@ void CsvLogWriter::row(const double* values, std::size_t count) {
 
 void CsvLogWriter::end() {
   if (!file_) return;
-  flush();
+  write_buffer();
   if (std::fclose(file_) != 0 && !failed_) {
     failed_ = true;
     errno_ = errno;

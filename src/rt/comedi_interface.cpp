@@ -26,6 +26,23 @@ ComediHardware::ComediHardware(ComediApi& api, ComediOptions options)
   if (o_.counter_bits < 8 || o_.counter_bits > 32) {
     throw std::invalid_argument("hardware.comedi.counter_bits: expected 8..32");
   }
+  // As the configuration checks them: one channel per joint, each once; signs ±1.
+  for (const auto* ch : {&o_.ao_channels, &o_.counter_channels}) {
+    for (std::size_t i = 0; i < ch->size(); ++i) {
+      if ((*ch)[i] < 0 || (*ch)[i] > 65535 ||
+          std::find(ch->begin(), ch->begin() + static_cast<long>(i), (*ch)[i]) !=
+              ch->begin() + static_cast<long>(i)) {
+        throw std::invalid_argument(fmt::format(
+            "hardware.comedi.{}: channel {} of joint {} is out of [0, 65535] or taken",
+            ch == &o_.ao_channels ? "ao_channels" : "counter_channels", (*ch)[i], i + 1));
+      }
+    }
+  }
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (o_.encoder_sign[i] != 1.0 && o_.encoder_sign[i] != -1.0) {
+      throw std::invalid_argument("hardware.comedi.encoder_sign: expected 1 or -1 per joint");
+    }
+  }
   maxdata_.assign(n_, 0);
   prev_raw_.assign(n_, 0);
   range_.assign(n_, ComediRange{});

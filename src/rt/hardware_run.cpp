@@ -89,7 +89,7 @@ class HardwareLoop {
   bool period(long k) {
     const double t = static_cast<double>(k) * Ts_;
     read(k, t);
-    if (stop_ && stop_->load(std::memory_order_relaxed)) sup_.trip(t, SafetyReason::kInterrupted);
+    if (stopping()) sup_.trip(t, SafetyReason::kInterrupted);
     const Vec& dq_src = hw_.provides_velocity() ? dq_hw_ : dq_m_;
     sc_.sensors->measure(q_hw_, dq_src, q_m_, dq_m_);
     sc_.trajectory->evaluate(t, ref_);
@@ -152,12 +152,16 @@ class HardwareLoop {
       res_.last_fresh_period = k;
       return;
     }
+    // A wait the stop request cut short is the operator's stop, not a lost connection.
+    if (stopping()) return;
     ++missed_run_;
     ++res_.missed_replies;
     if (missed_run_ > o_.max_missed) {
       sup_.trip(t, SafetyReason::kExternal, -1, static_cast<double>(missed_run_));
     }
   }
+
+  bool stopping() const { return stop_ && stop_->load(std::memory_order_relaxed); }
 
   Scenario& sc_;
   HardwareInterface& hw_;
@@ -189,8 +193,9 @@ HardwareRunResult run_on_hardware(Scenario& sc, HardwareInterface& hw, const Har
   HardwareLoop loop(sc, hw, o, sink, stop);
   loop.start();
   std::vector<std::string> warnings = apply_realtime_settings(o.realtime);
-  TimingStatistics timing =
-      run_periodic(o.realtime, loop.periods(), [&](long k) { return loop.period(k); });
+  TimingStatistics timing = run_periodic(
+      o.realtime, loop.periods(), [&](long k) { return loop.period(k); }, nullptr,
+      stop);  // a stop request cuts the sleep short: the next period trips at once
   timing.warnings = std::move(warnings);
   return loop.finish(std::move(timing));
 }

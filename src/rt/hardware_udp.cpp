@@ -33,14 +33,23 @@ sockaddr_in address(const std::string& host, int port) {
   a.sin_family = AF_INET;
   a.sin_port = htons(static_cast<std::uint16_t>(port));
   if (::inet_pton(AF_INET, host.c_str(), &a.sin_addr) != 1) {
-    throw std::runtime_error(fmt::format("hardware.udp.host: '{}' is not an IPv4 address", host));
+    throw std::invalid_argument(fmt::format(
+        "hardware.udp.host: expected an IPv4 address in dotted decimal (e.g. 127.0.0.1), found "
+        "'{}'",
+        host));
   }
   return a;
 }
 
-// Waits for a datagram until the absolute deadline; returns its size or −1 (timeout, error).
+bool stopping(const std::atomic<bool>* stop) {
+  return stop && stop->load(std::memory_order_relaxed);
+}
+
+// Waits for a datagram until the absolute deadline; returns its size or −1 (timeout, error, or
+// `*stop`, which is looked at every kWakeSlice at least).
 long receive_until(int fd, std::int64_t deadline_ns, std::uint8_t* buf, std::size_t cap,
-                   sockaddr_in* from = nullptr) {
+                   const std::atomic<bool>* stop, sockaddr_in* from = nullptr) {
+  const auto slice = static_cast<std::int64_t>(kWakeSlice * 1e9);
   for (;;) {
     socklen_t len = sizeof(sockaddr_in);
     const ssize_t r = ::recvfrom(fd, buf, cap, MSG_DONTWAIT, reinterpret_cast<sockaddr*>(from),
@@ -49,11 +58,20 @@ long receive_until(int fd, std::int64_t deadline_ns, std::uint8_t* buf, std::siz
     if (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR && errno != ECONNREFUSED) {
       return -1;
     }
-    const std::int64_t left = deadline_ns - mono_ns();
+    if (stopping(stop)) return -1;
+    const std::int64_t left = std::min(deadline_ns - mono_ns(), slice);
     if (left <= 0) return -1;
     pollfd p{fd, POLLIN, 0};
     timespec ts{static_cast<time_t>(left / 1000000000LL), static_cast<long>(left % 1000000000LL)};
     ::ppoll(&p, 1, &ts, nullptr);
+  }
+}
+
+// A wait [s] in (0, limit], as the nanoseconds it is counted in.
+void check_wait(double s, double limit, const char* what) {
+  if (!(s > 0.0 && s <= limit)) {
+    throw std::invalid_argument(
+        fmt::format("{}: expected a time in (0, {}] s, found {}", what, limit, s));
   }
 }
 }  // namespace
@@ -86,8 +104,14 @@ void count(udp::ProtocolCounters& c, udp::DecodeStatus s) {
 
 UdpHardware::UdpHardware(int n, UdpOptions options) : n_(n), opt_(std::move(options)), filter_(n) {
   if (n < 1 || n > udp::kMaxJoints) throw std::invalid_argument("udp: unsupported joint count");
-  fd_ = udp_socket();
+  check_wait(opt_.timeout, UdpOptions::kMaxWait, "hardware.udp.timeout");
+  check_wait(opt_.start_timeout, UdpOptions::kMaxWait, "udp: start timeout");
+  if (opt_.port < 1 || opt_.port > 65535) {
+    throw std::invalid_argument(
+        fmt::format("hardware.udp.port: expected 1..65535 for the peer, found {}", opt_.port));
+  }
   const sockaddr_in a = address(opt_.host, opt_.port);
+  fd_ = udp_socket();
   if (::connect(fd_, reinterpret_cast<const sockaddr*>(&a), sizeof(a)) != 0) {
     const std::string err = std::strerror(errno);
     ::close(fd_);
@@ -103,7 +127,7 @@ bool UdpHardware::receive(std::int64_t deadline_ns, VecRef q, VecRef dq) {
   std::uint8_t buf[udp::kMaxPacketSize + 64];
   udp::Packet p;
   for (;;) {
-    const long r = receive_until(fd_, deadline_ns, buf, sizeof(buf));
+    const long r = receive_until(fd_, deadline_ns, buf, sizeof(buf), opt_.stop);
     if (r < 0) return false;
     const auto size = static_cast<std::size_t>(r);
     if (filter_.accept(buf, size, udp::PacketType::kState, seq_, p) != udp::DecodeStatus::kOk) {
@@ -139,6 +163,10 @@ void UdpHardware::start(VecRef q0, VecRef dq0) {
     if (receive(std::min(end, mono_ns() + std::int64_t{100000000}), q0, dq0)) {
       t0_ns_ = mono_ns();
       return;
+    }
+    if (stopping(opt_.stop)) {
+      throw StartInterrupted(fmt::format("udp: interrupted while waiting for the answer of {}:{}",
+                                         opt_.host, opt_.port));
     }
     if (peer_joints_ != 0) {
       throw std::runtime_error(fmt::format(
@@ -192,6 +220,16 @@ UdpPlantServer::UdpPlantServer(Plant& plant, Vec q0, Vec dq0, double period, int
       period_(period),
       substeps_(substeps),
       opt_(options) {
+  if (!(opt_.idle_timeout > 0.0 && opt_.idle_timeout <= PlantServerOptions::kMaxIdle)) {
+    throw std::invalid_argument(
+        fmt::format("plant-server --idle: expected a time in (0, {}] s, "
+                    "found {}",
+                    PlantServerOptions::kMaxIdle, opt_.idle_timeout));
+  }
+  if (opt_.port < 0 || opt_.port > 65535) {
+    throw std::invalid_argument(
+        fmt::format("hardware.udp.port: expected 0..65535, found {}", opt_.port));
+  }
   fd_ = udp_socket();
   const sockaddr_in a = address("127.0.0.1", opt_.port);  // loopback only
   if (::bind(fd_, reinterpret_cast<const sockaddr*>(&a), sizeof(a)) != 0) {
@@ -249,14 +287,13 @@ PlantServerReport UdpPlantServer::serve(const std::atomic<bool>* stop) {
   const auto idle_ns = static_cast<std::int64_t>(opt_.idle_timeout * 1e9);
   std::int64_t last = mono_ns();  // last datagram of the client (before the session: the start)
   for (;;) {
-    if (stop && stop->load()) {
+    if (stopping(stop)) {
       rep.end_reason = "signal";
       return rep;
     }
     sockaddr_in from{};
-    // Wake up every 100 ms to look at the stop flag.
-    const long r = receive_until(fd_, std::min(last + idle_ns, mono_ns() + std::int64_t{100000000}),
-                                 buf, sizeof(buf), &from);
+    // Returns at the idle deadline, or within kWakeSlice of `*stop`.
+    const long r = receive_until(fd_, last + idle_ns, buf, sizeof(buf), stop, &from);
     // Only the client's datagrams keep the session alive: a stranger's traffic cannot hold a
     // dead session (or, before one, the server) open.
     if (mono_ns() - last >= idle_ns) {

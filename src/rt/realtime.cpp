@@ -25,11 +25,20 @@ std::int64_t now_ns() {
   return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
 }
 
-void sleep_until_ns(std::int64_t t) {
-  timespec ts{};
-  ts.tv_sec = static_cast<time_t>(t / 1000000000LL);
-  ts.tv_nsec = static_cast<long>(t % 1000000000LL);
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+// Sleeps until the absolute time t [ns], in slices of at most kWakeSlice, and returns early once
+// `*wake` is true (a signal handler sets it: the slices bound how late it is seen, whether or not
+// the signal interrupted this thread's sleep).
+void sleep_until_ns(std::int64_t t, const std::atomic<bool>* wake) {
+  const auto slice = static_cast<std::int64_t>(kWakeSlice * 1e9);
+  for (;;) {
+    if (wake && wake->load(std::memory_order_relaxed)) return;
+    const std::int64_t now = now_ns();
+    if (now >= t) return;
+    const std::int64_t until = std::min(t, now + slice);
+    timespec ts{};
+    ts.tv_sec = static_cast<time_t>(until / 1000000000LL);
+    ts.tv_nsec = static_cast<long>(until % 1000000000LL);
+    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);  // EINTR: look again
   }
 }
 }  // namespace
@@ -149,8 +158,8 @@ std::string timing_table(const TimingStatistics& s) {
 // --- the loop ---------------------------------------------------------------------------------
 
 TimingStatistics run_periodic(const RealtimeOptions& o, long periods,
-                              const std::function<bool(long)>& body,
-                              const std::atomic<bool>* stop) {
+                              const std::function<bool(long)>& body, const std::atomic<bool>* stop,
+                              const std::atomic<bool>* wake) {
   if (!(o.period > 0.0)) throw std::invalid_argument("realtime.period: must be > 0");
   TimingStatistics st;
   st.period_nominal = o.period;
@@ -160,7 +169,7 @@ TimingStatistics run_periodic(const RealtimeOptions& o, long periods,
   std::int64_t prev_wake = 0;
   for (long k = 0; k < periods; ++k) {
     if (stop && stop->load(std::memory_order_relaxed)) break;
-    sleep_until_ns(next);
+    sleep_until_ns(next, wake);
     const std::int64_t wake = now_ns();
     latency.add(static_cast<double>(wake - next) * 1e-9);
     if (k > 0) {
@@ -230,11 +239,20 @@ LogWriterThread::~LogWriterThread() {
 
 void LogWriterThread::loop() {
   std::vector<double> row(ring_.width());
+  const auto every = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(kLogFlushInterval));
+  auto next_flush = std::chrono::steady_clock::now() + every;
+  bool unflushed = false;  // rows written since the last flush
   for (;;) {
     bool any = false;
     while (ring_.pop(row.data())) {
       sink_.row(row.data(), row.size());
-      any = true;
+      any = unflushed = true;
+    }
+    if (unflushed && std::chrono::steady_clock::now() >= next_flush) {
+      sink_.flush();  // this thread's, never the loop's: the period does no I/O
+      unflushed = false;
+      next_flush = std::chrono::steady_clock::now() + every;
     }
     if (!any) {
       if (done_.load(std::memory_order_acquire)) {

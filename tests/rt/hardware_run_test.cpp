@@ -176,5 +176,44 @@ TEST(RunOnHardware, AStopRequestIsInterruptedNotASafetyEvent) {
   EXPECT_EQ(r.stop_period, 0);
 }
 
+// A signal that comes while the reply is awaited cuts the wait short (the read returns without
+// fresh data): that is the operator's stop, not a lost connection, even with max_missed 0.
+class SignalledHardware final : public HardwareInterface {
+ public:
+  explicit SignalledHardware(std::atomic<bool>& stop) : stop_(stop) {}
+  int num_joints() const override { return 2; }
+  std::string name() const override { return "signalled"; }
+  bool provides_velocity() const override { return true; }
+  void start(VecRef q0, VecRef dq0) override {
+    q0 << 0.0, 0.0;
+    dq0.setZero();
+  }
+  bool read(VecRef, VecRef) override {
+    if (++reads_ < 5) return true;
+    stop_ = true;  // the signal handler ran during this wait
+    return false;
+  }
+  bool write(const VecCRef&) override { return true; }
+  void stop() override {}
+
+ private:
+  std::atomic<bool>& stop_;
+  long reads_ = 0;
+};
+
+TEST(RunOnHardware, AStopThatCutsAWaitShortIsInterruptedNotAMissedReply) {
+  Config cfg = load_config();
+  cfg.simulation.duration = 1.0;
+  Scenario sc = build_scenario(cfg);
+  std::atomic<bool> stop{false};
+  SignalledHardware hw(stop);
+  HardwareRunOptions o = options(cfg);
+  o.max_missed = 0;
+  const HardwareRunResult r = run_on_hardware(sc, hw, o, nullptr, &stop);
+  EXPECT_EQ(r.metrics.stop_reason, "interrupted");
+  EXPECT_EQ(r.missed_replies, 0);
+  EXPECT_EQ(r.stop_period, 5);
+}
+
 }  // namespace
 }  // namespace cadapt

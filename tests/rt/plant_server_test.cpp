@@ -216,5 +216,144 @@ TEST(PlantServer, AClientForAnotherNumberOfJointsIsRefusedOnBothSides) {
   EXPECT_EQ(client.counters().malformed, 1);  // the server's answer, for 2 joints
 }
 
+// Every wait of the UDP client and of the server ends within kWakeSlice of a stop request, however
+// long its timeout: a silent peer (a socket that never answers) and waits of an hour. The guards
+// below are against a hang, not timing checks: without the stop each call would wait an hour.
+class SilentPeer {
+ public:
+  SilentPeer() {
+    fd_ = ::socket(AF_INET, SOCK_DGRAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ::bind(fd_, reinterpret_cast<const sockaddr*>(&a), sizeof(a));
+    socklen_t len = sizeof(a);
+    ::getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &len);
+    port = ntohs(a.sin_port);
+  }
+  ~SilentPeer() { ::close(fd_); }
+  int port = 0;
+
+ private:
+  int fd_ = -1;
+};
+
+// Sets `flag` 50 ms from now, in a thread joined at the end of the scope.
+struct SetLater {
+  explicit SetLater(std::atomic<bool>& flag)
+      : t([&flag] {
+          std::this_thread::sleep_for(std::chrono::milliseconds(50));
+          flag = true;
+        }) {}
+  ~SetLater() { t.join(); }
+  std::thread t;
+};
+
+constexpr auto kHangGuard = std::chrono::minutes(10);
+
+TEST(UdpWaits, AStopRequestEndsTheWaitForTheFirstAnswer) {
+  SilentPeer peer;
+  std::atomic<bool> stop{false};
+  UdpOptions uo;
+  uo.port = peer.port;
+  uo.start_timeout = 3600.0;
+  uo.stop = &stop;
+  UdpHardware client(2, uo);
+  Vec q(2), dq(2);
+  const auto t0 = std::chrono::steady_clock::now();
+  {
+    SetLater later(stop);
+    EXPECT_THROW(client.start(q, dq), StartInterrupted);
+  }
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, kHangGuard);
+}
+
+TEST(UdpWaits, AStopRequestEndsTheWaitForAReply) {
+  Config cfg = load_config();
+  Scenario sc = build_scenario(cfg);
+  PlantServerOptions po;
+  po.port = 0;
+  UdpPlantServer server(*sc.plant, cfg.plant.initial_q, cfg.plant.initial_dq,
+                        cfg.simulation.sample_time, cfg.simulation.substeps, po);
+  std::atomic<bool> server_stop{false};
+  PlantServerReport rep;
+  std::thread serving([&] { rep = server.serve(&server_stop); });
+  std::atomic<bool> stop{false};
+  UdpOptions uo;
+  uo.port = server.port();
+  uo.timeout = 3600.0;
+  uo.stop = &stop;
+  UdpHardware client(2, uo);
+  Vec q(2), dq(2);
+  client.start(q, dq);
+  server_stop = true;  // the server ends (a frozen or dead peer): no reply will come
+  serving.join();
+  EXPECT_EQ(rep.end_reason, "signal");
+  client.write(Vec::Zero(2));
+  const auto t0 = std::chrono::steady_clock::now();
+  {
+    SetLater later(stop);
+    EXPECT_FALSE(client.read(q, dq));
+  }
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, kHangGuard);
+}
+
+TEST(UdpWaits, AStopRequestEndsTheServersWait) {
+  Config cfg = load_config();
+  Scenario sc = build_scenario(cfg);
+  PlantServerOptions po;
+  po.port = 0;
+  po.idle_timeout = PlantServerOptions::kMaxIdle;  // a day
+  UdpPlantServer server(*sc.plant, cfg.plant.initial_q, cfg.plant.initial_dq,
+                        cfg.simulation.sample_time, cfg.simulation.substeps, po);
+  std::atomic<bool> stop{false};
+  const auto t0 = std::chrono::steady_clock::now();
+  PlantServerReport rep;
+  {
+    SetLater later(stop);
+    rep = server.serve(&stop);
+  }
+  EXPECT_EQ(rep.end_reason, "signal");
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, kHangGuard);
+}
+
+// The loop over UDP is the offline loop, whatever the machine's load: with a patient client (a
+// library-level timeout far beyond the period; a late reply makes the period overrun instead of
+// being missed) no reply is missed, so the result equals simulate's bit for bit. The two-process
+// test (hil_test.cpp) checks the command line around the same loop.
+TEST(UdpLoop, APatientClientOnTheServedTwinEqualsTheOfflineSimulation) {
+  Config cfg = load_config();
+  cfg.simulation.duration = 1.0;
+  Scenario sc = build_scenario(cfg);
+  Scenario twin = build_scenario(cfg);
+  PlantServerOptions po;
+  po.port = 0;
+  po.idle_timeout = 60.0;
+  UdpPlantServer server(*twin.plant, cfg.plant.initial_q, cfg.plant.initial_dq,
+                        cfg.simulation.sample_time, cfg.simulation.substeps, po);
+  PlantServerReport rep;
+  std::thread serving([&] { rep = server.serve(); });
+  UdpOptions uo;
+  uo.port = server.port();
+  uo.timeout = 60.0;
+  UdpHardware client(2, uo);
+  HardwareRunOptions o;
+  o.realtime.period = cfg.simulation.sample_time;
+  o.duration = cfg.simulation.duration;
+  o.safety = safety_limits(cfg);
+  MemoryLog log;
+  const HardwareRunResult r = run_on_hardware(sc, client, o, &log);
+  serving.join();
+  EXPECT_EQ(r.metrics.status, "completed") << r.stop_detail;
+  EXPECT_EQ(r.missed_replies, 0);
+  EXPECT_EQ(rep.end_reason, "stop");
+  EXPECT_EQ(rep.commands, 1001);  // one per period, the last one's answer unread
+  const Metrics offline = simulate(cfg);
+  EXPECT_EQ(r.metrics.rms_error, offline.rms_error);
+  EXPECT_EQ(r.metrics.theta_final, offline.theta_final);
+  EXPECT_EQ(r.metrics.max_abs_tau, offline.max_abs_tau);
+  EXPECT_EQ(log.rows().size(), 1001u);
+}
+
 }  // namespace
 }  // namespace cadapt

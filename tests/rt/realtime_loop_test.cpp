@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <thread>
+#include <vector>
 
 #include "cadapt/config/factory.hpp"
 #include "cadapt/io/csv_log.hpp"
@@ -93,6 +95,59 @@ TEST(RunPeriodic, StopsWhenTheBodySaysSoOrOnTheFlag) {
                 o, 1000, [](long) { return true; }, &stop)
                 .periods,
             0);
+}
+
+// A stop request cuts the sleep short whatever the period: with a period of an hour the two
+// bodies run as soon as the flag is set (the guard below is against a hang, not a timing check:
+// without the wake-up the loop would sleep for two hours).
+TEST(RunPeriodic, AWakeRequestCutsEvenAnHourLongSleepShort) {
+  RealtimeOptions o;
+  o.period = 3600.0;
+  std::atomic<bool> wake{false};
+  std::thread requester([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    wake = true;
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<long> ran;
+  const TimingStatistics s = run_periodic(
+      o, 2,
+      [&](long k) {
+        ran.push_back(k);
+        return true;
+      },
+      nullptr, &wake);
+  requester.join();
+  EXPECT_EQ(ran, (std::vector<long>{0, 1}));  // both bodies ran: they see the flag themselves
+  EXPECT_EQ(s.periods, 2);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::minutes(10));
+}
+
+// A sink that counts the rows it has been asked to flush.
+class FlushCountingSink final : public LogSink {
+ public:
+  void begin(const std::vector<std::string>&) override {}
+  void row(const double*, std::size_t) override { rows.fetch_add(1); }
+  void flush() override { flushed.store(rows.load()); }
+  std::atomic<long> rows{0}, flushed{0};
+};
+
+// While the loop goes on (no finish()), the writer thread hands what it wrote to the system within
+// about kLogFlushInterval, so that a run killed outright keeps its log. (Without the periodic
+// flush nothing is flushed before finish(): the wait below would end without it.)
+TEST(LogWriterThread, FlushesTheRowsWrittenWhileTheRunGoesOn) {
+  LogRing ring(64, 1);
+  FlushCountingSink sink;
+  LogWriterThread w(ring, sink, {"k"});
+  for (int k = 0; k < 10; ++k) {
+    const double v = k;
+    ASSERT_TRUE(ring.push(&v));
+  }
+  for (int i = 0; i < 6000 && sink.flushed.load() < 10; ++i) {  // up to a minute: a hang guard
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_EQ(sink.flushed.load(), 10);
+  w.finish();
 }
 
 TEST(RealtimeSettings, EachSettingAppliesOrWarnsOnce) {

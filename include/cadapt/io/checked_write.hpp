@@ -37,6 +37,7 @@ class CheckedLog final : public LogSink {
   void begin(const std::vector<std::string>& columns) override { log_->begin(columns); }
   void row(const double* values, std::size_t count) override { log_->row(values, count); }
   void end() override;
+  void flush() override { log_->flush(); }
   /// Throws OutputError if the log could not be written completely (call after end()).
   void check() const;
 

@@ -25,10 +25,12 @@ class CsvLogWriter final : public LogSink {
   /// Flushes and closes; throws std::runtime_error naming the path and the system's reason if
   /// any of the data could not be written (the file then ends where the failed write began).
   void end() override;
+  /// Writes the buffered rows to the file and fflush-es it (a failure is reported by end()).
+  void flush() override;
 
  private:
   void write(const char* data, std::size_t size);
-  void flush();
+  void write_buffer();
   std::string path_;
   std::FILE* file_ = nullptr;
   std::vector<char> buf_;

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "cadapt/rt/realtime.hpp"
@@ -44,10 +45,22 @@ class HardwareInterface {
 
 /// Settings of the UDP client (`hardware.udp.*`).
 struct UdpOptions {
-  std::string host = "127.0.0.1";  ///< Address of the robot or simulator (IPv4).
+  std::string host = "127.0.0.1";  ///< Address of the robot or simulator (IPv4, dotted decimal).
   int port = 47000;                ///< Its UDP port.
-  double timeout = 5e-4;           ///< Longest wait for a reply at the start of a period [s].
-  double start_timeout = 2.0;      ///< Longest wait for the answer to kStart [s].
+  /// Longest wait for a reply at the start of a period [s], > 0 (the configuration bounds it by
+  /// realtime.period; here at most kMaxWait).
+  double timeout = 5e-4;
+  double start_timeout = 2.0;  ///< Longest wait for the answer to kStart [s], (0, kMaxWait].
+  /// Once true (e.g. set by SIGINT), every wait ends within kWakeSlice: `read` returns false and
+  /// `start` throws StartInterrupted. Null: waits run to their timeout.
+  const std::atomic<bool>* stop = nullptr;
+  /// Longest timeout accepted [s] (one hour: a wait in nanoseconds stays representable).
+  static constexpr double kMaxWait = 3600.0;
+};
+
+/// `start` gave up because the stop flag was set (a signal), not because the peer is silent.
+struct StartInterrupted : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 /// The UDP hardware interface (client side of udp_protocol.hpp): each period's command kCommand
@@ -56,7 +69,9 @@ struct UdpOptions {
 /// `start` throws, naming both numbers.
 class UdpHardware final : public HardwareInterface {
  public:
-  /// `n` joints. Throws std::runtime_error if the socket cannot be created.
+  /// `n` joints. Throws std::invalid_argument for a host that is not a dotted-decimal IPv4
+  /// address, a port outside 1..65535 or a timeout outside (0, kMaxWait]; std::runtime_error if
+  /// the socket cannot be created or connected.
   UdpHardware(int n, UdpOptions options);
   ~UdpHardware() override;
   UdpHardware(const UdpHardware&) = delete;
@@ -84,8 +99,11 @@ class UdpHardware final : public HardwareInterface {
 
 /// Settings of the plant server.
 struct PlantServerOptions {
-  int port = 47000;           ///< UDP port on 127.0.0.1; 0 picks a free one (see `port()`).
-  double idle_timeout = 5.0;  ///< Ends the session when nothing arrives for this long [s].
+  int port = 47000;  ///< UDP port on 127.0.0.1; 0 picks a free one (see `port()`).
+  /// Ends the session when nothing arrives for this long [s], in (0, kMaxIdle].
+  double idle_timeout = 5.0;
+  /// Longest idle timeout [s] (a day).
+  static constexpr double kMaxIdle = 86400.0;
 };
 
 /// How a plant-server session ended.
@@ -112,7 +130,8 @@ struct PlantServerReport {
 /// that the client too can tell the user both numbers.
 class UdpPlantServer {
  public:
-  /// Binds 127.0.0.1:options.port. Throws std::runtime_error if it cannot.
+  /// Binds 127.0.0.1:options.port. Throws std::invalid_argument for an idle timeout outside
+  /// (0, kMaxIdle] or a port outside 0..65535, std::runtime_error if it cannot bind.
   UdpPlantServer(Plant& plant, Vec q0, Vec dq0, double period, int substeps,
                  PlantServerOptions options);
   ~UdpPlantServer();
@@ -121,7 +140,7 @@ class UdpPlantServer {
   /// The bound port.
   int port() const { return port_; }
   /// Serves until the client's kStop, `options.idle_timeout` without a datagram from the client
-  /// (before the session: from anyone who opens one), or `*stop`.
+  /// (before the session: from anyone who opens one), or `*stop` (seen within kWakeSlice).
   PlantServerReport serve(const std::atomic<bool>* stop = nullptr);
 
  private:
@@ -161,7 +180,9 @@ struct HardwareRunResult {
 /// the scenario's sensors (quantization, velocity estimation) between `hw` and the controller and
 /// the safety supervisor between the controller and `hw`. Log rows (simulate's columns) go
 /// through a LogRing to a writer thread feeding `sink`. `*stop` (e.g. set by SIGINT) trips the
-/// supervisor: the safe torque is written, the hardware stopped and the log flushed.
+/// supervisor at once — it cuts the loop's sleep short, and a reply still awaited when it came
+/// is not counted as missed —: the safe torque is written, the hardware stopped and the log
+/// flushed.
 HardwareRunResult run_on_hardware(Scenario& scenario, HardwareInterface& hw,
                                   const HardwareRunOptions& options, LogSink* sink = nullptr,
                                   const std::atomic<bool>* stop = nullptr);

@@ -74,13 +74,21 @@ std::string to_json(const TimingStatistics& s);
 std::string timing_table(const TimingStatistics& s);
 
 /// Calls `body(k)` at t0 + k·period for k = 0, 1, …, until it returns false, `periods` have
-/// run, or `*stop` becomes true (checked once per period). Sleeps with clock_nanosleep
-/// (CLOCK_MONOTONIC, TIMER_ABSTIME). When a period overruns by more than a whole period the
-/// schedule is re-anchored at the current time (no burst of catch-up periods). The loop itself
-/// allocates nothing; `body` must not either.
+/// run, or `*stop` becomes true (checked once per period, before the body). Sleeps with
+/// clock_nanosleep (CLOCK_MONOTONIC, TIMER_ABSTIME), in slices of at most kWakeSlice that look
+/// at `*wake` between them: once `*wake` is true the loop sleeps no more and runs the bodies at
+/// once (each sees the flag itself; a hardware run trips its supervisor), so that a signal is
+/// honoured within kWakeSlice whatever the period. When a period overruns by more than a whole
+/// period the schedule is re-anchored at the current time (no burst of catch-up periods). The
+/// loop itself allocates nothing; `body` must not either.
 TimingStatistics run_periodic(const RealtimeOptions& options, long periods,
                               const std::function<bool(long k)>& body,
-                              const std::atomic<bool>* stop = nullptr);
+                              const std::atomic<bool>* stop = nullptr,
+                              const std::atomic<bool>* wake = nullptr);
+
+/// Longest uninterrupted sleep or wait of a hardware run or the plant server [s]: every blocking
+/// wait looks at its stop flag at least this often.
+inline constexpr double kWakeSlice = 0.01;
 
 /// Fixed-capacity lock-free single-producer/single-consumer ring of log rows of equal width.
 class LogRing {
@@ -104,9 +112,13 @@ class LogRing {
   std::atomic<long> dropped_{0};
 };
 
-/// A thread that drains a LogRing into a LogSink (e.g. CsvLogWriter) outside the loop.
+/// A thread that drains a LogRing into a LogSink (e.g. CsvLogWriter) outside the loop, and hands
+/// what it wrote to the operating system (`LogSink::flush`) every kLogFlushInterval, so that a
+/// run killed outright (SIGKILL, a crash) keeps its log up to about that long before.
 class LogWriterThread {
  public:
+  /// How often the rows written are flushed while the run goes on [s].
+  static constexpr double kLogFlushInterval = 0.1;
   /// Calls `sink.begin(columns)` and starts draining `ring`.
   LogWriterThread(LogRing& ring, LogSink& sink, const std::vector<std::string>& columns);
   /// Stops (see `finish`) if not done yet; never throws.

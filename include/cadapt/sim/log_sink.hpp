@@ -19,6 +19,9 @@ class LogSink {
   virtual void row(const double* values, std::size_t count) = 0;
   /// Called once after the last row.
   virtual void end() {}
+  /// Hands the rows so far to the operating system, so that they survive the process being
+  /// killed (a hardware run's writer thread calls it every 100 ms, never the control loop).
+  virtual void flush() {}
 };
 
 /// Keeps every row in memory (tests, small runs).
