@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <csignal>
+#include <limits>
 #include <memory>
 #include <optional>
 
@@ -33,7 +34,7 @@ extern "C" void on_signal(int sig) {
   g_stop.store(true);
 }
 
-const char* signal_name(int sig) { return sig == SIGINT ? "SIGINT (Ctrl-C)" : "SIGTERM"; }
+const char* signal_name(int sig) { return sig == SIGINT ? "SIGINT" : "SIGTERM"; }
 
 void install_signal_handlers() {
   struct sigaction sa {};
@@ -290,6 +291,20 @@ int cmd_plant_server(const HardwareArgs& a) {
   }
   return kExitOk;
 }
+// A time option [s]: a finite number in (0, hi] (CLI::PositiveNumber lets nan through: it fails
+// no comparison).
+CLI::Validator time_in(double hi) {
+  return CLI::Validator(
+      [hi](const std::string& text) -> std::string {
+        double v = 0.0;
+        if (CLI::detail::lexical_cast(text, v) && v > 0.0 && v <= hi) return {};
+        return hi == std::numeric_limits<double>::max()
+                   ? fmt::format("expected a time > 0 s, found '{}'", text)
+                   : fmt::format("expected a time in (0, {}] s, found '{}'", hi, text);
+      },
+      "TIME", "time_in");
+}
+
 }  // namespace
 
 Subcommand add_run(CLI::App& app) {
@@ -307,7 +322,7 @@ Subcommand add_run(CLI::App& app) {
   run->add_option("--port", a->port, "UDP port of the robot or plant-server (hardware.udp.port)")
       ->check(CLI::Range(0, 65535));
   run->add_option("--duration", a->duration, "Run time [s] (simulation.duration)")
-      ->check(CLI::PositiveNumber);
+      ->check(time_in(std::numeric_limits<double>::max()));  // the configuration bounds it
   run->add_option("--out,-o", a->out, "Output folder (default: a new out/<scenario>/<date-time>/)");
   run->add_option("--set,-s", a->sets, "Override one configuration key (repeatable)")
       ->allow_extra_args(false);
@@ -328,15 +343,7 @@ Subcommand add_plant_server(CLI::App& app) {
   server->add_option("--port", a->port, "UDP port on 127.0.0.1; 0 picks a free one")
       ->check(CLI::Range(0, 65535));
   server->add_option("--idle", a->idle, "End when nothing arrives for this long [s], at most a day")
-      ->check(CLI::Validator(
-          [](const std::string& text) -> std::string {
-            double v = 0.0;
-            const bool number = CLI::detail::lexical_cast(text, v);
-            if (number && v > 0.0 && v <= PlantServerOptions::kMaxIdle) return {};  // not nan
-            return fmt::format("expected a time in (0, {}] s, found '{}'",
-                               PlantServerOptions::kMaxIdle, text);
-          },
-          "TIME", "in (0, 86400]"))
+      ->check(time_in(PlantServerOptions::kMaxIdle))
       ->capture_default_str();
   server->add_option("--set,-s", a->sets, "Override one configuration key (repeatable)")
       ->allow_extra_args(false);

@@ -494,6 +494,13 @@ TEST(HardwareInTheLoop, BadHostsAndOptionsAreBadInput) {
     EXPECT_EQ(st, 2) << idle << ": " << err;
     EXPECT_NE(err.find("--idle"), std::string::npos) << err;
   }
+  // `run --duration nan` used to be ignored (the default duration ran).
+  for (const char* duration : {"nan", "inf", "-1", "0"}) {
+    const auto [st, err] = cli({"run", "--duration", duration, "--out", "never"});
+    EXPECT_EQ(st, 2) << duration << ": " << err;
+    EXPECT_NE(err.find("--duration"), std::string::npos) << err;
+    EXPECT_FALSE(fs::exists(dir / "never"));
+  }
   fs::remove_all(dir);
 }
 
