@@ -150,8 +150,8 @@ hardware:
     ao_subdevice: 1  # Analog-output sub-device (torque commands), 0..255.
     ao_range: 0  # Analog-output range index (comedi_get_range), 0..255.
     counter_subdevice: 5  # Encoder-counter sub-device (joint positions), 0..255, not the analog-output one.
-    ao_channels: [0, 1]  # Analog-output channel of each joint: integers in 0..65535, each once.
-    counter_channels: [0, 1]  # Counter channel of each joint: integers in 0..65535, each once.
+    ao_channels: [0, 1]  # Analog-output channel of each joint.
+    counter_channels: [0, 1]  # Counter channel of each joint.
     volts_per_nm: [0.05, 0.3]  # Amplifier scaling: output volts per commanded N m (sign included), non-zero. [V/(N m)]
     counts_per_rev: [1024000, 655360]  # Encoder counts per joint revolution as the counter counts them (after quadrature decoding). [counts/rev]
     encoder_sign: [1, 1]  # +1 or -1 per joint: direction of the counter relative to q.

@@ -191,8 +191,8 @@ void visit(Config::Hardware& h, V& v) {
   v.field("hardware.comedi.ao_subdevice", h.comedi.ao_subdevice, "", "Analog-output sub-device (torque commands), 0..255.");
   v.field("hardware.comedi.ao_range", h.comedi.ao_range, "", "Analog-output range index (comedi_get_range), 0..255.");
   v.field("hardware.comedi.counter_subdevice", h.comedi.counter_subdevice, "", "Encoder-counter sub-device (joint positions), 0..255, not the analog-output one.");
-  v.field("hardware.comedi.ao_channels", h.comedi.ao_channels, Size::kJoints, "", "Analog-output channel of each joint: integers in 0..65535, each once.");
-  v.field("hardware.comedi.counter_channels", h.comedi.counter_channels, Size::kJoints, "", "Counter channel of each joint: integers in 0..65535, each once.");
+  v.field("hardware.comedi.ao_channels", h.comedi.ao_channels, Size::kJoints, "", "Analog-output channel of each joint.");
+  v.field("hardware.comedi.counter_channels", h.comedi.counter_channels, Size::kJoints, "", "Counter channel of each joint.");
   v.field("hardware.comedi.volts_per_nm", h.comedi.volts_per_nm, Size::kJoints, "V/(N m)", "Amplifier scaling: output volts per commanded N m (sign included), non-zero.");
   v.field("hardware.comedi.counts_per_rev", h.comedi.counts_per_rev, Size::kJoints, "counts/rev", "Encoder counts per joint revolution as the counter counts them (after quadrature decoding).");
   v.field("hardware.comedi.encoder_sign", h.comedi.encoder_sign, Size::kJoints, "", "+1 or -1 per joint: direction of the counter relative to q.");
