@@ -142,7 +142,8 @@ void bind_plants(py::module_& m) {
            py::arg("model"), py::arg("friction"), py::arg("torque_limits"),
            "model: the true arm; friction: a FrictionModel, a plant.friction.model name ('paper',\n"
            "'stribeck', 'lugre', 'sigmoid', 'none': the twin's coefficients) or None\n"
-           "(frictionless); torque_limits (n,) [N m].");
+           "(frictionless); torque_limits (n,) [N m], each finite and > 0: the actuators clip\n"
+           "the command to +/- the limit (ValueError otherwise).");
   py::class_<MujocoPlant, Plant, std::shared_ptr<MujocoPlant>>(
       m, "MujocoPlant",
       "The arm simulated by MuJoCo (docs/mujoco.md), friction applied as a joint force.\n\n"

@@ -95,6 +95,7 @@ MujocoPlant::MujocoPlant(std::unique_ptr<Impl> impl, std::shared_ptr<const Frict
     throw std::invalid_argument(fmt::format("plant: friction model has {} joints, robot has {}",
                                             friction_->num_joints(), n));
   }
+  check_torque_limits(limits_, n);
   if (m->njnt != n || m->nv != n) {
     throw std::invalid_argument(
         fmt::format("{}: expected {} hinge or slide joints ({} degrees of freedom), found {} "

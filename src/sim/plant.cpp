@@ -1,10 +1,28 @@
 #include "cadapt/sim/plant.hpp"
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
 namespace cadapt {
+
+void check_torque_limits(const Vec& limits, int n) {
+  if (limits.size() != n) {
+    throw std::invalid_argument("plant: torque_limits needs " + std::to_string(n) +
+                                " values, found " + std::to_string(limits.size()));
+  }
+  for (int i = 0; i < n; ++i) {
+    if (!(limits[i] > 0.0) || !std::isfinite(limits[i])) {
+      std::ostringstream found;
+      found << limits[i];
+      throw std::invalid_argument("plant: torque_limits[" + std::to_string(i) +
+                                  "]: expected a finite number > 0 [N m] (the actuator clips "
+                                  "the command to +/- the limit), found " +
+                                  found.str());
+    }
+  }
+}
 
 SimulatedPlant::SimulatedPlant(std::shared_ptr<const RobotModel> model,
                                std::shared_ptr<const FrictionModel> friction, Vec torque_limits)
@@ -15,9 +33,7 @@ SimulatedPlant::SimulatedPlant(std::shared_ptr<const RobotModel> model,
                                 std::to_string(friction_->num_joints()) + " joints, robot has " +
                                 std::to_string(n));
   }
-  if (limits_.size() != n) {
-    throw std::invalid_argument("plant: torque_limits needs " + std::to_string(n) + " values");
-  }
+  check_torque_limits(limits_, n);
   data_ = model_->make_data();
   q_ = dq_ = tau_applied_ = f_ = Vec::Zero(n);
   k1v_ = k2v_ = k3v_ = k4v_ = k2q_ = k3q_ = qs_ = vs_ = Vec::Zero(n);

@@ -194,6 +194,21 @@ def test_bad_friction_and_plant_arguments():
             cadapt.MujocoPlant("<mujoco/>", file="x.xml")
 
 
+
+@pytest.mark.parametrize("limits, found", [([-1.0, -1.0], "-1"), ([200.0, 0.0], "0"),
+                                           ([math.nan, math.nan], "nan"),
+                                           ([200.0, math.inf], "inf")])
+def test_torque_limits_are_finite_and_positive(limits, found):
+    # A clamp to [-limit, limit] with a limit <= 0 turns +100 N m into -1 N m; a NaN clips
+    # nothing: both plants refuse such limits in their C++ constructors.
+    arm = cadapt.TwoLinkArm()
+    message = rf"torque_limits\[\d\]: expected a finite number > 0 .* found {found}"
+    with pytest.raises(ValueError, match=message):
+        cadapt.SimulatedPlant(arm, "none", limits)
+    if cadapt.mujoco_available():
+        with pytest.raises(ValueError, match=message):
+            cadapt.MujocoPlant(torque_limits=limits)
+
 # --- The result's log: no NumPy until it is read, then views of one buffer --------------------
 
 def test_a_run_whose_log_is_not_read_does_not_import_numpy():

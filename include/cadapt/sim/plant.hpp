@@ -40,13 +40,20 @@ class Plant {
   virtual std::string name() const = 0;
 };
 
+/// Throws std::invalid_argument naming `torque_limits[i]` unless `limits` has `n` values, each
+/// finite and > 0: a plant clips τ_i to [−limit_i, limit_i], which with a limit ≤ 0 would turn
+/// every command into one value (or reverse it) and with a NaN would clip nothing. Every plant
+/// constructor calls it, so the command line, the configuration and Python share the check.
+void check_torque_limits(const Vec& limits, int n);
+
 /// M(q) q̈ + C(q, q̇) q̇ + g(q) + f(q̇, t) = sat(τ), integrated by RK4 on the model's forward
 /// dynamics. The integrator is written once, as a template over the number of joints: fixed-size
 /// for two joints (the twin), run-time sizes otherwise.
 class SimulatedPlant final : public Plant {
  public:
-  /// `torque_limits` (n) [N·m], > 0: the actuators clip the commanded torque to ±limit.
-  /// Throws std::invalid_argument on size mismatches.
+  /// `torque_limits` (n) [N·m], each finite and > 0: the actuators clip the commanded torque
+  /// to ±limit. Throws std::invalid_argument on size mismatches and limits that are not
+  /// (check_torque_limits).
   SimulatedPlant(std::shared_ptr<const RobotModel> model,
                  std::shared_ptr<const FrictionModel> friction, Vec torque_limits);
 
