@@ -101,6 +101,9 @@ std::vector<Column> columns(int n) {
     const auto u = static_cast<std::size_t>(i);
     c.push_back({fmt::format("settle{}_1mrad_s", i + 1), fmt::format("1 mrad band q{} [s]", i + 1),
                  [u](const ComparedRun& r) {
+                   // "never" is a measurement (the run never entered the band): a run that was
+                   // not run or failed has none, its cell is empty as its other metrics.
+                   if (!has_results(r)) return std::string("");
                    const double v = at(r.metrics.settle_time, u);
                    return std::isfinite(v) ? fmt::format("{:.2f}", v) : std::string("never");
                  }});

@@ -80,8 +80,10 @@ TEST(Summary, ARowPerRunFromItsMetrics) {
   EXPECT_EQ(csv[2],
             "paper,composite,completed,1.234,0.500,4.000,2.000,12.35,1.50,3.25,never,"
             "10.0,,,,");
-  EXPECT_TRUE(csv[3].starts_with("paper,slotine_li,failed,,")) << csv[3];
-  EXPECT_TRUE(csv[4].starts_with("paper,pd_gravity,not run,")) << csv[4];
+  // A run that failed or was not run has no metrics: every cell empty, the 1 mrad band's too
+  // ("never" would read as a measurement).
+  EXPECT_EQ(csv[3], "paper,slotine_li,failed" + std::string(13, ',')) << csv[3];
+  EXPECT_EQ(csv[4], "paper,pd_gravity,not run" + std::string(13, ',')) << csv[4];
 }
 
 TEST(Summary, OneMarkdownTablePerFrictionTruth) {
