@@ -189,11 +189,20 @@ Params10 link_parameters(const urdf::Link& link, const std::string& source) {
     if (I.isZero(0.0)) return Params10::Zero();
     throw UrdfError(where + ": mass 0 kg with a non-zero inertia: expected a mass > 0");
   }
+  if (!(in.mass >= kLinkMassMin && in.mass <= kLinkMassMax)) {
+    throw UrdfError(where + ": mass " + detail::number(in.mass) + " kg: expected 0 (a massless " +
+                    "frame) or a mass in [" + detail::number(kLinkMassMin) + ", " +
+                    detail::number(kLinkMassMax) + "] kg");
+  }
   const Vector3 l = Eigen::SelfAdjointEigenSolver<Matrix3>(I, Eigen::EigenvaluesOnly).eigenvalues();
   const std::string moments = "principal moments " + detail::number(l[0]) + ", " +
                               detail::number(l[1]) + ", " + detail::number(l[2]) + " kg m^2";
   if (!(l[0] > 0.0)) {
     throw UrdfError(where + ": inertia is not positive definite (" + moments + ")");
+  }
+  if (!(l[2] <= kLinkInertiaMax)) {
+    throw UrdfError(where + ": inertia too large (" + moments + "): expected principal moments " +
+                    "of at most " + detail::number(kLinkInertiaMax) + " kg m^2");
   }
   if (l[0] + l[1] < l[2] * (1.0 - 1e-9)) {
     throw UrdfError(where + ": inertia breaks the triangle inequality (" + moments +

@@ -305,10 +305,14 @@ ChainModel checked_model(ChainSpec spec, const std::string& source) {
   Eigen::MatrixXd L = Eigen::MatrixXd::Zero(M.rows(), M.cols());
   for (Eigen::Index j = 0; j < M.rows(); ++j) {
     const double d = M(j, j) - L.row(j).head(j).squaredNorm();
-    if (!(d > 1e-12 * scale)) {
+    if (!(d > 1e-12 * scale) || !(d > kJointInertiaMin)) {
+      // The pivot is the inertia joint j moves with the joints before it held: none (relative
+      // to the arm, or below kJointInertiaMin) leaves that joint nothing to control.
       throw UrdfError(source + ": joint '" + model->joint(static_cast<int>(j)).name +
-                      "' moves no inertia about its axis at q = 0 (the mass matrix is singular): "
-                      "a link without inertia on the chain where one is needed");
+                      "' moves no inertia about its axis at q = 0 (" + number(d) + " kg m^2, " +
+                      "the mass matrix is singular; expected more than " +
+                      number(std::max(1e-12 * scale, kJointInertiaMin)) +
+                      "): the links it moves have no mass or inertia that turns about it");
     }
     L(j, j) = std::sqrt(d);
     for (Eigen::Index i = j + 1; i < M.rows(); ++i) {

@@ -71,6 +71,30 @@ TEST(UrdfReject, NonPositiveMass) {
   expect_rejected(arm_with_l1(u::inertial(0.0)), {"link 'l1'", "mass 0"});
 }
 
+// <inertial> with the mass and the three principal moments as written (std::to_string would
+// print 1e-300 as 0.000000).
+std::string raw_inertial(const std::string& mass, const std::string& moment) {
+  return "<inertial><mass value='" + mass + "'/><inertia ixx='" + moment + "' iyy='" + moment +
+         "' izz='" + moment + "' ixy='0' ixz='0' iyz='0'/></inertial>";
+}
+
+TEST(UrdfReject, MassOutsideThePhysicalRange) {
+  // 1e150 kg overflowed M's Cholesky factor and 1e300 kg was called "a link without inertia";
+  // 1e-300 kg underflowed it (reported as a key of the derived gains): all refused at the link.
+  expect_rejected(arm_with_l1(raw_inertial("1e150", "0.01")),
+                  {"link 'l1'", "mass 1e+150 kg", "[1e-09, 1e+06] kg"});
+  expect_rejected(arm_with_l1(raw_inertial("1e300", "0.01")), {"link 'l1'", "mass 1e+300 kg"});
+  expect_rejected(arm_with_l1(raw_inertial("1e-300", "1e-300")), {"link 'l1'", "mass 1e-300 kg"});
+  expect_rejected(arm_with_l1(raw_inertial("1", "1e7")),
+                  {"link 'l1'", "inertia too large", "at most 1e+06 kg m^2"});
+  // Within the ranges, but an arm whose joints turn next to nothing: named at the joint.
+  expect_rejected(u::robot(u::link("base") + u::link("l1", raw_inertial("1e-6", "1e-15")) +
+                           u::joint("j1", "revolute", "base", "l1") +
+                           u::link("l2", raw_inertial("1e-6", "1e-15")) +
+                           u::joint("j2", "revolute", "l1", "l2", "0 0 0", "0 0 0", "0 0 1")),
+                  {"joint 'j1'", "moves no inertia", "no mass or inertia"});
+}
+
 TEST(UrdfReject, InertiaNotPositiveDefinite) {
   expect_rejected(arm_with_l1(u::inertial(1.0, "0 0 0", "0 0 0", 0.01, -0.01, 0.01, 0, 0, 0)),
                   {"link 'l1'", "not positive definite"});

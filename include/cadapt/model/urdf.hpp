@@ -36,6 +36,17 @@ inline constexpr std::size_t kMaxUrdfNesting = 64;
 /// Most moving joints on a chain (the base parameters' QR grows as the cube of it).
 inline constexpr int kMaxChainJoints = 64;
 
+/// The range of a link's mass accepted [kg] (0 too: a massless frame). A microgram to a thousand
+/// tonnes covers every arm; beyond, the mass matrix and the gains derived from it leave what
+/// double precision holds (1e150 kg overflows M's Cholesky factor, 1e-300 kg underflows it).
+inline constexpr double kLinkMassMin = 1e-9;
+inline constexpr double kLinkMassMax = 1e6;
+/// Largest principal moment of a link's inertia accepted [kg·m²] (the same reasoning).
+inline constexpr double kLinkInertiaMax = 1e6;
+/// Least inertia (or mass, for a slide) a chain joint must move at q = 0 [kg·m² or kg]: a
+/// milligram at a millimetre. Below, the arm has nothing to control at that joint.
+inline constexpr double kJointInertiaMin = 1e-12;
+
 /// Choices for building the chain from a URDF.
 struct UrdfOptions {
   std::string base_link;  ///< Fixed link the chain starts at (empty: the root link).
