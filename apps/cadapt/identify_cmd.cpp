@@ -22,7 +22,7 @@ struct IdentifyArgs {
   double velocity_cutoff = 100.0;
   std::vector<std::string> sets;
   bool asymmetric = false, feasible = false, force = false, no_plots = false, quiet = false;
-  double settle = -1.0;
+  std::optional<double> settle;  // unset: 5/lambda_f
 };
 
 // CONFIG, else the config.yaml next to the log (as simulate and run write it), else the defaults.
@@ -95,7 +95,11 @@ int cmd_identify(const IdentifyArgs& a) {
   settings.velocity_cutoff = a.velocity_cutoff;
   settings.asymmetric = a.asymmetric;
   settings.feasible = a.feasible;
-  settings.settle = a.settle;
+  if (a.settle && (!(*a.settle >= 0.0) || !std::isfinite(*a.settle))) {
+    throw UsageError(fmt::format(
+        "--settle {}: expected a finite time >= 0 [s] (at most the log's duration)", *a.settle));
+  }
+  settings.settle = a.settle.value_or(-1.0);
   const Config cfg = identification_config(a);
   const Robot robot = make_robot(cfg);
   const LogData log = identification_log(a.log, *robot.controller, settings);
@@ -146,7 +150,8 @@ Subcommand add_identify(CLI::App& app) {
                 "Cut-off of the zero-phase low-pass of --velocity central [Hz] (0: none; "
                 "default 100)");
   c->add_option("--settle", a->settle,
-                "Seconds at the start that run the filter but are not fitted (default 5/lambda_f)");
+                "Seconds at the start that run the filter but are not fitted: a finite time >= 0, "
+                "shorter than the log (default 5/lambda_f)");
   c->add_flag("--asymmetric", a->asymmetric,
               "Separate Coulomb levels for positive and negative velocity (fc_pos, fc_neg)");
   c->add_flag("--feasible", a->feasible,

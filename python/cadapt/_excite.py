@@ -73,7 +73,8 @@ def excite(config=None, overrides=None, max_evaluations=2000, max_acceleration=N
             trajectory's bound.
         margin: distance kept from safety.position_min/max [rad].
         speed_fraction: the speed bound's limit as a fraction of safety.velocity_max, in (0, 1].
-        sample_time: spacing of the samples the condition number stacks [s].
+        sample_time: spacing of the samples the condition number stacks [s]; at most a quarter
+            period of the fastest harmonic, pi / (10 max omega) (ValueError otherwise).
         out: results folder (excitation.yaml, report.md, motion.csv, figures/ with plots=True);
             None: nothing is written. plots, force: as identify().
 

@@ -10,14 +10,19 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "cadapt/config/factory.hpp"
+#include "cadapt/control/swapping_filter.hpp"
 #include "cadapt/control/trajectory.hpp"
+#include "cadapt/model/urdf.hpp"
 #include "config/config_bounds.hpp"
 
 namespace cadapt {
 namespace detail {
 namespace {
+
+constexpr double kPi = 3.14159265358979323846;
 
 // --- checks of one value ---------------------------------------------------------------------
 
@@ -186,11 +191,27 @@ void validate(const Config::Sensors& s, const Dims& d) {
   positive(s.velocity_cutoff, "sensors.velocity_cutoff");
 }
 
-void validate(const Config::Controller& c, const Dims& d) {
+// λ_f within what the filter's discretization represents at the control period (and so at every
+// log of it identify reads; swapping_filter.hpp): λ_f T_s in [kFilterRateMin, kFilterRateMax].
+void filter_bandwidth(double lambda_f, double sample_time) {
+  const char* key = "controller.gains.lambda_f";
+  positive(lambda_f, key);
+  const double lo = kFilterRateMin / sample_time, hi = kFilterRateMax / sample_time;
+  if (!(lambda_f >= lo && lambda_f <= hi)) {
+    throw ConfigError(
+        key, fmt::format("{}: expected a bandwidth in [{:.4g}, {:.4g}] rad/s at "
+                         "simulation.sample_time {:g} s (lambda_f T_s from {:g} to "
+                         "{:g}: the range the discrete filter represents), found "
+                         "{:g}",
+                         key, lo, hi, sample_time, kFilterRateMin, kFilterRateMax, lambda_f));
+  }
+}
+
+void validate(const Config::Controller& c, const Dims& d, double sample_time) {
   check_sizes(c, d);
   const auto& g = c.gains;
   positive(c.tanh_slope, "controller.tanh_slope");
-  positive(g.lambda_f, "controller.gains.lambda_f");
+  filter_bandwidth(g.lambda_f, sample_time);
   for (const auto& [m, key] : {std::pair{&g.Lambda, "controller.gains.Lambda"},
                                {&g.K_D, "controller.gains.K_D"},
                                {&g.Gamma1, "controller.gains.Gamma1"},
@@ -253,6 +274,71 @@ void validate(const Config::Trajectory& t, const Vec& q0, const Dims& d) {
   within_limits(t, q0, d);
 }
 
+// The damping action's loop, per period: τ = −D q̇_k held over T_s on q̈ = M(q)⁻¹ τ gives
+// q̇_{k+1} = (I − T_s M⁻¹ D) q̇_k, stable while the eigenvalues of T_s M⁻¹ D (real, ≥ 0: it is
+// similar to T_s D^½ M⁻¹ D^½) stay below 2. At most kDampingRate keeps half of that for the lag
+// of the velocity estimate and for what the poses tried miss: every mode's speed then decays
+// without reversing within a period (docs/safety.md, "How much damping"). Checked at the start
+// q0 and at seeded random poses within the safety position range, where the supervisor lets
+// the arm be (a revolute joint's inertia repeats every 2π: wider ranges are sampled over 2π).
+constexpr double kDampingRate = 1.0;
+constexpr int kDampingPoses = 64;
+
+void damping_within_the_loop(const Config::Safety& sf, const Dims& d, double sample_time,
+                             const Vec& q0) {
+  if (!d.model || sf.damping.size() != d.n || sf.damping.isZero(0.0)) return;
+  const RobotModel& model = *d.model;
+  const Vec root = sf.damping.cwiseSqrt();
+  std::mt19937 rng(20251222u);  // its outputs are the standard's: the same poses everywhere
+  const auto unit = [&rng] { return static_cast<double>(rng()) / 4294967296.0; };
+  Vec q = q0, worst_q = q0;
+  double worst = 0.0;
+  Vec worst_diag = Vec::Zero(d.n);
+  for (int k = 0; k <= kDampingPoses; ++k) {
+    if (k > 0) {
+      for (long i = 0; i < d.n; ++i) {
+        double lo = sf.position_min[i], width = sf.position_max[i] - lo;
+        if (!(width <= 2.0 * kPi)) {
+          lo = std::isfinite(lo + width) ? lo + 0.5 * width - kPi : -kPi;
+          width = 2.0 * kPi;
+        }
+        q[i] = lo + width * unit();
+      }
+    }
+    const Mat M = mass_matrix(model, q);
+    const Eigen::LLT<Mat> llt(M);
+    if (llt.info() != Eigen::Success) continue;  // the robot's own checks speak for M
+    const Mat Minv = llt.solve(Mat::Identity(d.n, d.n));
+    const Mat S = sample_time * root.asDiagonal() * Minv * root.asDiagonal();
+    const double top =
+        Eigen::SelfAdjointEigenSolver<Mat>(S, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
+    if (top > worst) {
+      worst = top;
+      worst_q = q;
+      worst_diag = Minv.diagonal();
+    }
+  }
+  if (worst <= kDampingRate) return;
+  // The joint that contributes most; alone it may have D_i ≤ kDampingRate / (T_s (M⁻¹)_ii).
+  Eigen::Index j = 0;
+  (sf.damping.cwiseProduct(worst_diag)).maxCoeff(&j);
+  std::string pose, list;
+  for (long i = 0; i < d.n; ++i) {
+    pose += fmt::format("{}{:.4g}", i ? ", " : "", worst_q[i]);
+    list += fmt::format("{}{:g}", i ? ", " : "", sf.damping[i]);
+  }
+  const std::string joint =
+      static_cast<std::size_t>(j) < d.joints.size() ? " (" + d.joints[j] + ")" : "";
+  throw ConfigError(
+      "safety.damping",
+      fmt::format("safety.damping: [{}] N m s/rad: the damping action tau = -D dq, held over "
+                  "simulation.sample_time {:g} s, needs the eigenvalues of T_s M(q)^-1 D at most "
+                  "{:g} (half the discrete loop's stability limit 2; docs/safety.md); at q = [{}] "
+                  "they reach {:.3g}; joint {}{} alone may have at most {:.4g}",
+                  list, sample_time, kDampingRate, pose, worst, j + 1, joint,
+                  kDampingRate / (sample_time * worst_diag[j])));
+}
+
 void validate(const Config::Safety& sf, const Dims& d) {
   check_sizes(sf, d);
   ordered(sf.position_min, sf.position_max, "safety.position_max", true);
@@ -264,6 +350,11 @@ void validate(const Config::Safety& sf, const Dims& d) {
   all_positive(sf.max_tracking_error, "safety.max_tracking_error");
   all_nonnegative(sf.damping, "safety.damping");
   nonnegative(sf.hold_time, "safety.hold_time");
+}
+
+void validate(const Config::Safety& sf, const Dims& d, double sample_time, const Vec& q0) {
+  validate(sf, d);
+  damping_within_the_loop(sf, d, sample_time, q0);
 }
 
 void validate(const std::vector<Config::Fault>& faults, const Dims& d) {
@@ -319,6 +410,21 @@ void validate_robot_parameters(const Config::Robot& r) {
                                {r.I2, "robot.I2"}}) {
     positive(v, key);
   }
+  // The range a URDF link's mass and inertia are held to (urdf.hpp): beyond it M(q) and the
+  // gains derived from it leave double precision.
+  for (const auto& [v, key] : {std::pair{r.m1, "robot.m1"}, {r.m2, "robot.m2"}}) {
+    if (!(v >= kLinkMassMin && v <= kLinkMassMax)) {
+      throw ConfigError(key, fmt::format("{}: expected a mass in [{:g}, {:g}] kg, found {:g}", key,
+                                         kLinkMassMin, kLinkMassMax, v));
+    }
+  }
+  for (const auto& [v, key] : {std::pair{r.I1, "robot.I1"}, {r.I2, "robot.I2"}}) {
+    if (!(v <= kLinkInertiaMax)) {
+      throw ConfigError(key, fmt::format("{}: expected an inertia of at most {:g} kg m^2, found "
+                                         "{:g}",
+                                         key, kLinkInertiaMax, v));
+    }
+  }
   nonnegative(r.lc1, "robot.lc1");
   nonnegative(r.lc2, "robot.lc2");
   nonnegative(r.gravity, "robot.gravity");
@@ -329,10 +435,10 @@ void validate(const Config& c, const Dims& d) {
   validate(c.robot, d);
   validate(c.plant, c.robot, d);
   validate(c.sensors, d);
-  validate(c.controller, d);
+  validate(c.controller, d, c.simulation.sample_time);
   validate(c.trajectory, c.plant.initial_q, d);
   int_at_least_one(c.log.decimation, "log.decimation");
-  validate(c.safety, d);
+  validate(c.safety, d, c.simulation.sample_time, c.plant.initial_q);
   validate(c.faults, d);
   validate(c.realtime);
   validate(c.hardware, d);

@@ -11,7 +11,7 @@ namespace cadapt::detail {
 /// The sizes of `robot`: its joints, and the parameters of the controller's regressor.
 inline Dims dims_of(const Robot& robot) {
   return {robot.controller->num_joints(), robot.controller->num_parameters(),
-          robot.truth->joint_names(), robot.limits};
+          robot.truth->joint_names(), robot.limits, robot.truth};
 }
 
 /// The robot's own parameters (robot.*, without the per-joint keys), checked before the robot is

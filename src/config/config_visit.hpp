@@ -8,11 +8,13 @@
 //   field(path, Vec& / Mat& x, size, unit, doc)   for per-joint and per-parameter keys;
 //   choice(path, E& x, doc)               for an enum E with a table Choices<E>.
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "cadapt/config/config.hpp"
 #include "cadapt/model/chain.hpp"
+#include "cadapt/model/robot_model.hpp"
 
 namespace cadapt::detail {
 
@@ -26,6 +28,8 @@ struct Dims {
   long p = 0;                       ///< Parameters of the controller's regressor.
   std::vector<std::string> joints;  ///< Joint names (n), for messages.
   std::vector<JointLimits> limits;  ///< The URDF's limits (n), or none (two_link).
+  /// The arm's model (its mass matrix bounds safety.damping); null: that check is skipped.
+  std::shared_ptr<const RobotModel> model;
   long of(Size s) const { return s == Size::kJoints ? n : p; }
 };
 

@@ -2,6 +2,7 @@
 
 #include <cassert>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include "control/fast_tanh.hpp"
@@ -27,6 +28,15 @@ SwappingFilter::SwappingFilter(int n, int p, double lambda_f, double tanh_slope,
   if (!(Ts_ > 0.0)) throw std::invalid_argument("simulation.sample_time: must be > 0");
   if (n < 1 || p < 1) throw std::invalid_argument("swapping filter: needs n >= 1 and p >= 1");
   const double lt = lambda_f_ * Ts_;
+  if (!(lt >= kFilterRateMin && lt <= kFilterRateMax)) {
+    std::ostringstream m;
+    m.precision(4);
+    m << "controller.gains.lambda_f: " << lambda_f_ << " rad/s at the sample time " << Ts_
+      << " s gives lambda_f T_s = " << lt << "; the discrete filter represents " << kFilterRateMin
+      << " to " << kFilterRateMax << ", lambda_f in [" << kFilterRateMin / Ts_ << ", "
+      << kFilterRateMax / Ts_ << "] rad/s at this sample time";
+    throw std::invalid_argument(m.str());
+  }
   a_ = std::exp(-lt);
   b_ = 1.0 - (1.0 - a_) / lt;
   Yp_ = Yh_ = uZ_ = uZ_prev_ = Z_ = W_ = Mat::Zero(n, p);

@@ -16,6 +16,8 @@ namespace fs = std::filesystem;
 namespace cadapt {
 namespace {
 
+constexpr double kPi = 3.14159265358979323846;
+
 ExcitationLimits limits_of(const Config& cfg, const ExciteSettings& a, const TrajectoryBounds& b) {
   const auto n = cfg.trajectory.b.size();
   ExcitationLimits l;
@@ -87,6 +89,22 @@ FiguresResult motion_figures(const fs::path& dir, int n) {
   return run_gnuplot(fig, "figures.gp");
 }
 
+// The samples the condition number stacks must see the motion it scores: at least 4 per period
+// of the fastest harmonic 5 ω_i (else it scores an alias of the trajectory: 100 s at ω = 1.5
+// rad/s is one sample, a condition number of inf). Too few samples for the unknowns leave the
+// condition number infinite, which excite() refuses.
+void resolves_the_motion(const Config& cfg, double sample_time) {
+  const Vec& omega = cfg.trajectory.omega;
+  const double fastest = omega.size() ? 5.0 * omega.cwiseAbs().maxCoeff() : 0.0;
+  const double bound = fastest > 0.0 ? 2.0 * kPi / fastest / 4.0 : cfg.simulation.duration;
+  if (!(sample_time <= bound)) {
+    throw std::invalid_argument(fmt::format(
+        "excite: sample time {:g} s: expected at most {:.4g} s (4 samples per period of the "
+        "fastest harmonic, 5 x trajectory.omega = {:g} rad/s)",
+        sample_time, bound, fastest));
+  }
+}
+
 }  // namespace
 
 SmoothMultisineParameters configured_multisine(const Config& cfg) {
@@ -103,6 +121,7 @@ Excitation excite_configured(const Config& cfg, const Robot& robot, const Excite
                     "(0, 1] and evaluations {} >= 1",
                     s.sample_time, s.margin, s.speed_fraction, s.max_evaluations));
   }
+  resolves_the_motion(cfg, s.sample_time);
   Excitation e;
   e.options.duration = cfg.simulation.duration;
   e.options.sample_time = s.sample_time;

@@ -23,6 +23,9 @@ void form_velocity(LogData& log, const IdentifySettings& s) {
   if (s.central_velocity) differentiate_positions(log, s.velocity_cutoff);
 }
 
+// Two sample times that are not the same to 1e-6 relative.
+bool differs(double a, double b) { return std::abs(a - b) > 1e-6 * a; }
+
 }  // namespace
 
 fs::path log_configuration(const fs::path& log) {
@@ -69,7 +72,7 @@ IdentificationReport identify_configured(const Config& cfg, const Robot& robot, 
   r.theta_online = log.theta_online;
   r.fc_online = log.fc_online;
   r.fv_online = log.fv_online;
-  if (std::abs(log.sample_time - cfg.simulation.sample_time) > 1e-6 * log.sample_time) {
+  if (differs(log.sample_time, cfg.simulation.sample_time)) {
     r.result.warnings.push_back(fmt::format(
         "the log's spacing {:g} s is not the control period {:g} s of the configuration (a "
         "decimated log?): the torque is then not constant between samples and the filtered "
@@ -79,6 +82,19 @@ IdentificationReport identify_configured(const Config& cfg, const Robot& robot, 
   if (validation != nullptr) {
     r.validation_file = validation_file;
     r.validation = predict(*validation, model, r.result, r.options);
+    // Predicted with the filter at its own spacing, so the values apply; but its filtered torque
+    // is another signal than the fitted one's, and its RMS not comparable to the fit's.
+    if (differs(validation->sample_time, log.sample_time)) {
+      r.result.warnings.push_back(fmt::format(
+          "the validation log's spacing {:g} s is not the identified log's {:g} s: its "
+          "filtered torque is sampled differently{}, so its RMS error is not comparable with "
+          "the fit's",
+          validation->sample_time, log.sample_time,
+          differs(validation->sample_time, cfg.simulation.sample_time)
+              ? fmt::format(" (and, not at the control period {:g} s, approximate)",
+                            cfg.simulation.sample_time)
+              : std::string()));
+    }
   }
   return r;
 }

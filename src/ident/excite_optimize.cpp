@@ -210,6 +210,14 @@ ExciteResult excite(const RobotModel& model, const SmoothMultisineParameters& in
     r.extremes_optimized = r.extremes_initial;
     r.bounds_optimized = r.bounds_initial;
   }
+  if (!std::isfinite(r.condition_optimized)) {
+    // Every trajectory tried leaves a combination of the unknowns unseen: no result to write.
+    throw std::invalid_argument(fmt::format(
+        "excite: the condition number is {} for every trajectory tried ({} evaluations): the "
+        "stacked regressor is rank deficient (too few samples at the sample time {:g} s over "
+        "{:g} s, or a joint that cannot move within its limits)",
+        r.condition_optimized, r.evaluations, options.sample_time, options.duration));
+  }
   return r;
 #endif
 }

@@ -7,6 +7,7 @@
 #include <limits>
 #include <numeric>
 
+#include "cadapt/control/swapping_filter.hpp"
 #include "ident/regression.hpp"
 
 namespace cadapt {
@@ -26,15 +27,46 @@ void check_inputs(const LogData& log, const RobotModel& model, const IdentifyOpt
   if (!(o.batches >= 2)) {
     throw std::invalid_argument(fmt::format("identify: batches {}: at least 2", o.batches));
   }
-  const long first = detail::settle_samples(o, log.sample_time);
-  const long needed = first + std::max<long>(P, 2L * o.batches);
-  if (log.num_samples() < needed) {
-    throw LogError(fmt::format(
-        "{}: {} samples ({:.4g} s at {:.4g} s); the swapping filter settles in its first {} "
-        "samples (5/lambda_f = {:.4g} s) and {} unknowns need at least {} samples after that",
-        log.source, log.num_samples(), static_cast<double>(log.num_samples() - 1) * log.sample_time,
-        log.sample_time, first, static_cast<double>(first) * log.sample_time, P, needed - first));
+  if (std::isnan(o.settle) || std::isinf(o.settle)) {
+    throw std::invalid_argument(fmt::format(
+        "identify: settle {}: expected a finite time >= 0 [s] (or < 0: 5/lambda_f)", o.settle));
   }
+  // The filter at the log's own spacing (a decimated log has another than the control period).
+  const double rate = o.lambda_f * log.sample_time;
+  if (!(rate >= kFilterRateMin && rate <= kFilterRateMax)) {
+    throw LogError(fmt::format(
+        "{}: its spacing {:g} s with controller.gains.lambda_f {:g} rad/s gives lambda_f T = "
+        "{:.3g}; the discrete filter represents {:g} to {:g} (lambda_f in [{:.4g}, {:.4g}] rad/s "
+        "at this spacing)",
+        log.source, log.sample_time, o.lambda_f, rate, kFilterRateMin, kFilterRateMax,
+        kFilterRateMin / log.sample_time, kFilterRateMax / log.sample_time));
+  }
+  // In double before any count is sized by it: a settling of 1e300 s is refused, not cast.
+  const double duration = static_cast<double>(log.num_samples() - 1) * log.sample_time;
+  const double settle = detail::settle_time(o);
+  const double first = std::ceil(settle / log.sample_time - 1e-9);
+  const long fitted = std::max<long>(P, 2L * o.batches);
+  if (static_cast<double>(log.num_samples()) < first + static_cast<double>(fitted)) {
+    throw LogError(fmt::format(
+        "{}: {} samples ({:.4g} s at {:.4g} s); the swapping filter settles in its first {:.4g} "
+        "samples ({} = {:.4g} s) and {} unknowns need at least {} samples after that",
+        log.source, log.num_samples(), duration, log.sample_time, first,
+        o.settle >= 0.0 ? "--settle" : "5/lambda_f", settle, P, fitted));
+  }
+}
+
+// The fit's numbers, every one finite (x, the residuals, the spread of what is identifiable):
+// with the log's values and the filter bounded (kLogMagnitudeMax, kFilterRateMax) they are, and
+// a file of zeros in place of NaN would be mistaken for a result. `what` names the stage.
+void check_finite(const LogData& log, bool finite, const char* what) {
+  if (finite) return;
+  const double q = log.q.cwiseAbs().maxCoeff(), dq = log.dq.cwiseAbs().maxCoeff();
+  const double tau = log.tau.cwiseAbs().maxCoeff();
+  throw LogError(fmt::format(
+      "{}: the identification gives a non-finite {} (the log's largest |q| {:.3g} rad, |dq| "
+      "{:.3g} rad/s, |tau| {:.3g} N m): its values or the filter settings are beyond what the "
+      "least squares represents; no results are written",
+      log.source, what, q, dq, tau));
 }
 
 // Pass 1: the per-joint triangular factors [R_i z_i; 0 ρ_i] of the stacked rows [A_i | y_i].
@@ -201,6 +233,9 @@ IdentificationResult identify(const LogData& log, const RobotModel& model,
   r.asymmetric_coulomb = L.asymmetric;
   r.sample_time = log.sample_time;
   const std::vector<Mat> factors = factor_joints(log, model, o, r.samples);
+  bool stacked_finite = true;
+  for (const Mat& f : factors) stacked_finite = stacked_finite && f.allFinite();
+  check_finite(log, stacked_finite, "stacked regression");
   const double N = static_cast<double>(r.samples);
 
   // Step 1: ordinary least squares; the residual variance of each joint.
@@ -233,6 +268,17 @@ IdentificationResult identify(const LogData& log, const RobotModel& model,
   const Mat S = sc.batch_sums * sc.batch_sums.transpose() * (B / (B - 1.0));
   r.covariance = Hinv * S * Hinv;
   fill_parameters(r, L, model, w);
+  // The variances of what is identifiable (a rounding-negative one, whose std is NaN, is finite).
+  bool spread_finite = true;
+  for (std::size_t j = 0; j < r.parameters.size(); ++j) {
+    const auto i = static_cast<Eigen::Index>(j);
+    spread_finite =
+        spread_finite && (!r.parameters[j].excited || std::isfinite(r.covariance(i, i)));
+  }
+  check_finite(log,
+               r.x.allFinite() && r.residual_rms.allFinite() && r.joint_sigma.allFinite() &&
+                   r.singular_values.allFinite() && spread_finite,
+               "estimate, residual or standard deviation");
   describe_excitation(r, w, L.names(model), o);
   r.joint_factors = factors;
   return r;
@@ -262,6 +308,7 @@ TorquePrediction predict(const LogData& log, const RobotModel& model,
     p.y_hat.col(k - first) = stream.rows() * result.x;
   }
   p.rms = ((p.y - p.y_hat).rowwise().squaredNorm() / static_cast<double>(K)).cwiseSqrt();
+  check_finite(log, p.rms.allFinite(), "predicted filtered torque");
   return p;
 }
 

@@ -66,6 +66,16 @@ void check_joint_columns(const std::string& file, const std::vector<std::string>
                   file, prefix, prefix, r.largest, r.largest, joints));
 }
 
+// A value beyond kLogMagnitudeMax: refused naming its row and column, before the fit squares it.
+void beyond_bound(double x, const std::string& file, Eigen::Index k, const std::string& name) {
+  if (std::abs(x) <= kLogMagnitudeMax) return;
+  throw LogError(
+      fmt::format("{}: data row {} (line {}), column '{}': {:g} is larger in magnitude "
+                  "than {:g} (no reading of an arm is; the least squares would "
+                  "overflow on it: a corrupt row?)",
+                  file, k + 1, k + 2, name, x, kLogMagnitudeMax));
+}
+
 Mat joint_matrix(const CsvColumns& csv, const std::string& prefix, int n, const std::string& file) {
   const auto K = static_cast<Eigen::Index>(csv.rows);
   Mat m(n, K);
@@ -81,6 +91,7 @@ Mat joint_matrix(const CsvColumns& csv, const std::string& prefix, int n, const 
                         "number (a log to identify from has no NaN or infinite rows)",
                         file, k + 1, k + 2, name, x));
       }
+      beyond_bound(x, file, k, name);
       m(i, k) = x;
     }
   }
@@ -114,6 +125,7 @@ void check_times(const std::string& file, LogData& log) {
                       "number",
                       file, k + 1, k + 2, log.t[k]));
     }
+    beyond_bound(log.t[k], file, k, "t");
   }
   const double dt = (log.t[K - 1] - log.t[0]) / static_cast<double>(K - 1);
   for (Eigen::Index k = 1; k < K; ++k) {

@@ -19,9 +19,16 @@ std::vector<std::string> UnknownLayout::names(const RobotModel& model) const {
   return out;
 }
 
+double settle_time(const IdentifyOptions& options) {
+  return options.settle >= 0.0 ? options.settle : 5.0 / options.lambda_f;
+}
+
 long settle_samples(const IdentifyOptions& options, double dt) {
-  const double settle = options.settle >= 0.0 ? options.settle : 5.0 / options.lambda_f;
-  return static_cast<long>(std::ceil(settle / dt - 1e-9));
+  // Capped before the cast (a settling of 1e300 s is no long); identify() refuses a settling
+  // longer than its log before anything is sized by it.
+  const double k = std::ceil(settle_time(options) / dt - 1e-9);
+  return k < kSettleSamplesCap ? static_cast<long>(std::max(k, 0.0))
+                               : static_cast<long>(kSettleSamplesCap);
 }
 
 RegressionStream::RegressionStream(const LogData& log, const RobotModel& model,

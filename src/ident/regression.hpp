@@ -23,7 +23,13 @@ struct UnknownLayout {
   std::vector<std::string> names(const RobotModel& model) const;
 };
 
-/// The settling time of IdentifyOptions in samples of `dt`.
+/// The settling time of IdentifyOptions [s]: `settle`, or 5/λ_f when it is < 0.
+double settle_time(const IdentifyOptions& options);
+
+/// settle_samples() never exceeds this (or a NaN settling gives it): more than any log has.
+inline constexpr double kSettleSamplesCap = 1e15;
+
+/// The settling time of IdentifyOptions in samples of `dt`, at most kSettleSamplesCap.
 long settle_samples(const IdentifyOptions& options, double dt);
 
 /// Runs the log through the swapping filter and gives the n regression rows of each sample:

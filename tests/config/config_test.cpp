@@ -7,16 +7,20 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <random>
 #include <set>
 #include <string>
 #include <vector>
 
+#include "cadapt/config/factory.hpp"
+#include "cadapt/model/robot_model.hpp"
 #include "test_support.hpp"
 
 namespace cadapt {
@@ -510,6 +514,73 @@ TEST(configErrors, NonFiniteNumbers) {
   expect_yaml_error("robot:\n  m1: .nan\n", "robot.m1", {"finite"});
   expect_yaml_error("robot:\n  gravity: -.inf\n", "robot.gravity", {"finite"});
   expect_set_error("controller.gains.lambda_f=.nan", "controller.gains.lambda_f", {"finite"});
+}
+
+// λ_f T_s within [1e-6, 36], the range the swapping filter's discretization represents: 1e300
+// once made identify's estimates NaN, 1e-300 a std::bad_alloc. The range scales with T_s.
+TEST(configBounds, FilterBandwidthWithinWhatTheDiscretizationRepresents) {
+  for (const char* v : {"1e300", "1e-300", "0.0009", "36001"}) {
+    expect_set_error(std::string("controller.gains.lambda_f=") + v, "controller.gains.lambda_f",
+                     {"expected a bandwidth in [0.001, 3.6e+04] rad/s", "sample_time 0.001 s"});
+  }
+  EXPECT_NO_THROW(parse_config("", {"controller.gains.lambda_f=0.0011"}));
+  EXPECT_NO_THROW(parse_config("", {"controller.gains.lambda_f=35999"}));
+  const std::vector<std::string> coarse = {"simulation.sample_time=0.01", "realtime.period=0.01"};
+  auto at_coarse = [&](const std::string& lambda_f) {
+    std::vector<std::string> sets = coarse;
+    sets.push_back("controller.gains.lambda_f=" + lambda_f);
+    return parse_config("", sets);
+  };
+  expect_config_error([&] { at_coarse("3601"); }, "controller.gains.lambda_f",
+                      {"[0.0001, 3600] rad/s", "sample_time 0.01 s"}, "lambda_f 3601 at 10 ms");
+  EXPECT_NO_THROW(at_coarse("3599"));
+}
+
+// The damping action's discrete loop q̇_{k+1} = (I − T_s M⁻¹ D) q̇_k: D is refused when
+// ρ(T_s M⁻¹ D) > 1 somewhere the arm may be ([20, 300] banged ±30 N·m on joint 2 in a 5 ms
+// limit cycle); the twin's D = (20, 2) and the URDF arms' derived D keep ρ below 1 at
+// poses beyond those validation samples, hence D_i ≤ J_i / T_s for every joint's effective
+// inertia J_i = 1/(M⁻¹)_ii: a damping torque D_i |q̇_i| never exceeds what stops J_i from the read
+// speed within one period.
+// The two-link arm's masses and inertias in the range a URDF link's are held to (urdf.hpp).
+TEST(configBounds, TwoLinkMassesAndInertiasArePhysical) {
+  expect_set_error("robot.m1=1e150", "robot.m1", {"expected a mass in [1e-09, 1e+06] kg"});
+  expect_set_error("robot.m2=1e-300", "robot.m2", {"expected a mass in [1e-09, 1e+06] kg"});
+  expect_set_error("robot.I2=1e300", "robot.I2", {"at most 1e+06 kg m^2"});
+}
+
+TEST(configBounds, SafetyDampingWithinTheDiscreteLoop) {
+  expect_set_error("safety.damping=[20, 300]", "safety.damping",
+                   {"eigenvalues of T_s M(q)^-1 D at most 1",
+                    "joint 2 (joint2) alone may have at "
+                    "most 27"});
+  expect_set_error("safety.damping=[1500, 0]", "safety.damping",
+                   {"joint 1 (joint1) alone may have at most 728"});
+  EXPECT_NO_THROW(parse_config("", {"safety.damping=[700, 0]"}));
+  for (const std::string file : {"", "/configs/panda.yaml", "/configs/ur5.yaml"}) {
+    const Config c =
+        resolved(file.empty() ? Config{} : load_config(std::string(CADAPT_SOURCE_DIR) + file, {}));
+    const Robot robot = make_robot(c);
+    const RobotModel& m = *robot.truth;
+    const auto n = c.safety.damping.size();
+    const Vec root = c.safety.damping.cwiseSqrt();
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> angle(-3.14159, 3.14159);
+    double worst = 0.0;
+    for (int k = 0; k < 200; ++k) {
+      Vec q(n);
+      for (Eigen::Index i = 0; i < n; ++i) {
+        q[i] = std::clamp(angle(rng), c.safety.position_min[i], c.safety.position_max[i]);
+      }
+      const Mat Minv = mass_matrix(m, q).inverse();
+      const Mat S = c.simulation.sample_time * root.asDiagonal() * Minv * root.asDiagonal();
+      worst = std::max(worst, Eigen::SelfAdjointEigenSolver<Mat>(S).eigenvalues().maxCoeff());
+      for (Eigen::Index i = 0; i < n; ++i) {
+        EXPECT_LE(c.simulation.sample_time * c.safety.damping[i] * Minv(i, i), 1.0) << file;
+      }
+    }
+    EXPECT_LT(worst, 1.0) << file;  // 0.083 (twin), 0.59 (UR5) at these poses
+  }
 }
 
 TEST(configErrors, NonPositiveSampleTime) {

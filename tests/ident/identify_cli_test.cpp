@@ -141,6 +141,66 @@ TEST_F(IdentifyCli, BadLogsAreExitTwoNamingTheProblemAndWriteNothing) {
   EXPECT_TRUE(has(other.err, "--signals 'maybe'")) << other.err;
 }
 
+// A value within the CSV's range but beyond what the fit represents, options and settings the
+// computation cannot hold: each exit status 2 naming the row, option or key, nothing written
+// (before: a NaN fit blamed on excitation, identified.yaml of zeros, or std::bad_alloc).
+TEST_F(IdentifyCli, HugeOrUnrepresentableNumbersAreExitTwoNamingThemAndWriteNothing) {
+  simulate("run");
+  std::string log = read_text(dir_ / "run" / "log.csv");
+  // tau1 of data row 100 (line 101) replaced by 1e308.
+  const std::string header = log.substr(0, log.find('\n'));
+  int column = 0;
+  for (std::size_t at = 0; header.compare(at, 5, "tau1,") != 0; at = header.find(',', at) + 1) {
+    ++column;
+  }
+  std::size_t line = 0;
+  for (int k = 0; k < 100; ++k) line = log.find('\n', line) + 1;
+  std::size_t cell = line;
+  for (int c = 0; c < column; ++c) cell = log.find(',', cell) + 1;
+  log.replace(cell, log.find(',', cell) - cell, "1e308");
+  std::ofstream(dir_ / "huge.csv") << log;
+  const struct {
+    std::vector<std::string> args;
+    std::vector<std::string> message;
+  } cases[] = {
+      {{"huge.csv", "run/config.yaml"}, {"data row 100 (line 101), column 'tau1'", "1e+308"}},
+      {{"run/log.csv", "--set", "controller.gains.lambda_f=1e300"},
+       {"controller.gains.lambda_f", "expected a bandwidth in [0.001, 3.6e+04] rad/s"}},
+      {{"run/log.csv", "--set", "controller.gains.lambda_f=1e-300"},
+       {"controller.gains.lambda_f", "found 1e-300"}},
+      {{"run/log.csv", "--settle", "1e300"}, {"settles", "--settle = 1e+300 s"}},
+      {{"run/log.csv", "--settle", "-1"}, {"--settle -1: expected a finite time >= 0"}},
+      {{"run/log.csv", "--settle", "nan"}, {"--settle nan: expected a finite time >= 0"}},
+  };
+  for (const auto& c : cases) {
+    std::vector<std::string> args = {"identify"};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    args.insert(args.end(), {"--out", "id", "--no-plots"});
+    const auto r = run(args);
+    EXPECT_EQ(r.status, 2) << c.args[0] << " " << c.args.back() << ": " << r.err;
+    for (const auto& m : c.message) EXPECT_TRUE(has(r.err, m)) << m << ": " << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "id")) << c.args.back();
+  }
+  // excite at a sample time that cannot see the motion (one sample in 100 s: condition inf).
+  const auto e = run({"excite", "--out", "ex", "--no-plots", "--sample-time", "100"});
+  EXPECT_EQ(e.status, 2) << e.err;
+  EXPECT_TRUE(has(e.err, "sample time 100 s: expected at most 0.2094 s")) << e.err;
+  EXPECT_FALSE(fs::exists(dir_ / "ex"));
+}
+
+// --validate with a log at another spacing than the identified one: said (the fit still runs).
+TEST_F(IdentifyCli, AValidationLogAtAnotherSpacingIsWarnedAbout) {
+  simulate("run");
+  simulate("coarse", {"--set", "log.decimation=2"});
+  const auto r = run({"identify", "run/log.csv", "--out", "id", "--validate", "coarse/log.csv",
+                      "--no-plots", "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(
+      has(r.err, "the validation log's spacing 0.002 s is not the identified log's 0.001 s"))
+      << r.err;
+  EXPECT_TRUE(has(read_text(dir_ / "id" / "identified.json"), "the validation log's spacing"));
+}
+
 TEST_F(IdentifyCli, ExciteWritesABetterConditionedTrajectoryARunAccepts) {
   const auto r = run({"excite", "--out", "ex", "--no-plots", "--evaluations", "300", "--set",
                       "simulation.duration=20"});

@@ -185,6 +185,45 @@ TEST_F(IdentifyTest, RefusesALogTooShortForTheUnknowns) {
   }
 }
 
+// A log in memory (read_log bounds a file's values) whose torques are 1e200: the squares the
+// fit sums overflow, and the fit says so instead of returning NaN estimates as "not excited".
+TEST_F(IdentifyTest, ANonFiniteFitIsAnErrorNotNanEstimates) {
+  synthetic_log(dir_ / "log.csv", 1.0, 1e-3, 0.6);
+  LogData log = read_log(dir_ / "log.csv", 2, 4);
+  log.tau *= 1e200;
+  try {
+    identify(log, *model_);
+    FAIL() << "no error";
+  } catch (const LogError& e) {
+    EXPECT_NE(std::string(e.what()).find("non-finite stacked regression"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("|tau|"), std::string::npos) << e.what();
+  }
+}
+
+// A settling time the log cannot hold, or none at all, is refused before anything is sized by it
+// (1e300 s once became a negative sample count and std::bad_alloc).
+TEST_F(IdentifyTest, RefusesASettlingLongerThanTheLogOrNotFinite) {
+  synthetic_log(dir_ / "log.csv", 1.0, 1e-3, 0.6);
+  const LogData log = read_log(dir_ / "log.csv", 2, 4);
+  IdentifyOptions o;
+  o.settle = 1e300;
+  EXPECT_THROW(identify(log, *model_, o), LogError);
+  o.settle = std::nan("");
+  EXPECT_THROW(identify(log, *model_, o), std::invalid_argument);
+  o.settle = -1.0;    // the default, 5/lambda_f
+  o.lambda_f = 1e-3;  // 5000 s
+  EXPECT_THROW(identify(log, *model_, o), LogError);
+  o.lambda_f = 1e9;  // lambda_f T = 1e6: beyond the filter's range
+  try {
+    identify(log, *model_, o);
+    FAIL() << "no error";
+  } catch (const LogError& e) {
+    EXPECT_NE(std::string(e.what()).find("the discrete filter represents"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST_F(IdentifyTest, TheYamlFragmentReadsBackAsTheInitialEstimates) {
   synthetic_log(dir_ / "log.csv", 5.0, 1e-3, 0.6);
   IdentificationReport rep;

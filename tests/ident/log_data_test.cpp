@@ -88,6 +88,32 @@ TEST_F(LogDataTest, NamesANanRow) {
   EXPECT_TRUE(has(e, "data row 5 (line 6)") && has(e, "'q1'") && has(e, "finite")) << e;
 }
 
+// A finite value beyond kLogMagnitudeMax (one tau1 = 1e308 once made every estimate NaN) is
+// named by its row and column, in every column identification reads; within it, read.
+TEST_F(LogDataTest, NamesAValueTooLargeToFit) {
+  const std::string good = table(10);
+  const std::vector<std::string> columns = {"t", "q1", "q2", "dq1", "dq2", "tau1", "tau2"};
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    std::string t = good;
+    std::size_t at = t.find("\n0.004,") + 1;  // data row 5, line 6
+    for (std::size_t j = 0; j < c; ++j) at = t.find(',', at) + 1;
+    t.replace(at, t.find(',', at) - at, c == 0 ? "-1e10" : "1e308");
+    const std::string e = error_of(t);
+    EXPECT_TRUE(has(e, "data row 5 (line 6), column '" + columns[c] + "'") &&
+                has(e, "larger in magnitude than 1e+09"))
+        << columns[c] << ": " << e;
+  }
+  std::string t = good;
+  const std::size_t at = t.find("\n0.004,") + 1;
+  const std::size_t tau1 = [&] {
+    std::size_t p = at;
+    for (int j = 0; j < 5; ++j) p = t.find(',', p) + 1;
+    return p;
+  }();
+  t.replace(tau1, t.find(',', tau1) - tau1, "-1e9");
+  EXPECT_EQ(error_of(t), "");
+}
+
 TEST_F(LogDataTest, NamesTimesThatAreNotIncreasingByOneSpacing) {
   std::string t = table(10);
   t.replace(t.find("0.005,"), 5, "0.003");

@@ -54,6 +54,8 @@ def test_bad_arguments_raise_value_error(tmp_path, monkeypatch):
                           "max_acceleration: 3 values for 2 joints"),
                          (dict(max_evaluations=0), "max_evaluations 0: expected an integer >= 1"),
                          (dict(sample_time=0.0), "sample_time 0.0: expected a finite number > 0"),
+                         # one sample in 60 s: once a condition number of inf, written as a result
+                         (dict(sample_time=100.0), "sample time 100 s: expected at most 0.2094 s"),
                          (dict(margin=-1.0), "margin -1.0: expected a finite number >= 0"),
                          (dict(overrides={"trajectory.omega": [1.0]}), "trajectory.omega")]:
         with pytest.raises(ValueError) as e:

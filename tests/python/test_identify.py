@@ -178,6 +178,13 @@ def test_bad_arguments_raise_value_error(runs, tmp_path, monkeypatch):
         (dict(log=log, velocity_cutoff=-1), "velocity_cutoff -1: expected a finite number >= 0"),
         (dict(log=log, settle=math.nan), "settle nan: expected a finite number"),
         (dict(log=log, overrides={"controller.gains.lambda_f": "x"}), "controller.gains.lambda_f"),
+        # Once NaN estimates with a file of zeros, and a MemoryError: now the configuration's
+        # bound on the filter's bandwidth, and the log's duration on the settling.
+        (dict(log=log, overrides={"controller.gains.lambda_f": 1e300}),
+         "controller.gains.lambda_f: expected a bandwidth in"),
+        (dict(log=log, overrides={"controller.gains.lambda_f": 1e-300}),
+         "controller.gains.lambda_f: expected a bandwidth in"),
+        (dict(log=log, settle=1e300), "settles"),
         (dict(log=log, out=""), "out: expected a folder name"),
     ]
     for kwargs, what in cases:

@@ -203,6 +203,29 @@ TEST(SafetySupervisor, TheSafeActionUsesOnlyPlausibleReadings) {
   }
 }
 
+// A false but plausible reading (joint 1 reads +9 rad/s, below velocity_max, while the arm is
+// at rest) cannot be told from a true one: the damping action commands −D_1 · 9 = −180 N·m, the
+// bound docs/safety.md gives for it (within the safe torque min(torque limit, D · velocity_max)
+// = 200 N·m). What that torque can do is bounded by safety.damping's own check (D_i ≤ J_i /
+// T_s, config_test): one period of it changes the twin's joint 1 (J_1 ≥ 0.728 kg m²) by at
+// most 1e-3 · 180 / 0.728 = 0.25 rad/s, less than the 9 rad/s it was meant to stop.
+TEST(SafetySupervisor, APlausibleFalseReadingGetsTheDampingOfThatReading) {
+  SafetySupervisor sup(2, 4, twin_limits(), Eigen::Vector2d(200.0, 30.0), 1e-3);
+  sup.reset(Vec::Zero(2));
+  sup.trip(0.0, SafetyReason::kExternal);
+  Case c;
+  c.dq << 9.0, 0.0;
+  Vec tau = Eigen::Vector2d(50.0, 5.0);
+  // Trusted once plausible for retrust_time (6 periods at 1 kHz) after the trip.
+  for (int k = 1; k <= 6; ++k) sup.check(k * 1e-3, c.q, c.dq, c.qd, c.d, tau);
+  ASSERT_TRUE(sup.trusted(0));
+  EXPECT_DOUBLE_EQ(tau[0], -180.0);
+  EXPECT_EQ(tau[1], 0.0);
+  EXPECT_LE(std::abs(tau[0]), sup.safe_torque()[0]);
+  EXPECT_DOUBLE_EQ(sup.safe_torque()[0], 200.0);
+  EXPECT_LT(1e-3 * std::abs(tau[0]) / 0.728, 9.0);
+}
+
 TEST(SafetySupervisor, DisabledNeverTrips) {
   SafetyLimits lim = twin_limits();
   lim.enabled = false;

@@ -12,6 +12,14 @@
 
 namespace cadapt {
 
+/// The range of λ_f T_s the discrete filter represents (docs/configuration.md, bounds). Below
+/// kFilterRateMin, a = e^{−λ_f T_s} is so close to 1 that 1 − a keeps fewer than 10 of its 16
+/// digits (the filter's gain and its first-order-hold term b lose their precision); above
+/// kFilterRateMax, a is below one rounding unit of 1 (e^{−36} ≈ 2.3e−16): the filter forgets
+/// everything within a period, and λ_f Y_p outgrows the filtered terms it must cancel against.
+inline constexpr double kFilterRateMin = 1e-6;
+inline constexpr double kFilterRateMax = 36.0;
+
 /// Discrete swapping filter for an n-joint, p-parameter model. Storage sized at construction.
 /// One implementation for every size: the element-wise loops run with compile-time trip counts
 /// for the two-link arm (n = 2, p = 4) and with run-time ones otherwise.
@@ -19,7 +27,8 @@ class SwappingFilter {
  public:
   /// A filter fed with regressors by its caller (`update_with_regressors`): n joints,
   /// p parameters, `lambda_f` [rad/s] > 0, `tanh_slope` k [s/rad] > 0 of Y_C = diag(tanh(k x)),
-  /// `sample_time` T_s [s] > 0. Throws std::invalid_argument otherwise.
+  /// `sample_time` T_s [s] > 0, λ_f T_s within [kFilterRateMin, kFilterRateMax]. Throws
+  /// std::invalid_argument otherwise.
   SwappingFilter(int n, int p, double lambda_f, double tanh_slope, double sample_time);
   /// A filter that evaluates Y_p, Y_h of `model` itself (`update`); as above otherwise.
   SwappingFilter(std::shared_ptr<const RobotModel> model, double lambda_f, double tanh_slope,

@@ -19,6 +19,13 @@ struct LogError : std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+/// The largest magnitude of a value identification reads from a log (t [s], positions [rad],
+/// velocities [rad/s], torques [N·m]). No arm's reading comes near it, and below it the squares
+/// and products the stacked least squares forms of them (velocities squared in the regressors,
+/// their squares summed over up to 10⁹ samples) stay far from overflow; a value beyond it (a
+/// corrupt row, 1e308) would make the whole fit NaN.
+inline constexpr double kLogMagnitudeMax = 1e9;
+
 /// Which position and velocity columns are the measurements.
 enum class LogSignals {
   /// `qm*`, `dqm*` (what the controller saw: quantized encoders, velocity estimate) when the log
@@ -58,8 +65,9 @@ void differentiate_positions(LogData& log, double cutoff);
 /// Reads `path` for an arm of `joints` joints and `parameters` base parameters: columns `t`,
 /// the positions and velocities `signals` selects (1 … joints each) and `tau1` … `tau<joints>`.
 /// Throws LogError (CsvError for a file that is not a numeric CSV table) for a missing column, a
-/// log of another number of joints, a non-finite value in a column read (naming its line), fewer
-/// than 3 rows, or times that are not increasing with one spacing (to 1e-4 relative).
+/// log of another number of joints, a non-finite value in a column read or one larger in
+/// magnitude than kLogMagnitudeMax (naming its line), fewer than 3 rows, or times that are not
+/// increasing with one spacing (to 1e-4 relative).
 LogData read_log(const std::filesystem::path& path, int joints, int parameters,
                  LogSignals signals = LogSignals::kMeasured);
 
