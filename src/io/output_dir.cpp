@@ -7,7 +7,9 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <climits>  // NAME_MAX
 #include <csignal>  // kill(pid, 0): is a staging folder's process alive
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -48,20 +50,41 @@ void make_folders(const fs::path& p, const std::string& option) {
 }
 
 // --- staging folders ---------------------------------------------------------------------------
-// A staging folder is ".<name>.tmp-<pid>" beside a new destination, ".cadapt.tmp-<pid>" inside an
-// existing --out folder. The run holds an flock on it while it lives, so that a later run can
-// tell the debris of a killed run (no such process, lock free) from a live run's folder.
+// A staging folder is ".cadapt-<hash>.tmp-<pid>" beside a new destination (the hash of the
+// destination's name: the next run into the same place finds it), ".cadapt-default.tmp-<pid>"
+// in out/<scenario>/, ".cadapt.tmp-<pid>" inside an existing --out folder. Each is short
+// whatever the destination's name (never near NAME_MAX) and differs for every destination and
+// process: no truncated copy of the name, which two destinations could share. The run holds an
+// flock on it while it lives, so that a later run can tell the debris of a killed run (no such
+// process, lock free) from a live run's folder.
 
-constexpr std::size_t kStagingNameBytes = 200;  // keeps ".<name>.tmp-<pid>" under NAME_MAX
-const char* const kInPlaceName = "cadapt";
+// Not file names, so never a destination's: the kinds of staging folder whose name is fixed.
+const char* const kInPlaceName = "/";  // inside an existing --out folder
+const char* const kDefaultName = "";   // every default folder of out/<scenario>/
+
+// FNV-1a, 64 bits: the same on every build and machine (a staging folder outlives its process).
+std::string name_hash(const std::string& name) {
+  std::uint64_t h = 14695981039346656037ULL;
+  for (const unsigned char c : name) {
+    h ^= c;
+    h *= 1099511628211ULL;
+  }
+  return fmt::format("{:016x}", h);
+}
+
+// The staging name's part before the pid.
+std::string staging_prefix(const std::string& name) {
+  if (name == kInPlaceName) return ".cadapt.tmp-";
+  return fmt::format(".cadapt-{}.tmp-", name == kDefaultName ? "default" : name_hash(name));
+}
 
 std::string staging_name(const std::string& name, long pid) {
-  return fmt::format(".{}.tmp-{}", name.substr(0, kStagingNameBytes), pid);
+  return fmt::format("{}{}", staging_prefix(name), pid);
 }
 
 // The pid of a staging folder named for `name` (nullopt if `entry` is not one).
 std::optional<long> staging_pid(const std::string& entry, const std::string& name) {
-  const std::string prefix = fmt::format(".{}.tmp-", name.substr(0, kStagingNameBytes));
+  const std::string prefix = staging_prefix(name);
   if (entry.size() <= prefix.size() || entry.compare(0, prefix.size(), prefix) != 0) return {};
   const std::string digits = entry.substr(prefix.size());
   if (digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) return {};
@@ -70,23 +93,13 @@ std::optional<long> staging_pid(const std::string& entry, const std::string& nam
   return pid;
 }
 
-// The names default folders have: YYYYmmdd-HHMMSS, optionally -N.
-bool is_stamp_name(const std::string& s) {
-  auto digits = [&](std::size_t from, std::size_t count) {
-    return s.size() >= from + count &&
-           s.substr(from, count).find_first_not_of("0123456789") == std::string::npos;
-  };
-  if (s.size() < 15 || !digits(0, 8) || s[8] != '-' || !digits(9, 6)) return false;
-  return s.size() == 15 || (s[15] == '-' && s.size() > 16 && digits(16, s.size() - 16));
-}
-
-// The pid of a staging folder in `folder` for the destination `name` (empty: any default name).
-std::optional<long> staging_pid_for(const std::string& entry, const std::string& name) {
-  if (!name.empty()) return staging_pid(entry, name);
-  const std::size_t tmp = entry.rfind(".tmp-");
-  if (entry.empty() || entry[0] != '.' || tmp == std::string::npos) return {};
-  const std::string stamp = entry.substr(1, tmp - 1);
-  return is_stamp_name(stamp) ? staging_pid(entry, stamp) : std::nullopt;
+// `name` + `suffix` as one file name of at most NAME_MAX bytes: `name` cut (at the start of a
+// UTF-8 character) where it is too long. The suffix carries the pid.
+std::string fitting_name(const std::string& name, const std::string& suffix) {
+  if (name.size() + suffix.size() <= NAME_MAX) return name + suffix;
+  std::size_t keep = NAME_MAX - suffix.size();
+  while (keep > 0 && (static_cast<unsigned char>(name[keep]) & 0xC0) == 0x80) --keep;
+  return name.substr(0, keep) + suffix;
 }
 
 bool process_alive(long pid) { return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM; }
@@ -101,11 +114,14 @@ std::optional<bool> lock_is_free(const fs::path& dir) {
   return free;
 }
 
-// Only what cadapt writes into a staging folder (anything else: not ours, never removed).
+// Only what cadapt writes into a staging folder (anything else: not ours, never removed): the
+// files of simulate and run, compare, identify and excite.
 bool holds_only_results(const fs::path& dir) {
-  static const std::set<std::string> ours{"config.yaml", "log.csv", "metrics.json",
-                                          "timing.json", "figures", "summary.csv",
-                                          "summary.md",  "runs"};
+  static const std::set<std::string> ours{
+      "config.yaml",     "log.csv",         "metrics.json",    "timing.json",
+      "figures",         "summary.csv",     "summary.md",      "runs",
+      "identified.json", "identified.yaml", "report.md",       "fit.csv",
+      "estimates.csv",   "validation.csv",  "excitation.yaml", "motion.csv"};
   std::error_code ec;
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
     if (!ours.count(it->path().filename().string())) return false;
@@ -118,7 +134,7 @@ struct StagingScan {
   long live_pid = 0;                 // a live run's staging folder for the same destination
 };
 
-// Removes, in `folder`, the staging folders for `name` (empty: default names) of runs that
+// Removes, in `folder`, the staging folders for `name` (kDefaultName: default folders) of runs that
 // ended without finishing: exact name pattern, a real folder, lock free, no such process, and
 // holding only files cadapt writes. Reports a locked one (a live run's) instead.
 StagingScan clean_stale_staging(const fs::path& folder, const std::string& name,
@@ -127,7 +143,7 @@ StagingScan clean_stale_staging(const fs::path& folder, const std::string& name,
   std::error_code ec;
   for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string entry = it->path().filename().string();
-    const auto pid = staging_pid_for(entry, name);
+    const auto pid = staging_pid(entry, name);
     if (!pid || *pid == ::getpid()) continue;
     std::error_code sec;
     if (!fs::is_directory(fs::symlink_status(it->path(), sec))) continue;
@@ -214,6 +230,10 @@ std::vector<std::string> entries(const fs::path& dir) {
 
 }  // namespace
 
+std::string staging_folder_name(const std::string& name, long pid) {
+  return staging_name(name, pid);
+}
+
 // --- the output folder ---------------------------------------------------------------------------
 
 OutputDir::OutputDir(const std::string& out, const std::string& scenario, bool force,
@@ -253,7 +273,7 @@ OutputDir::OutputDir(const std::string& out, const std::string& scenario, bool f
 void OutputDir::open_default(const std::string& scenario, const NoticeFn& notice) {
   const fs::path base = fs::path("out") / (scenario.empty() ? "run" : scenario);
   make_folders(base, "default output folder (choose one with --out)");
-  clean_stale_staging(base, "", notice);
+  clean_stale_staging(base, kDefaultName, notice);
   stamp_ = timestamp();
   final_ = base / stamp_;
   std::error_code ec;
@@ -262,7 +282,7 @@ void OutputDir::open_default(const std::string& scenario, const NoticeFn& notice
     final_ = base / fmt::format("{}-{}", stamp_, next_suffix_++);
   }
   display_ = final_;
-  staging_ = base / staging_name(final_.filename().string(), ::getpid());
+  staging_ = base / staging_name(kDefaultName, ::getpid());
   open_staging("default output folder (choose one with --out)");
 }
 
@@ -331,14 +351,21 @@ std::string OutputDir::keep() {
   if (committed_) return "the results are in " + display_.string();
   if (kept_) return "what was written is kept in " + staging_.string();
   kept_ = true;
-  const fs::path kept =
-      mode_ == Mode::kInPlace
-          ? final_ / fmt::format("incomplete-{}", ::getpid())
-          : final_.parent_path() /
-                fmt::format("{}.incomplete-{}", final_.filename().string(), ::getpid());
-  if (rename_no_replace(staging_, kept) == 0) {
-    staging_ = kept;
-    return "what was written is kept in " + kept.string();
+  // A visible name that fits NAME_MAX whatever the destination's; -2, -3, … if it is taken (a
+  // destination's name cut to fit can be another's).
+  const fs::path parent = mode_ == Mode::kInPlace ? final_ : final_.parent_path();
+  const bool inside = mode_ == Mode::kInPlace;
+  const std::string name = inside ? "" : final_.filename().string();
+  for (int n = 1; n <= 100; ++n) {
+    const std::string suffix = fmt::format("{}incomplete-{}{}", inside ? "" : ".", ::getpid(),
+                                           n == 1 ? "" : fmt::format("-{}", n));
+    const fs::path kept = parent / fitting_name(name, suffix);
+    const int err = rename_no_replace(staging_, kept);
+    if (err == 0) {
+      staging_ = kept;
+      return "what was written is kept in " + kept.string();
+    }
+    if (err != EEXIST && err != ENOTEMPTY) break;
   }
   return fmt::format(
       "what was written is kept in {} (move it away: a later run there removes "
@@ -413,7 +440,7 @@ void OutputDir::commit_in_place() {
     }
     // --force: the old contents move aside first, so that a failure leaves either the old or
     // the new results (both inside the folder), never neither.
-    aside = final_ / staging_name("cadapt-old", ::getpid());
+    aside = final_ / fmt::format(".cadapt-old.tmp-{}", ::getpid());
     if (::mkdir(aside.c_str(), 0700) != 0) {
       throw OutputError(fmt::format("{}: cannot replace the old results: {}; {}", display_.string(),
                                     errno_text(errno), keep()));

@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 #include <yaml-cpp/yaml.h>
 
+#include "cadapt/io/output_dir.hpp"
 #include "cadapt/safety/supervisor.hpp"
 #include "cli_runner.hpp"
 
@@ -124,7 +125,7 @@ TEST_F(CliInput, AbsurdDerivedQuantitiesAreBadInputNamingTheKey) {
                        "simulation.substeps=10000", "--set", "simulation.duration=600"},
                       o, io_ / "sig.out", io_ / "sig.err");
   ASSERT_TRUE(test::eventually(
-      [&] { return fs::exists(dir_ / fmt::format(".sig.tmp-{}", pid) / "log.csv"); }));
+      [&] { return fs::exists(dir_ / staging_folder_name("sig", pid) / "log.csv"); }));
   ::kill(pid, SIGINT);
   EXPECT_EQ(test::wait_status(pid), 3) << read_text(io_ / "sig.err");
   const YAML::Node m = YAML::LoadFile((dir_ / "sig" / "metrics.json").string());

@@ -15,6 +15,7 @@
 #include <regex>
 
 #include "cadapt/config/config.hpp"
+#include "cadapt/io/output_dir.hpp"
 #include "cli_runner.hpp"
 
 namespace cadapt {
@@ -135,7 +136,7 @@ void expect_kept(const CliResult& r, const fs::path& folder, const std::string& 
   ASSERT_FALSE(kept.empty()) << "no " << name << ".incomplete-<pid> folder";
   EXPECT_TRUE(has(r.err, "kept in " + kept.string())) << r.err;
   for (const auto& e : fs::directory_iterator(folder)) {
-    EXPECT_NE(e.path().filename().string().rfind("." + name + ".tmp-", 0), 0u)
+    EXPECT_NE(e.path().filename().string().rfind(".cadapt", 0), 0u)
         << "staging folder left: " << e.path();
   }
 }
@@ -287,9 +288,8 @@ TEST_F(CliOutput, EveryFormOfOutFolderWorksOrIsRefusedUpFront) {
     const pid_t first = test::start_cli({"simulate", "--no-plots", "-q", "--out", busy.string(),
                                          "--set", "simulation.duration=600"},
                                         o, io_ / "first.out", io_ / "first.err");
-    const fs::path staging =
-        in_place ? busy / fmt::format(".cadapt.tmp-{}", first)
-                 : dir_ / fmt::format(".{}.tmp-{}", busy.filename().string(), first);
+    const fs::path staging = in_place ? busy / fmt::format(".cadapt.tmp-{}", first)
+                                      : dir_ / staging_folder_name(busy.filename().string(), first);
     ASSERT_TRUE(test::eventually([&] { return fs::exists(staging); })) << staging;
     const CliResult second = simulate(busy.string(), dir_);
     EXPECT_EQ(second.status, 2) << second.err;
@@ -312,10 +312,10 @@ TEST_F(CliOutput, DebrisOfKilledRunsIsRemovedAndNamed) {
     std::ofstream(dir_ / name / file) << "x";
     return dir_ / name;
   };
-  const fs::path debris = make(fmt::format(".res.tmp-{}", dead_pid()), "log.csv");
-  const fs::path foreign = make(fmt::format(".res.tmp-{}", dead_pid()), "notes.txt");
-  const fs::path alive = make(fmt::format(".res.tmp-{}", ::getpid()), "log.csv");
-  const fs::path other = make(fmt::format(".other.tmp-{}", dead_pid()), "log.csv");
+  const fs::path debris = make(staging_folder_name("res", dead_pid()), "log.csv");
+  const fs::path foreign = make(staging_folder_name("res", dead_pid()), "notes.txt");
+  const fs::path alive = make(staging_folder_name("res", ::getpid()), "log.csv");
+  const fs::path other = make(staging_folder_name("other", dead_pid()), "log.csv");
   const CliResult r =
       run({"simulate", "--no-plots", "-q", "--out", "res", "--set", "simulation.duration=0.3"});
   ASSERT_EQ(r.status, 0) << r.err;
@@ -333,7 +333,7 @@ TEST_F(CliOutput, DebrisOfKilledRunsIsRemovedAndNamed) {
   const pid_t killed = test::start_cli(
       {"simulate", "--no-plots", "-q", "--out", "res2", "--set", "simulation.duration=600"}, o,
       io_ / "k.out", io_ / "k.err");
-  const fs::path staging = dir_ / fmt::format(".res2.tmp-{}", killed);
+  const fs::path staging = dir_ / staging_folder_name("res2", killed);
   ASSERT_TRUE(test::eventually([&] { return fs::exists(staging / "log.csv"); }));
   ::kill(killed, SIGKILL);
   test::wait_status(killed);

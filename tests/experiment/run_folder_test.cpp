@@ -102,7 +102,7 @@ TEST_F(RunFolder, MissingGnuplotIsAResultNotAFailure) {
 }
 
 TEST_F(RunFolder, ProgressRunsToOneAndNoticesAreTold) {
-  const fs::path debris = dir_ / (".run.tmp-" + std::to_string(test::dead_pid()));
+  const fs::path debris = dir_ / staging_folder_name("run", test::dead_pid());
   fs::create_directory(debris);
   test::write_text(debris / "config.yaml", "");
   std::vector<double> progress;

@@ -43,7 +43,8 @@ TEST_F(OutputDirTest, ANewFolderAppearsOnlyAtCommit) {
   const fs::path out = dir_ / "run";
   OutputDir dir(out.string(), "paper", false);
   EXPECT_EQ(dir.staging().parent_path(), dir_);
-  EXPECT_EQ(dir.staging().filename().string(), ".run.tmp-" + std::to_string(::getpid()));
+  EXPECT_EQ(dir.staging().filename().string(), staging_folder_name("run", ::getpid()));
+  EXPECT_TRUE(dir.staging().filename().string().starts_with(".cadapt-"));
   write_text(dir.staging() / "metrics.json", "{}");
   EXPECT_FALSE(fs::exists(out));
   dir.commit();
@@ -173,8 +174,8 @@ TEST_F(OutputDirTest, DefaultFoldersAreNewEachTimeAndLinkedAsLatest) {
 // The staging folders of killed runs go (and are told to the NoticeFn); a live run's folder
 // and anything holding files cadapt does not write stay.
 TEST_F(OutputDirTest, OnlyTheDebrisOfKilledRunsIsRemoved) {
-  const fs::path debris = dir_ / (".run.tmp-" + std::to_string(test::dead_pid()));
-  const fs::path foreign = dir_ / (".run.tmp-" + std::to_string(test::dead_pid()));
+  const fs::path debris = dir_ / staging_folder_name("run", test::dead_pid());
+  const fs::path foreign = dir_ / staging_folder_name("run", test::dead_pid());
   fs::create_directory(debris);
   write_text(debris / "log.csv", "t\n");
   fs::create_directory(foreign);
@@ -195,7 +196,7 @@ TEST_F(OutputDirTest, OnlyTheDebrisOfKilledRunsIsRemoved) {
 
 TEST_F(OutputDirTest, ALiveRunsStagingFolderRefusesASecondRun) {
   const long live = ::getppid();
-  const fs::path staging = dir_ / (".run.tmp-" + std::to_string(live));
+  const fs::path staging = dir_ / staging_folder_name("run", live);
   fs::create_directory(staging);
   const int fd = ::open(staging.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   ASSERT_GE(fd, 0);
@@ -205,6 +206,59 @@ TEST_F(OutputDirTest, ALiveRunsStagingFolderRefusesASecondRun) {
                 std::to_string(live) + ") is writing this folder");
   ::close(fd);
   EXPECT_TRUE(fs::exists(staging));
+}
+
+// A name near NAME_MAX (255 bytes) stages under a short name, and a failed write keeps its files
+// under a visible name cut to fit; names sharing all but their last byte never collide.
+TEST_F(OutputDirTest, LongNamesStageAndKeepUnderNamesThatFit) {
+  const std::string a(250, 'a'), b = std::string(249, 'a') + "b";
+  OutputDir da((dir_ / a).string(), "paper", false);
+  OutputDir db((dir_ / b).string(), "paper", false);
+  EXPECT_NE(da.staging(), db.staging());
+  EXPECT_LT(da.staging().filename().string().size(), 48u) << da.staging();
+  const std::string pid = std::to_string(::getpid());
+  auto fail = [](OutputDir& d) {
+    try {
+      d.writing([&] {
+        write_text(d.staging() / "config.yaml", "a: 1\n");
+        throw OutputError("log.csv: write failed: File too large");
+      });
+    } catch (const OutputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string suffix = ".incomplete-" + pid;
+  const fs::path kept_a = dir_ / (std::string(255 - suffix.size(), 'a') + suffix);
+  EXPECT_TRUE(contains(fail(da), "what was written is kept in " + kept_a.string()));
+  EXPECT_EQ(read_text(kept_a / "config.yaml"), "a: 1\n");
+  // b cut to fit is a cut to fit too: the next free suffix.
+  const fs::path kept_b = dir_ / (std::string(255 - suffix.size() - 2, 'a') + suffix + "-2");
+  EXPECT_TRUE(contains(fail(db), "what was written is kept in " + kept_b.string()));
+  EXPECT_EQ(read_text(kept_b / "config.yaml"), "a: 1\n");
+  for (const auto& n : names(dir_)) EXPECT_NE(n[0], '.') << "a hidden folder left: " << n;
+}
+
+// identify and excite stage their files like simulate: a killed run's are removed too.
+TEST_F(OutputDirTest, TheDebrisOfKilledIdentifyAndExciteRunsIsRemoved) {
+  const test::ScopedCwd cwd(dir_);
+  const std::vector<std::pair<std::string, std::vector<const char*>>> commands{
+      {"identify",
+       {"identified.json", "identified.yaml", "report.md", "fit.csv", "estimates.csv",
+        "validation.csv", "figures"}},
+      {"excite", {"excitation.yaml", "report.md", "motion.csv", "figures"}}};
+  for (const auto& [command, files] : commands) {
+    const fs::path debris = fs::path("out") / command / staging_folder_name("", test::dead_pid());
+    fs::create_directories(debris / "figures");
+    for (const char* f : files) {
+      if (std::string(f) != "figures") write_text(debris / f, "x");
+    }
+    std::vector<std::string> notices;
+    OutputDir dir("", command, false, [&](const std::string& n) { notices.push_back(n); });
+    EXPECT_FALSE(fs::exists(debris)) << command;
+    ASSERT_EQ(notices.size(), 1u) << command;
+    EXPECT_TRUE(contains(notices[0], debris.string())) << notices[0];
+  }
 }
 
 }  // namespace

@@ -25,6 +25,12 @@ struct OutputFolderError : std::invalid_argument {
 /// staging folders of killed runs it removed. The command line prints it on stderr.
 using NoticeFn = std::function<void(const std::string& notice)>;
 
+/// The staging folder's name that the process `pid` uses beside a new folder named `name` (its
+/// last path component): ".cadapt-<16 hex digits of a hash of name>.tmp-<pid>"; for `name` empty,
+/// that of a default folder in out/<scenario>/ (".cadapt-default.tmp-<pid>"); inside an existing
+/// folder it is ".cadapt.tmp-<pid>". Short whatever `name` is, and unique per destination.
+std::string staging_folder_name(const std::string& name, long pid);
+
 /// A run's output folder. Everything about it is decided before the run starts: a folder that
 /// cannot be created or written is bad input (OutputFolderError) then, not at the end.
 class OutputDir {
