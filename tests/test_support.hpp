@@ -85,4 +85,28 @@ inline int run_and_signal(const std::string& command, const std::string& cwd, do
   return -1;
 }
 
+/// A stand-in `gnuplot` at `bin/gnuplot` (bin created) that runs `body`, a sh script: its
+/// first argument ($1) is the script cadapt asks it to run, its working folder the figures'.
+inline std::filesystem::path fake_gnuplot(const std::filesystem::path& bin,
+                                          const std::string& body) {
+  std::filesystem::create_directories(bin);
+  std::ofstream(bin / "gnuplot") << "#!/bin/sh\n" << body << "\n";
+  std::filesystem::permissions(bin / "gnuplot", std::filesystem::perms::owner_all);
+  return bin;
+}
+
+/// sh commands that run `action` for every file the script $1 asks for (its `set output
+/// '<name>'` lines), with the name in $f. Only sh's builtins: PATH may hold the stand-in alone.
+inline std::string for_each_figure(const std::string& action) {
+  return R"(while IFS= read -r line; do case "$line" in "set output '"*"'") )"
+         R"(f=${line#"set output '"}; f=${f%"'"}; )" +
+         action + ";; esac; done < \"$1\"";
+}
+
+/// The action for for_each_figure that draws the smallest complete figure: a PNG's signature
+/// and IEND chunk, or an SVG's closing tag.
+inline const std::string kDrawFigure =
+    R"(case "$f" in *.png) printf '\211PNG\r\n\032\n\000\000\000\000IEND\256B`\202' > "$f";; )"
+    R"(*) printf '<svg>\n</svg>\n' > "$f";; esac)";
+
 }  // namespace cadapt::test

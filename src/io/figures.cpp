@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <fstream>
 #include <vector>
 
 #include "cadapt/io/checked_write.hpp"
@@ -95,6 +98,64 @@ std::vector<Figure> paper_figures(const Metrics& m) {
 
 }  // namespace
 
+namespace {
+
+// The files `script` (in `fig_dir`) asks gnuplot for: the names of its `set output '<name>'`
+// lines (as every script of cadapt writes them).
+std::vector<std::string> requested_figures(const fs::path& fig_dir, const std::string& script) {
+  std::vector<std::string> files;
+  std::ifstream in(fig_dir / script);
+  const std::string prefix = "set output '";
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind(prefix, 0) != 0 || line.size() <= prefix.size() + 1 || line.back() != '\'') {
+      continue;
+    }
+    files.push_back(line.substr(prefix.size(), line.size() - prefix.size() - 1));
+  }
+  return files;
+}
+
+// The last `n` bytes of the file at `path` (fewer if it is shorter; empty if it cannot be read).
+std::string tail(const fs::path& path, std::size_t n) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) return "";
+  const std::streamoff size = in.tellg();
+  const std::streamoff from = std::max<std::streamoff>(0, size - static_cast<std::streamoff>(n));
+  in.seekg(from);
+  std::string s(static_cast<std::size_t>(size - from), '\0');
+  in.read(s.data(), static_cast<std::streamsize>(s.size()));
+  return in ? s : "";
+}
+
+// Whether gnuplot finished the figure at `path`: a file, not empty, and ending as its format
+// does (a PNG with its IEND chunk, an SVG with </svg>). gnuplot exits 0 when its writes fail
+// (a full disk), and the cut-off file is all that shows it.
+bool figure_complete(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec) || fs::file_size(path, ec) == 0 || ec) return false;
+  const std::string ext = path.extension().string();
+  if (ext == ".png") {
+    static const std::string iend("\0\0\0\0IEND\xAE\x42\x60\x82", 12);
+    return tail(path, iend.size()) == iend;
+  }
+  if (ext == ".svg") {
+    std::string end = tail(path, 64);
+    while (!end.empty() && std::isspace(static_cast<unsigned char>(end.back()))) end.pop_back();
+    return end.size() >= 6 && end.compare(end.size() - 6, 6, "</svg>") == 0;
+  }
+  return true;  // another format: not empty is what can be told
+}
+
+// "a.png, b.svg" for at most 6 names, then "and N more".
+std::string name_list(const std::vector<std::string>& names) {
+  std::string s;
+  for (std::size_t i = 0; i < names.size() && i < 6; ++i) s += (i ? ", " : "") + names[i];
+  if (names.size() > 6) s += fmt::format(" and {} more", names.size() - 6);
+  return s;
+}
+
+}  // namespace
+
 FiguresResult run_gnuplot(const fs::path& fig_dir, const std::string& script) {
   const std::string redo = "cd figures && gnuplot " + script + " in the results folder";
   if (find_program("gnuplot").empty()) {
@@ -104,7 +165,21 @@ FiguresResult run_gnuplot(const fs::path& fig_dir, const std::string& script) {
                 redo + ")"};
   }
   const ProgramResult r = run_program({"gnuplot", script}, fig_dir);
-  if (r.ok()) return {};
+  std::vector<std::string> incomplete;
+  for (const auto& f : requested_figures(fig_dir, script)) {
+    if (!figure_complete(fig_dir / f)) incomplete.push_back(f);
+  }
+  if (r.ok() && incomplete.empty()) return {};
+  const std::string which = fmt::format("{} of the figures missing or incomplete: {}",
+                                        incomplete.size(), name_list(incomplete));
+  if (r.ok()) {
+    // gnuplot said nothing, but its files are short: its writes failed (a full disk, a
+    // file-size limit) — a failed write like any other.
+    throw OutputError(fmt::format(
+        "{}: {} after gnuplot ended without an error (the disk is full or failing, or a "
+        "file-size limit was reached)",
+        fig_dir.string(), which));
+  }
   std::string where;
   try {
     write_text_file(fig_dir / "gnuplot.log", r.output + "\n" + r.error + "\n");
@@ -112,8 +187,8 @@ FiguresResult run_gnuplot(const fs::path& fig_dir, const std::string& script) {
   } catch (const OutputError&) {
     where = r.output.empty() ? "" : "; it said: " + r.output.substr(0, r.output.find('\n'));
   }
-  return {false,
-          fmt::format("gnuplot failed: {}{} (figures incomplete; {})", r.error, where, redo)};
+  return {false, fmt::format("gnuplot failed: {}{} (figures incomplete{}; {})", r.error, where,
+                             incomplete.empty() ? "" : ": " + which, redo)};
 }
 
 namespace {

@@ -1,5 +1,6 @@
 // The run's figures: the gnuplot script and how gnuplot is run (a stand-in gnuplot on PATH sees
-// its arguments and folder), and every way it can go wrong as a result, not an exception.
+// its arguments and folder), every way gnuplot can fail as a result, not an exception, and
+// figures it left empty or cut short while saying nothing as a failed write.
 
 #include "cadapt/io/figures.hpp"
 
@@ -20,13 +21,16 @@ namespace fs = std::filesystem;
 
 class Figures : public test::TempDirTest {
  protected:
-  // A `gnuplot` in `bin/` that runs `body` (a sh script), and PATH = bin/ only.
-  fs::path fake_gnuplot(const std::string& body) {
-    const fs::path bin = dir_ / "bin";
-    fs::create_directories(bin);
-    test::write_text(bin / "gnuplot", "#!/bin/sh\n" + body + "\n");
-    ::chmod((bin / "gnuplot").c_str(), 0755);
-    return bin;
+  // A `gnuplot` in `bin/` that runs `body` (a sh script), for PATH = bin/ only.
+  fs::path fake_gnuplot(const std::string& body) { return test::fake_gnuplot(dir_ / "bin", body); }
+  // The message of the OutputError render_run_figures throws (empty if none).
+  std::string output_error(const Metrics& m) {
+    try {
+      render_run_figures(dir_, m);
+    } catch (const OutputError& e) {
+      return e.what();
+    }
+    return "";
   }
   int count(const std::string& text, const std::string& what) {
     int n = 0;
@@ -38,7 +42,8 @@ class Figures : public test::TempDirTest {
 };
 
 TEST_F(Figures, TheScriptDrawsFigures4To15FromTheLogAsPngAndSvg) {
-  const fs::path bin = fake_gnuplot("printf '%s\\n' \"$(pwd)\" \"$@\" > called.txt");
+  const fs::path bin = fake_gnuplot("printf '%s\\n' \"$(pwd)\" \"$@\" > called.txt; " +
+                                    test::for_each_figure(test::kDrawFigure));
   const test::ScopedPath path(bin.string());
   Metrics m;
   m.theta_true = {0.85, 0.18, 0.0358, 2.379};
@@ -79,17 +84,76 @@ TEST_F(Figures, AFailingGnuplotLeavesItsOutputInGnuplotLog) {
   EXPECT_FALSE(r.ok);
   EXPECT_EQ(r.message,
             "gnuplot failed: gnuplot exited with status 3; its output is in "
-            "figures/gnuplot.log (figures incomplete; cd figures && gnuplot figures.gp "
-            "in the results folder)");
+            "figures/gnuplot.log (figures incomplete: 24 of the figures missing or incomplete: "
+            "fig04_position_q1.png, fig05_position_q2.png, fig06_error_q1.png, "
+            "fig07_error_q2.png, fig08_torque_tau1.png, fig09_torque_tau2.png and 18 more; cd "
+            "figures && gnuplot figures.gp in the results folder)");
   EXPECT_TRUE(contains(read_text(dir_ / "figures" / "gnuplot.log"), "line 3: undefined variable"));
 }
 
 TEST_F(Figures, ASuccessfulRenderRemovesAnOldGnuplotLog) {
   fs::create_directories(dir_ / "figures");
   test::write_text(dir_ / "figures" / "gnuplot.log", "an old failure");
-  const test::ScopedPath path(fake_gnuplot("exit 0").string());
+  const test::ScopedPath path(fake_gnuplot(test::for_each_figure(test::kDrawFigure)).string());
   EXPECT_TRUE(render_run_figures(dir_, Metrics{}).ok);
   EXPECT_FALSE(fs::exists(dir_ / "figures" / "gnuplot.log"));
+}
+
+// gnuplot exits 0 when its writes fail (a full disk): the files it was asked for tell.
+TEST_F(Figures, FiguresLeftEmptyOrCutShortAreAFailedWrite) {
+  {
+    const test::ScopedPath path(fake_gnuplot(test::for_each_figure(": > \"$f\"")).string());
+    EXPECT_EQ(output_error(Metrics{}),
+              (dir_ / "figures").string() +
+                  ": 24 of the figures missing or incomplete: fig04_position_q1.png, "
+                  "fig05_position_q2.png, fig06_error_q1.png, fig07_error_q2.png, "
+                  "fig08_torque_tau1.png, fig09_torque_tau2.png and 18 more after gnuplot ended "
+                  "without an error (the disk is full or failing, or a file-size limit was "
+                  "reached)");
+  }
+  fs::remove_all(dir_ / "figures");
+  {
+    // Cut short: a PNG without its IEND chunk, an SVG without </svg>.
+    const test::ScopedPath path(
+        fake_gnuplot(
+            test::for_each_figure(R"(case "$f" in fig04*.png) printf '\211PNG\r\n' > "$f";; )"
+                                  R"(fig15*.svg) printf '<svg>\n<path d=' > "$f";; )"
+                                  R"(*) )" +
+                                  test::kDrawFigure + ";; esac"))
+            .string());
+    const std::string e = output_error(Metrics{});
+    EXPECT_TRUE(contains(e,
+                         ": 2 of the figures missing or incomplete: fig04_position_q1.png, "
+                         "fig15_viscous.svg after gnuplot"))
+        << e;
+  }
+  fs::remove_all(dir_ / "figures");
+  {
+    // One missing, the others complete.
+    const test::ScopedPath path(
+        fake_gnuplot(test::for_each_figure("[ \"$f\" = fig10_theta1.svg ] || { " +
+                                           test::kDrawFigure + "; }"))
+            .string());
+    EXPECT_TRUE(contains(output_error(Metrics{}),
+                         ": 1 of the figures missing or incomplete: fig10_theta1.svg after"));
+  }
+}
+
+// A gnuplot that stops (a script error, Ctrl-C: gnuplot then exits 1) is a result that names
+// the figures it did not make.
+TEST_F(Figures, AnInterruptedGnuplotNamesTheFiguresItDidNotMake) {
+  const test::ScopedPath path(fake_gnuplot("n=0; " +
+                                           test::for_each_figure("n=$((n+1)); [ $n -gt 22 ] || { " +
+                                                                 test::kDrawFigure + "; }") +
+                                           "; exit 1")
+                                  .string());
+  const FiguresResult r = render_run_figures(dir_, Metrics{});
+  EXPECT_FALSE(r.ok);
+  EXPECT_TRUE(contains(r.message, "gnuplot exited with status 1"));
+  EXPECT_TRUE(contains(r.message,
+                       "2 of the figures missing or incomplete: fig14_coulomb.svg, "
+                       "fig15_viscous.svg; cd figures"))
+      << r.message;
 }
 
 TEST_F(Figures, AScriptThatCannotBeWrittenIsAnOutputError) {

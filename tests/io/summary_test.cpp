@@ -108,10 +108,7 @@ TEST(Summary, OneMarkdownTablePerFrictionTruth) {
 class Overlays : public test::TempDirTest {};
 
 TEST_F(Overlays, OnlyRunsWithResultsAreDrawn) {
-  const fs::path bin = dir_ / "bin";
-  fs::create_directories(bin);
-  test::write_text(bin / "gnuplot", "#!/bin/sh\nexit 0\n");
-  ::chmod((bin / "gnuplot").c_str(), 0755);
+  const fs::path bin = test::fake_gnuplot(dir_ / "bin", test::for_each_figure(test::kDrawFigure));
   const test::ScopedPath path(bin.string());
   std::vector<ComparedRun> runs = {completed("paper", "composite"),
                                    completed("paper", "slotine_li"),

@@ -11,9 +11,10 @@
 namespace cadapt {
 
 /// What became of rendering figures: they are optional, so a missing or failing gnuplot is a
-/// result (with what to do about it), not an exception.
+/// result (with what to do about it), not an exception; a figure gnuplot did not finish
+/// although it reported success is a failed write (OutputError, see run_gnuplot).
 struct FiguresResult {
-  bool ok = true;       ///< False if gnuplot is missing or failed.
+  bool ok = true;       ///< False if gnuplot is missing or failed (also: was interrupted).
   std::string message;  ///< Why, and how to render them later (empty if ok).
 };
 
@@ -29,12 +30,18 @@ enum class FigureLayout {
 /// report when `metrics.pe_min_eig` is finite). kJoints first writes thinned copies of the log's
 /// series into `<dir>/figures/data/` (the script reads those). When gnuplot is missing or fails
 /// the script is still written, so that the figures can be made later. Throws OutputError if the
-/// script (or data) cannot be written or, with kJoints, the log cannot be read.
+/// script (or data) cannot be written, if gnuplot left a figure missing or cut short without
+/// an error (run_gnuplot) or, with kJoints, the log cannot be read.
 FiguresResult render_run_figures(const std::filesystem::path& dir, const Metrics& metrics,
                                  FigureLayout layout = FigureLayout::kPaper);
 
-/// Runs `gnuplot <script>` in `fig_dir` (no shell: any folder name works). If gnuplot is missing
-/// or fails, says so; its output is then left in `fig_dir`/gnuplot.log.
+/// Runs `gnuplot <script>` in `fig_dir` (no shell: any folder name works), then checks every
+/// file the script's `set output '<name>'` lines ask for: present, not empty, and complete (a
+/// PNG ends with its IEND chunk, an SVG with </svg>). If gnuplot is missing or fails (a script
+/// error, a signal such as Ctrl-C), says so and names the figures missing; its output is then
+/// left in `fig_dir`/gnuplot.log. If gnuplot ended without an error but a figure is missing or
+/// cut short (gnuplot exits 0 when its writes fail, e.g. on a full disk), throws OutputError
+/// naming them.
 FiguresResult run_gnuplot(const std::filesystem::path& fig_dir, const std::string& script);
 
 }  // namespace cadapt
