@@ -39,7 +39,12 @@ struct CliResult {
 struct CliOptions {
   fs::path cwd;              ///< working folder
   long file_size_limit = 0;  ///< > 0: RLIMIT_FSIZE [bytes], SIGXFSZ ignored (writes fail, EFBIG)
-  std::string stdout_path;   ///< where stdout goes (default: a file read back into out)
+  /// With file_size_limit: SIGXFSZ left at its default (which ends a process that does not
+  /// ignore it itself), as a shell's `ulimit -f` leaves it.
+  bool sigxfsz_default = false;
+  std::string stdout_path;  ///< where stdout goes (default: a file read back into out)
+  int stdout_fd = -1;       ///< >= 0: stdout is this descriptor instead (e.g. a pipe's end)
+  std::string path;         ///< not empty: PATH of the process (e.g. a stand-in gnuplot)
 };
 
 /// Starts `cadapt args...` in the background (stdout and stderr to the given files).
@@ -50,6 +55,14 @@ inline pid_t start_cli(const std::vector<std::string>& args, const CliOptions& o
   std::vector<char*> cargv;
   for (auto& a : argv) cargv.push_back(a.data());
   cargv.push_back(nullptr);
+  std::vector<std::string> env;  // this process's, PATH replaced if asked
+  for (char** e = environ; *e != nullptr; ++e) {
+    if (o.path.empty() || std::string(*e).rfind("PATH=", 0) != 0) env.emplace_back(*e);
+  }
+  if (!o.path.empty()) env.push_back("PATH=" + o.path);
+  std::vector<char*> cenv;
+  for (auto& e : env) cenv.push_back(e.data());
+  cenv.push_back(nullptr);
   const pid_t pid = ::fork();
   if (pid == 0) {
     const int in = ::open("/dev/null", O_RDONLY);
@@ -57,15 +70,16 @@ inline pid_t start_cli(const std::vector<std::string>& args, const CliOptions& o
     const int fe = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (in < 0 || fo < 0 || fe < 0 || ::chdir(o.cwd.c_str()) != 0) ::_exit(126);
     ::dup2(in, STDIN_FILENO);
-    ::dup2(fo, STDOUT_FILENO);
+    ::dup2(o.stdout_fd >= 0 ? o.stdout_fd : fo, STDOUT_FILENO);
     ::dup2(fe, STDERR_FILENO);
     if (o.file_size_limit > 0) {
-      ::signal(SIGXFSZ, SIG_IGN);  // ignored signals stay ignored across exec
+      // Ignored signals stay ignored across exec.
+      if (!o.sigxfsz_default) ::signal(SIGXFSZ, SIG_IGN);
       const rlimit lim{static_cast<rlim_t>(o.file_size_limit),
                        static_cast<rlim_t>(o.file_size_limit)};
       ::setrlimit(RLIMIT_FSIZE, &lim);
     }
-    ::execv(cargv[0], cargv.data());
+    ::execve(cargv[0], cargv.data(), cenv.data());
     ::_exit(127);
   }
   return pid;

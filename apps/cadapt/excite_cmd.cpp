@@ -11,6 +11,7 @@
 #include "cadapt/experiment/excitation.hpp"
 #include "cadapt/io/output_dir.hpp"
 #include "cli.hpp"
+#include "signals.hpp"
 
 namespace fs = std::filesystem;
 
@@ -34,6 +35,9 @@ int cmd_excite(const ExciteArgs& a) {
         ">= 1");
   }
   const Config cfg = load_config(a.config, a.sets);
+  // Ctrl-C ends the optimization (StopRequested: nothing written, exit 3) or, once the files
+  // are being written, the figures (results kept, exit 3).
+  const StopOnSignals stop_on_signals;
   const Robot robot = make_robot(cfg);
   if (!a.max_acceleration.empty() &&
       static_cast<Eigen::Index>(a.max_acceleration.size()) != cfg.trajectory.b.size()) {
@@ -46,6 +50,7 @@ int cmd_excite(const ExciteArgs& a) {
   s.speed_fraction = a.speed_fraction;
   s.sample_time = a.sample_time;
   s.max_evaluations = a.evaluations;
+  s.stop_request = StopOnSignals::flag();
   const Excitation e = excite_configured(cfg, robot, s);
   const ExciteResult& r = e.result;
   OutputDir dir(a.out, "excite", a.force, print_notice);
@@ -66,7 +71,7 @@ int cmd_excite(const ExciteArgs& a) {
         "search started from it scaled into them (report.md)\n");
   }
   if (!f.ok) fmt::print(stderr, "warning: {}\n", f.message);
-  return kExitOk;
+  return status_after_writing(dir.final_path());
 }
 
 }  // namespace

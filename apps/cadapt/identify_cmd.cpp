@@ -11,6 +11,7 @@
 #include "cadapt/experiment/identification.hpp"
 #include "cadapt/io/output_dir.hpp"
 #include "cli.hpp"
+#include "signals.hpp"
 
 namespace fs = std::filesystem;
 
@@ -82,7 +83,11 @@ void print_result(const IdentificationReport& r, const fs::path& folder, const F
 }
 
 int cmd_identify(const IdentifyArgs& a) {
+  // Ctrl-C ends the identification (StopRequested: nothing written, exit 3) or, once the
+  // files are being written, the figures (results kept, exit 3).
+  const StopOnSignals stop_on_signals;
   IdentifySettings settings;
+  settings.stop_request = StopOnSignals::flag();
   settings.signals = parse_signals(a.signals);
   if (a.velocity != "central" && a.velocity != "log") {
     throw UsageError(fmt::format("--velocity '{}': expected central or log", a.velocity));
@@ -111,7 +116,7 @@ int cmd_identify(const IdentifyArgs& a) {
   for (const auto& w : r.result.warnings) fmt::print(stderr, "warning: {}\n", w);
   if (!a.quiet) print_result(r, dir.final_path(), f, a.no_plots);
   if (!f.ok) fmt::print(stderr, "warning: {}\n", f.message);
-  return kExitOk;
+  return status_after_writing(dir.final_path());
 }
 
 }  // namespace

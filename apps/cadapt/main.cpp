@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <vector>
@@ -15,6 +16,7 @@
 #include "cadapt/config/config.hpp"
 #include "cadapt/io/output_dir.hpp"
 #include "cadapt/sim/mujoco_plant.hpp"
+#include "cadapt/stop.hpp"
 #include "cli.hpp"
 
 using namespace cadapt;
@@ -44,15 +46,34 @@ void describe(CLI::App& app) {
   app.require_subcommand(1);
 }
 
+// `--out ""` (or `--out=`) is a slip, not a request for the default folder (which is what an
+// empty folder name means to the library): every subcommand with --out refuses it.
+void check_out_given_empty(const CLI::App& command) {
+  const CLI::Option* out = command.get_option_no_throw("--out");
+  if (out == nullptr || out->count() == 0) return;
+  for (const auto& value : out->results()) {
+    if (value.empty()) {
+      throw UsageError(
+          "--out: an empty folder name; name a folder, or leave --out out for a new folder in "
+          "out/");
+    }
+  }
+}
+
 // Runs the selected subcommand; the library's errors become a message and an exit status.
 int dispatch(const std::vector<Subcommand>& commands) {
   try {
     for (const auto& c : commands) {
-      if (*c.command) return c.run();
+      if (!*c.command) continue;
+      check_out_given_empty(*c.command);
+      return c.run();
     }
   } catch (const OutputError& e) {
     fmt::print(stderr, "cadapt: error: {}\n", e.what());
     return kExitOutput;
+  } catch (const StopRequested& e) {  // a signal during identify's or excite's computation
+    fmt::print(stderr, "cadapt: {} (SIGINT/SIGTERM); nothing was written\n", e.what());
+    return kExitStopped;
   } catch (const ConfigError& e) {
     fmt::print(stderr, "cadapt: error: {}\n", e.what());
     return kExitBadInput;
@@ -91,7 +112,20 @@ int run_cli(int argc, char** argv) {
 
 }  // namespace
 
+// A write that fails is reported by the write (checked_write.hpp, the check of stdout below),
+// with exit status 4: not by the signals that would end the process first, without a word —
+// SIGPIPE (stdout into a pipe whose reader has gone, `cadapt config | true`) and SIGXFSZ (a
+// file-size limit, `ulimit -f`). Ignored, the write fails with EPIPE or EFBIG instead. Programs
+// this one starts (gnuplot) inherit SIGXFSZ ignored, so that they too see EFBIG and leave a
+// short file (the figures' check names it) instead of dying; SIGPIPE is set back for them
+// (process.cpp).
+void report_failed_writes_instead_of_dying() {
+  std::signal(SIGPIPE, SIG_IGN);
+  std::signal(SIGXFSZ, SIG_IGN);
+}
+
 int main(int argc, char** argv) {
+  report_failed_writes_instead_of_dying();
   const int status = run_cli(argc, argv);
   // What went to stdout (model, config, bench, summaries) was written too: a full disk behind
   // `>` is an output failure, not a silent success.

@@ -1,6 +1,11 @@
 #include "signals.hpp"
 
+#include <fmt/format.h>
+
 #include <csignal>
+#include <cstdio>
+
+#include "cli.hpp"
 
 namespace cadapt::app {
 namespace {
@@ -20,5 +25,14 @@ StopOnSignals::~StopOnSignals() {
 }
 
 const std::atomic<bool>* StopOnSignals::flag() { return &g_stop_requested; }
+
+int status_after_writing(const std::filesystem::path& folder) {
+  if (!g_stop_requested.load()) return kExitOk;
+  fmt::print(stderr,
+             "cadapt: stopped by a signal while the results were written (the figures may be "
+             "incomplete; everything else is complete in {})\n",
+             folder.string());
+  return kExitStopped;
+}
 
 }  // namespace cadapt::app

@@ -114,7 +114,7 @@ int cmd_simulate(const SimulateArgs& a) {
                run.metrics.stop_time, run.metrics.stop_reason);
     return kExitStopped;  // every trip of the supervisor ends here, whatever time was left
   }
-  return kExitOk;
+  return status_after_writing(run.folder);
 }
 
 }  // namespace

@@ -108,6 +108,7 @@ Excitation excite_configured(const Config& cfg, const Robot& robot, const Excite
   e.options.sample_time = s.sample_time;
   e.options.tanh_slope = cfg.controller.tanh_slope;
   e.options.max_evaluations = s.max_evaluations;
+  e.options.stop_request = s.stop_request;
   const SmoothMultisineParameters start = configured_multisine(cfg);
   e.limits = limits_of(cfg, s, trajectory_bounds(start));
   e.result = excite(*robot.controller, start, e.limits, e.options);

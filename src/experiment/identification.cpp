@@ -56,6 +56,7 @@ IdentificationReport identify_configured(const Config& cfg, const Robot& robot, 
   r.options.tanh_slope = cfg.controller.tanh_slope;
   r.options.asymmetric_coulomb = settings.asymmetric;
   r.options.settle = settings.settle;
+  r.options.stop_request = settings.stop_request;
   r.model = model.name();
   r.log_file = log_file;
   r.signals = fmt::format("{}, {}, tau", log.position_prefix, log.velocity_prefix);

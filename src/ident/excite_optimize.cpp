@@ -83,6 +83,7 @@ struct Problem {
   SmoothMultisineParameters base;
   const ExcitationLimits& limits;
   ExciteOptions options;
+  nlopt_opt opt = nullptr;
   int evaluations = 0;
 
   SmoothMultisineParameters at(const double* x) const {
@@ -102,6 +103,10 @@ struct Problem {
 
 double objective(unsigned, const double* x, double*, void* data) {
   auto& pr = *static_cast<Problem*>(data);
+  if (stop_requested(pr.options.stop_request)) {  // no exception through NLopt's C code
+    nlopt_force_stop(pr.opt);
+    return 1e3;
+  }
   ++pr.evaluations;
   const double c = excitation_condition_number(
       pr.model, SmoothMultisineTrajectory(pr.feasible_at(x)), pr.options);
@@ -157,7 +162,7 @@ ExciteResult excite(const RobotModel& model, const SmoothMultisineParameters& in
       "cadapt excite needs NLopt, and this cadapt was built without it: install libnlopt-dev "
       "(scripts/install-deps.sh) and rebuild");
 #else
-  Problem pr{model, r.initial, limits, options, 0};
+  Problem pr{model, r.initial, limits, options, nullptr, 0};
   const auto dim = static_cast<unsigned>(6 * n);
   std::vector<double> x(dim), lo(dim), hi(dim), step(dim, 0.1);
   Eigen::Map<Mat>(x.data(), n, 3) = r.initial.harmonic_amplitude;
@@ -181,6 +186,7 @@ ExciteResult excite(const RobotModel& model, const SmoothMultisineParameters& in
   // derivative-free method for bound constraints (Rowan's subplex) searches amplitudes and phases.
   nlopt_opt opt = nlopt_create(NLOPT_LN_SBPLX, dim);
   if (!opt) throw std::runtime_error("excite: NLopt could not create the optimizer");
+  pr.opt = opt;
   nlopt_set_lower_bounds(opt, lo.data());
   nlopt_set_upper_bounds(opt, hi.data());
   nlopt_set_min_objective(opt, objective, &pr);
@@ -190,6 +196,7 @@ ExciteResult excite(const RobotModel& model, const SmoothMultisineParameters& in
   double f = 0.0;
   const nlopt_result res = nlopt_optimize(opt, x.data(), &f);
   nlopt_destroy(opt);
+  throw_if_stop_requested(options.stop_request, "the excitation's optimization");
   r.evaluations = pr.evaluations;
   r.stop_reason = reason(res);
   r.optimized = pr.feasible_at(x.data());

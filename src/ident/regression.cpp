@@ -32,7 +32,8 @@ RegressionStream::RegressionStream(const LogData& log, const RobotModel& model,
       layout_{model.num_joints(), model.num_parameters(), options.asymmetric_coulomb},
       // The controller's filter, with the log's own spacing (docs/theory.md §4, §6.4).
       filter_(layout_.n, layout_.p, options.lambda_f, options.tanh_slope, log.sample_time),
-      first_(settle_samples(options, log.sample_time)) {
+      first_(settle_samples(options, log.sample_time)),
+      stop_request_(options.stop_request) {
   if (options.asymmetric_coulomb) {
     positive_ = std::make_unique<SwappingFilter>(layout_.n, layout_.p, options.lambda_f,
                                                  options.tanh_slope, log.sample_time);
@@ -43,6 +44,8 @@ RegressionStream::RegressionStream(const LogData& log, const RobotModel& model,
 }
 
 void RegressionStream::step(long k) {
+  // Every pass over a log steps this stream: here a stop request ends any of them.
+  if (k % 1024 == 0) throw_if_stop_requested(stop_request_, "identification");
   const int n = layout_.n, p = layout_.p;
   const auto q = log_.q.col(k);
   const auto dq = log_.dq.col(k);

@@ -51,6 +51,7 @@ class RegressionStream {
   SwappingFilter filter_;
   std::unique_ptr<SwappingFilter> positive_;  // fed max(q̇, 0): W_C+ (asymmetric only)
   long first_ = 0;
+  const std::atomic<bool>* stop_request_ = nullptr;  // IdentifyOptions::stop_request
   Mat Yp_, Yh_, A_;
   Vec x_pos_, zero_;
 };

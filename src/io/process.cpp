@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
 
@@ -36,6 +37,12 @@ struct ChildFailure {
                         int report) {
   // Only async-signal-safe calls here: the parent may have other threads.
   ChildFailure f{1, 0};
+  // The command line ignores SIGPIPE (a failed write to stdout is reported, not fatal); the
+  // program gets the usual default. (An ignored SIGXFSZ stays ignored: its writes past a
+  // file-size limit fail instead of killing it, and run_gnuplot checks what it wrote.)
+  struct sigaction dfl {};
+  dfl.sa_handler = SIG_DFL;
+  ::sigaction(SIGPIPE, &dfl, nullptr);
   if (::chdir(cwd) == 0) {
     if (::dup2(devnull, STDIN_FILENO) >= 0 && ::dup2(out, STDOUT_FILENO) >= 0 &&
         ::dup2(out, STDERR_FILENO) >= 0) {

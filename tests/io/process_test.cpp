@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <sstream>
 
 #include "io_support.hpp"
@@ -58,6 +59,22 @@ TEST_F(Process, NoDescriptorOfTheCallerReachesTheProgram) {
   for (std::string line; std::getline(in, line);) fds.push_back(line);
   // stdin, stdout, stderr and the descriptor ls opens to list the folder; never 77.
   EXPECT_EQ(fds, (std::vector<std::string>{"0", "1", "2", "3"})) << r.output;
+}
+
+// The command line ignores SIGPIPE (to report a failed stdout write) and SIGXFSZ (to report a
+// file-size limit): the program gets SIGPIPE's default back, SIGXFSZ stays ignored (its writes
+// past a limit fail and the caller checks them).
+TEST_F(Process, TheProgramGetsSigpipesDefaultAndKeepsSigxfszIgnored) {
+  const auto old_pipe = std::signal(SIGPIPE, SIG_IGN);
+  const auto old_xfsz = std::signal(SIGXFSZ, SIG_IGN);
+  const ProgramResult r = run_program({"grep", "^SigIgn:", "/proc/self/status"}, dir_);
+  std::signal(SIGPIPE, old_pipe);
+  std::signal(SIGXFSZ, old_xfsz);
+  ASSERT_TRUE(r.ok()) << r.error;
+  const unsigned long long ignored =
+      std::stoull(r.output.substr(r.output.find(':') + 1), nullptr, 16);
+  EXPECT_FALSE((ignored >> (SIGPIPE - 1)) & 1ULL) << r.output;
+  EXPECT_TRUE((ignored >> (SIGXFSZ - 1)) & 1ULL) << r.output;
 }
 
 TEST_F(Process, FailuresSayWhy) {

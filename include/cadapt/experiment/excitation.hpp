@@ -4,6 +4,7 @@
 /// configured trajectory as a multisine, the limits from the safety keys, the optimization and
 /// the files — what the command line and the Python module both call.
 
+#include <atomic>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -25,6 +26,8 @@ struct ExciteSettings {
   double speed_fraction = 0.8;
   double sample_time = 0.01;   ///< Spacing of the samples stacked [s].
   int max_evaluations = 2000;  ///< The optimizer's budget.
+  /// Set (e.g. from a SIGINT handler): the optimization ends with StopRequested.
+  const std::atomic<bool>* stop_request = nullptr;
 };
 
 /// What `cadapt excite` found for a configuration.

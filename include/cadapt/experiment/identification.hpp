@@ -5,6 +5,7 @@
 /// report assembled — what the command line and the Python module both call, so that they agree
 /// by construction.
 
+#include <atomic>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -25,6 +26,9 @@ struct IdentifySettings {
   bool asymmetric = false;         ///< --asymmetric.
   bool feasible = false;           ///< --feasible (needs NLopt, else std::runtime_error).
   double settle = -1.0;            ///< --settle [s] (< 0: 5/λ_f).
+  /// Set (e.g. from a SIGINT handler): the identification ends with StopRequested (the
+  /// feasible fit, if asked for, after its optimization).
+  const std::atomic<bool>* stop_request = nullptr;
 };
 
 /// The configuration a log is identified with when none is given: the `config.yaml` next to

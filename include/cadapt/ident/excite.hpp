@@ -6,10 +6,12 @@
 /// position, velocity and acceleration limits. Solved with NLopt (subplex) when cadapt was built
 /// with it (`excite_available()`).
 
+#include <atomic>
 #include <string>
 
 #include "cadapt/control/trajectory.hpp"
 #include "cadapt/model/robot_model.hpp"
+#include "cadapt/stop.hpp"
 
 namespace cadapt {
 
@@ -27,6 +29,9 @@ struct ExciteOptions {
   double sample_time = 0.01;   ///< Spacing of the samples stacked [s].
   double tanh_slope = 100.0;   ///< k of the Coulomb column tanh(k q̇) [s/rad].
   int max_evaluations = 2000;  ///< Of the objective.
+  /// Set (e.g. from a SIGINT handler): excite() throws StopRequested at the next evaluation.
+  /// nullptr: never.
+  const std::atomic<bool>* stop_request = nullptr;
 };
 
 /// The extremes of a trajectory over [0, duration] at the samples (n each): the same four

@@ -12,11 +12,13 @@
 /// a second log (validation); `feasible_fit` (feasible.hpp) for physically consistent values.
 /// None of it is real-time code.
 
+#include <atomic>
 #include <string>
 #include <vector>
 
 #include "cadapt/ident/log_data.hpp"
 #include "cadapt/model/robot_model.hpp"
+#include "cadapt/stop.hpp"
 
 namespace cadapt {
 
@@ -37,6 +39,9 @@ struct IdentifyOptions {
   /// Contiguous batches for the standard deviations (batch means: the residuals of a filtered
   /// regression are correlated over many samples, docs/identification.md). ≥ 2.
   int batches = 30;
+  /// Set (e.g. from a SIGINT handler): identify() and predict() throw StopRequested within
+  /// 1024 samples. nullptr: never.
+  const std::atomic<bool>* stop_request = nullptr;
 };
 
 /// One identified quantity.
