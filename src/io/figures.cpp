@@ -96,10 +96,6 @@ std::vector<Figure> paper_figures(const Metrics& m) {
   return f;
 }
 
-}  // namespace
-
-namespace {
-
 // The files `script` (in `fig_dir`) asks gnuplot for: the names of its `set output '<name>'`
 // lines (as every script of cadapt writes them).
 std::vector<std::string> requested_figures(const fs::path& fig_dir, const std::string& script) {

@@ -209,10 +209,10 @@ TEST_F(CliResults, ExciteStopsOnSigintAndSigterm) {
 TEST_F(CliResults, IdentifyStopsOnSigintAndSigterm) {
   for (const int sig : {SIGINT, SIGTERM}) {
     // The signal goes as soon as identify has its handler; if the identification still beat it
-    // (a machine that is fast just then), again with a log ten times as long (bounded).
+    // (a machine that is fast just then), once more with a log ten times as long.
     int status = 0;
     std::string err;
-    for (double seconds = 10.0; seconds <= 1000.0 && status == 0; seconds *= 10.0) {
+    for (double seconds = 10.0; seconds <= 100.0 && status == 0; seconds *= 10.0) {
       const fs::path log = make_log(fmt::format("L{}", seconds), seconds);
       CliOptions o;
       o.cwd = dir_;
