@@ -137,7 +137,7 @@ CompareResult compare(const CompareOptions& opt) {
     }
     if (opt.figures) {
       const FiguresResult f =
-          render_overlay_figures(stage, res.runs, res.frictions, joints, layout);
+          render_overlay_figures(stage, res.runs, res.frictions, joints, layout, stop);
       res.figures_ok = f.ok;
       res.figures_message = f.message;
     }

@@ -64,7 +64,7 @@ std::string motion_csv(const ExciteResult& r, double duration, double dt) {
   return s;
 }
 
-FiguresResult motion_figures(const fs::path& dir, int n) {
+FiguresResult motion_figures(const fs::path& dir, int n, const std::atomic<bool>* stop_request) {
   const fs::path fig = dir / "figures";
   create_folder(fig);
   std::string gp =
@@ -84,7 +84,7 @@ FiguresResult motion_figures(const fs::path& dir, int n) {
     }
   }
   write_text_file(fig / "figures.gp", gp);
-  return run_gnuplot(fig, "figures.gp");
+  return run_gnuplot(fig, "figures.gp", stop_request);
 }
 
 }  // namespace
@@ -161,7 +161,9 @@ FiguresResult write_excitation(const fs::path& dir, const Excitation& e, bool fi
   write_text_file(dir / "excitation.yaml", excitation_yaml(e.result));
   write_text_file(dir / "report.md", excitation_markdown(e));
   write_text_file(dir / "motion.csv", motion_csv(e.result, e.options.duration, 0.02));
-  return figures ? motion_figures(dir, static_cast<int>(e.limits.q_min.size())) : FiguresResult{};
+  return figures
+             ? motion_figures(dir, static_cast<int>(e.limits.q_min.size()), e.options.stop_request)
+             : FiguresResult{};
 }
 
 }  // namespace cadapt

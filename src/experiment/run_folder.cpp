@@ -36,7 +36,8 @@ RunResult run_into(const Config& config, const std::filesystem::path& dir, bool 
   if (!failed.empty()) throw OutputError(failed);
   if (figures) {
     const FiguresResult f = render_run_figures(
-        dir, r.metrics, uses_paper_layout(config) ? FigureLayout::kPaper : FigureLayout::kJoints);
+        dir, r.metrics, uses_paper_layout(config) ? FigureLayout::kPaper : FigureLayout::kJoints,
+        stop_request);
     r.figures_ok = f.ok;
     r.figures_message = f.message;
   }

@@ -120,7 +120,7 @@ FiguresResult write_identification(const fs::path& dir, const IdentificationRepo
   const fs::path fig_dir = dir / "figures";
   create_folder(fig_dir);
   write_text_file(fig_dir / "figures.gp", figure_script(r));
-  FiguresResult f = run_gnuplot(fig_dir, "figures.gp");
+  FiguresResult f = run_gnuplot(fig_dir, "figures.gp", r.options.stop_request);
   if (f.ok) {
     std::error_code ec;
     fs::remove(fig_dir / "gnuplot.log", ec);

@@ -152,7 +152,8 @@ std::string name_list(const std::vector<std::string>& names) {
 
 }  // namespace
 
-FiguresResult run_gnuplot(const fs::path& fig_dir, const std::string& script) {
+FiguresResult run_gnuplot(const fs::path& fig_dir, const std::string& script,
+                          const std::atomic<bool>* stop_request) {
   const std::string redo = "cd figures && gnuplot " + script + " in the results folder";
   if (find_program("gnuplot").empty()) {
     return {false,
@@ -160,7 +161,7 @@ FiguresResult run_gnuplot(const fs::path& fig_dir, const std::string& script) {
             "then " +
                 redo + ")"};
   }
-  const ProgramResult r = run_program({"gnuplot", script}, fig_dir);
+  const ProgramResult r = run_program({"gnuplot", script}, fig_dir, stop_request);
   std::vector<std::string> incomplete;
   for (const auto& f : requested_figures(fig_dir, script)) {
     if (!figure_complete(fig_dir / f)) incomplete.push_back(f);
@@ -205,12 +206,13 @@ std::string joint_layout_script(const fs::path& dir, const fs::path& fig_dir, co
 }
 }  // namespace
 
-FiguresResult render_run_figures(const fs::path& dir, const Metrics& metrics, FigureLayout layout) {
+FiguresResult render_run_figures(const fs::path& dir, const Metrics& metrics, FigureLayout layout,
+                                 const std::atomic<bool>* stop_request) {
   const fs::path fig_dir = dir / "figures";
   create_folder(fig_dir);
   if (layout == FigureLayout::kJoints) {
     write_text_file(fig_dir / "figures.gp", joint_layout_script(dir, fig_dir, metrics));
-    FiguresResult r = run_gnuplot(fig_dir, "figures.gp");
+    FiguresResult r = run_gnuplot(fig_dir, "figures.gp", stop_request);
     if (!r.ok) return r;
     std::error_code ec;
     fs::remove(fig_dir / "gnuplot.log", ec);
@@ -246,7 +248,7 @@ FiguresResult render_run_figures(const fs::path& dir, const Metrics& metrics, Fi
   }
   gp += "set output\n";
   write_text_file(fig_dir / "figures.gp", gp);
-  FiguresResult r = run_gnuplot(fig_dir, "figures.gp");
+  FiguresResult r = run_gnuplot(fig_dir, "figures.gp", stop_request);
   if (!r.ok) return r;
   std::error_code ec;
   fs::remove(fig_dir / "gnuplot.log", ec);

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <poll.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -83,7 +84,10 @@ std::string find_program(const std::string& name) {
   }
 }
 
-ProgramResult run_program(const std::vector<std::string>& argv, const std::filesystem::path& cwd) {
+ProgramResult run_program(const std::vector<std::string>& argv, const std::filesystem::path& cwd,
+                          const std::atomic<bool>* stop_request) {
+  // Only a stop asked for while the program runs ends it (false: none to watch).
+  const bool watch = stop_request != nullptr && !stop_request->load();
   ProgramResult r;
   if (argv.empty()) {
     r.error = "no program given";
@@ -118,7 +122,18 @@ ProgramResult run_program(const std::vector<std::string>& argv, const std::files
   // Its output until it closes it (the tail beyond kMaxOutput is read and dropped, so that the
   // program never blocks on a full pipe).
   char buf[4096];
+  bool terminated = false;
   for (;;) {
+    if (watch) {
+      pollfd p{out[0], POLLIN, 0};
+      const int ready = ::poll(&p, 1, 50);
+      if (ready < 0 && errno != EINTR) break;
+      if (!terminated && stop_request->load()) {
+        ::kill(pid, SIGTERM);
+        terminated = true;
+      }
+      if (ready <= 0) continue;
+    }
     const ssize_t n = ::read(out[0], buf, sizeof buf);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) break;

@@ -286,7 +286,7 @@ SummaryTables summary_tables(const std::vector<ComparedRun>& runs,
 
 FiguresResult render_overlay_figures(const fs::path& root, const std::vector<ComparedRun>& runs,
                                      const std::vector<std::string>& frictions, int joints,
-                                     FigureLayout layout) {
+                                     FigureLayout layout, const std::atomic<bool>* stop_request) {
   const fs::path fig = root / "figures";
   create_folder(fig);
   std::string gp =
@@ -307,7 +307,7 @@ FiguresResult render_overlay_figures(const fs::path& root, const std::vector<Com
   }
   gp += "set output\n";
   write_text_file(fig / "compare.gp", gp);
-  FiguresResult r = run_gnuplot(fig, "compare.gp");
+  FiguresResult r = run_gnuplot(fig, "compare.gp", stop_request);
   if (!r.ok) return r;
   std::error_code ec;
   fs::remove(fig / "gnuplot.log", ec);

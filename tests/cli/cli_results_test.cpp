@@ -186,6 +186,25 @@ TEST_F(CliResults, ASignalWhileTheFiguresRenderIsStatus3) {
   EXPECT_TRUE(fs::is_regular_file(dir_ / "R" / "figures" / "figures.gp"));
 }
 
+// SIGTERM to cadapt alone (not its process group, as a terminal's Ctrl-C) while gnuplot runs:
+// cadapt ends gnuplot and says so.
+TEST_F(CliResults, ASignalToCadaptAloneEndsGnuplot) {
+  CliOptions o;
+  o.cwd = dir_;
+  o.path = gnuplot_path(": > started; exec /bin/sleep 120");
+  const pid_t pid =
+      test::start_cli({"simulate", "-q", "--out", "R", "--set", "simulation.duration=0.3"}, o,
+                      io_ / "s.out", io_ / "s.err");
+  const fs::path started = dir_ / staging_folder_name("R", pid) / "figures" / "started";
+  ASSERT_TRUE(test::eventually([&] { return fs::exists(started); })) << read_text(io_ / "s.err");
+  ::kill(pid, SIGTERM);
+  EXPECT_EQ(test::wait_status(pid), 3) << read_text(io_ / "s.err");
+  const std::string err = read_text(io_ / "s.err");
+  EXPECT_TRUE(has(err, "gnuplot was killed by signal 15")) << err;
+  EXPECT_TRUE(has(err, "stopped by a signal while the results were written")) << err;
+  EXPECT_TRUE(fs::is_regular_file(dir_ / "R" / "metrics.json"));
+}
+
 // ---------------------------------------------------------------------------------------------
 // identify and excite stop on SIGINT/SIGTERM; a SIGKILL's debris is cleaned like simulate's.
 // ---------------------------------------------------------------------------------------------

@@ -8,8 +8,11 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <chrono>
 #include <csignal>
 #include <sstream>
+#include <thread>
 
 #include "io_support.hpp"
 
@@ -75,6 +78,23 @@ TEST_F(Process, TheProgramGetsSigpipesDefaultAndKeepsSigxfszIgnored) {
       std::stoull(r.output.substr(r.output.find(':') + 1), nullptr, 16);
   EXPECT_FALSE((ignored >> (SIGPIPE - 1)) & 1ULL) << r.output;
   EXPECT_TRUE((ignored >> (SIGXFSZ - 1)) & 1ULL) << r.output;
+}
+
+// A stop asked for while the program runs ends it; one asked for before it started is not its.
+TEST_F(Process, AStopAskedForWhileTheProgramRunsEndsIt) {
+  std::atomic<bool> stop{false};
+  std::thread asker([&] {  // once the program has started: it made `started`
+    for (int i = 0; i < 6000 && !fs::exists(dir_ / "started"); ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    stop = true;
+  });
+  const ProgramResult r = run_program({"sh", "-c", "touch started; exec sleep 120"}, dir_, &stop);
+  asker.join();
+  EXPECT_FALSE(r.ok());
+  EXPECT_EQ(r.error, "sh was killed by signal 15 (Terminated)");
+  const ProgramResult before = run_program({"true"}, dir_, &stop);  // stop already set
+  EXPECT_TRUE(before.ok()) << before.error;
 }
 
 TEST_F(Process, FailuresSayWhy) {

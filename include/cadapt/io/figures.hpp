@@ -3,6 +3,7 @@
 /// A run's figures, rendered by gnuplot from its log.csv: the paper's Figures 4–15 for the twin,
 /// small multiples (one panel per joint) for any other arm (docs/figures/README.md).
 
+#include <atomic>
 #include <filesystem>
 #include <string>
 
@@ -32,8 +33,10 @@ enum class FigureLayout {
 /// the script is still written, so that the figures can be made later. Throws OutputError if the
 /// script (or data) cannot be written, if gnuplot left a figure missing or cut short without
 /// an error (run_gnuplot) or, with kJoints, the log cannot be read.
+/// A stop asked for through `stop_request` while gnuplot runs ends it (run_gnuplot).
 FiguresResult render_run_figures(const std::filesystem::path& dir, const Metrics& metrics,
-                                 FigureLayout layout = FigureLayout::kPaper);
+                                 FigureLayout layout = FigureLayout::kPaper,
+                                 const std::atomic<bool>* stop_request = nullptr);
 
 /// Runs `gnuplot <script>` in `fig_dir` (no shell: any folder name works), then checks every
 /// file the script's `set output '<name>'` lines ask for: present, not empty, and complete (a
@@ -41,7 +44,9 @@ FiguresResult render_run_figures(const std::filesystem::path& dir, const Metrics
 /// error, a signal such as Ctrl-C), says so and names the figures missing; its output is then
 /// left in `fig_dir`/gnuplot.log. If gnuplot ended without an error but a figure is missing or
 /// cut short (gnuplot exits 0 when its writes fail, e.g. on a full disk), throws OutputError
-/// naming them.
-FiguresResult run_gnuplot(const std::filesystem::path& fig_dir, const std::string& script);
+/// naming them. If `*stop_request` becomes true while gnuplot runs, gnuplot is ended (SIGTERM,
+/// run_program) and the figures it did not make are named as for a failing gnuplot.
+FiguresResult run_gnuplot(const std::filesystem::path& fig_dir, const std::string& script,
+                          const std::atomic<bool>* stop_request = nullptr);
 
 }  // namespace cadapt

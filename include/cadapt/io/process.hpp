@@ -4,6 +4,7 @@
 /// folder set in the child, so that no file name — quotes, spaces, `$`, backticks, a leading `-`
 /// — is ever parsed as a command.
 
+#include <atomic>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -25,7 +26,10 @@ std::string find_program(const std::string& name);
 
 /// Runs `argv` (argv[0] is looked up with find_program) in the folder `cwd`, with stdin from
 /// /dev/null, and waits for it. Never involves a shell; no descriptor of this process but the
-/// output pipe reaches the program.
-ProgramResult run_program(const std::vector<std::string>& argv, const std::filesystem::path& cwd);
+/// output pipe reaches the program. If `*stop_request` becomes true while the program runs (it
+/// was false when it started: a stop asked for before is not this program's), the program gets
+/// SIGTERM (checked every 50 ms) and the result says it was killed by it.
+ProgramResult run_program(const std::vector<std::string>& argv, const std::filesystem::path& cwd,
+                          const std::atomic<bool>* stop_request = nullptr);
 
 }  // namespace cadapt

@@ -65,6 +65,7 @@ SummaryTables summary_tables(const std::vector<ComparedRun>& runs,
 FiguresResult render_overlay_figures(const std::filesystem::path& root,
                                      const std::vector<ComparedRun>& runs,
                                      const std::vector<std::string>& frictions, int joints,
-                                     FigureLayout layout = FigureLayout::kPaper);
+                                     FigureLayout layout = FigureLayout::kPaper,
+                                     const std::atomic<bool>* stop_request = nullptr);
 
 }  // namespace cadapt
