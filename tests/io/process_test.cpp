@@ -8,7 +8,11 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <chrono>
+#include <csignal>
 #include <sstream>
+#include <thread>
 
 #include "io_support.hpp"
 
@@ -58,6 +62,39 @@ TEST_F(Process, NoDescriptorOfTheCallerReachesTheProgram) {
   for (std::string line; std::getline(in, line);) fds.push_back(line);
   // stdin, stdout, stderr and the descriptor ls opens to list the folder; never 77.
   EXPECT_EQ(fds, (std::vector<std::string>{"0", "1", "2", "3"})) << r.output;
+}
+
+// The command line ignores SIGPIPE (to report a failed stdout write) and SIGXFSZ (to report a
+// file-size limit): the program gets SIGPIPE's default back, SIGXFSZ stays ignored (its writes
+// past a limit fail and the caller checks them).
+TEST_F(Process, TheProgramGetsSigpipesDefaultAndKeepsSigxfszIgnored) {
+  const auto old_pipe = std::signal(SIGPIPE, SIG_IGN);
+  const auto old_xfsz = std::signal(SIGXFSZ, SIG_IGN);
+  const ProgramResult r = run_program({"grep", "^SigIgn:", "/proc/self/status"}, dir_);
+  std::signal(SIGPIPE, old_pipe);
+  std::signal(SIGXFSZ, old_xfsz);
+  ASSERT_TRUE(r.ok()) << r.error;
+  const unsigned long long ignored =
+      std::stoull(r.output.substr(r.output.find(':') + 1), nullptr, 16);
+  EXPECT_FALSE((ignored >> (SIGPIPE - 1)) & 1ULL) << r.output;
+  EXPECT_TRUE((ignored >> (SIGXFSZ - 1)) & 1ULL) << r.output;
+}
+
+// A stop asked for while the program runs ends it; one asked for before it started is not its.
+TEST_F(Process, AStopAskedForWhileTheProgramRunsEndsIt) {
+  std::atomic<bool> stop{false};
+  std::thread asker([&] {  // once the program has started: it made `started`
+    for (int i = 0; i < 6000 && !fs::exists(dir_ / "started"); ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    stop = true;
+  });
+  const ProgramResult r = run_program({"sh", "-c", "touch started; exec sleep 120"}, dir_, &stop);
+  asker.join();
+  EXPECT_FALSE(r.ok());
+  EXPECT_EQ(r.error, "sh was killed by signal 15 (Terminated)");
+  const ProgramResult before = run_program({"true"}, dir_, &stop);  // stop already set
+  EXPECT_TRUE(before.ok()) << before.error;
 }
 
 TEST_F(Process, FailuresSayWhy) {
