@@ -196,6 +196,8 @@ void validate(const Config::Sensors& s, const Dims& d) {
 void filter_bandwidth(double lambda_f, double sample_time) {
   const char* key = "controller.gains.lambda_f";
   positive(lambda_f, key);
+  // A sample time below limits::kSampleTimeMin is refused by name (validate_bounds), not here.
+  if (sample_time < limits::kSampleTimeMin) return;
   const double lo = kFilterRateMin / sample_time, hi = kFilterRateMax / sample_time;
   if (!(lambda_f >= lo && lambda_f <= hi)) {
     throw ConfigError(
