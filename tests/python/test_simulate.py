@@ -178,7 +178,9 @@ def test_ctrl_c_stops_the_run_and_keeps_the_results(tmp_path):
     with open(tmp_path / "run" / "metrics.json") as f:
         m = json.load(f)
     assert m["status"] == "stopped" and m["stop_reason"] == "interrupted"
-    assert 0.0 < m["stop_time"] < 3000.0
+    # On a busy machine the signal may come before the first period: a stop at t = 0 is still
+    # the interrupted run this test is about (the verdict must not depend on the machine's speed).
+    assert 0.0 <= m["stop_time"] < 3000.0
 
 
 def test_the_gil_is_released_during_a_run():
