@@ -126,7 +126,10 @@ struct PlantServer {
 };
 
 // `cadapt run --hardware udp` in the background (stderr to `err` if given), with `extra`
-// arguments after the test's own.
+// arguments after the test's own. The supervisor's own checks are off (safety.enabled=false): a
+// busy machine's missed replies hold a stale measurement and then jump, which can trip the speed
+// or tracking limits before the stop a test is about (a lost connection, a signal, an end); those
+// stops do not depend on the checks, and with no trip the loop's numbers are the same.
 pid_t start_run(int port, double duration, const fs::path& out, int max_missed,
                 const std::vector<std::string>& extra = {}, const fs::path& err = {}) {
   std::vector<std::string> args{
@@ -137,7 +140,8 @@ pid_t start_run(int port, double duration, const fs::path& out, int max_missed,
       "--out",      out.string(),
       "--set",      "hardware.udp.max_missed=" + std::to_string(max_missed),
       "--set",      kPriority,
-      "--set",      "hardware.udp.timeout=0.0009"};
+      "--set",      "hardware.udp.timeout=0.0009",
+      "--set",      "safety.enabled=false"};
   args.insert(args.end(), extra.begin(), extra.end());
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
