@@ -433,13 +433,14 @@ TEST(HardwareInTheLoop, SigkillKeepsTheLogStreamedSoFar) {
   test::wait_status(run);
   stop_serving = true;
   serving.join();
-  ASSERT_TRUE(ran);
   const fs::path stage = staging_of(out, run);
   const std::string log = read_text(stage / "log.csv");
-  EXPECT_EQ(log.rfind("t,q1,q2,", 0), 0u) << "the header is in the file";
-  EXPECT_GE(staged_rows(out, run), 300) << log.size() << " bytes";
+  const long rows = staged_rows(out, run);
   fs::remove_all(stage);
   fs::remove_all(out);
+  ASSERT_TRUE(ran);
+  EXPECT_EQ(log.rfind("t,q1,q2,", 0), 0u) << "the header is in the file";
+  EXPECT_GE(rows, 300) << log.size() << " bytes";
 }
 
 // A full disk (a 200 KiB tmpfs, where the machine lets this test mount one): log.csv is cut
@@ -453,6 +454,13 @@ TEST(HardwareInTheLoop, AFullDiskNamesEveryFileThatFailed) {
     fs::remove_all(dir);
     GTEST_SKIP() << "cannot mount a tmpfs here (" << std::strerror(errno) << ")";
   }
+  struct Remove {  // after the unmount (destroyed after it)
+    fs::path p;
+    ~Remove() {
+      std::error_code ec;
+      fs::remove_all(p, ec);
+    }
+  } remove{dir};
   struct Unmount {
     fs::path p;
     ~Unmount() { ::umount2(p.c_str(), MNT_DETACH); }
