@@ -126,7 +126,10 @@ struct PlantServer {
 };
 
 // `cadapt run --hardware udp` in the background (stderr to `err` if given), with `extra`
-// arguments after the test's own.
+// arguments after the test's own. The supervisor's own checks are off (safety.enabled=false): a
+// busy machine's missed replies hold a stale measurement and then jump, which can trip the speed
+// or tracking limits before the stop a test is about (a lost connection, a signal, an end); those
+// stops do not depend on the checks, and with no trip the loop's numbers are the same.
 pid_t start_run(int port, double duration, const fs::path& out, int max_missed,
                 const std::vector<std::string>& extra = {}, const fs::path& err = {}) {
   std::vector<std::string> args{
@@ -137,7 +140,8 @@ pid_t start_run(int port, double duration, const fs::path& out, int max_missed,
       "--out",      out.string(),
       "--set",      "hardware.udp.max_missed=" + std::to_string(max_missed),
       "--set",      kPriority,
-      "--set",      "hardware.udp.timeout=0.0009"};
+      "--set",      "hardware.udp.timeout=0.0009",
+      "--set",      "safety.enabled=false"};
   args.insert(args.end(), extra.begin(), extra.end());
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -429,13 +433,14 @@ TEST(HardwareInTheLoop, SigkillKeepsTheLogStreamedSoFar) {
   test::wait_status(run);
   stop_serving = true;
   serving.join();
-  ASSERT_TRUE(ran);
   const fs::path stage = staging_of(out, run);
   const std::string log = read_text(stage / "log.csv");
-  EXPECT_EQ(log.rfind("t,q1,q2,", 0), 0u) << "the header is in the file";
-  EXPECT_GE(staged_rows(out, run), 300) << log.size() << " bytes";
+  const long rows = staged_rows(out, run);
   fs::remove_all(stage);
   fs::remove_all(out);
+  ASSERT_TRUE(ran);
+  EXPECT_EQ(log.rfind("t,q1,q2,", 0), 0u) << "the header is in the file";
+  EXPECT_GE(rows, 300) << log.size() << " bytes";
 }
 
 // A full disk (a 200 KiB tmpfs, where the machine lets this test mount one): log.csv is cut
@@ -449,6 +454,13 @@ TEST(HardwareInTheLoop, AFullDiskNamesEveryFileThatFailed) {
     fs::remove_all(dir);
     GTEST_SKIP() << "cannot mount a tmpfs here (" << std::strerror(errno) << ")";
   }
+  struct Remove {  // after the unmount (destroyed after it)
+    fs::path p;
+    ~Remove() {
+      std::error_code ec;
+      fs::remove_all(p, ec);
+    }
+  } remove{dir};
   struct Unmount {
     fs::path p;
     ~Unmount() { ::umount2(p.c_str(), MNT_DETACH); }
