@@ -1,29 +1,16 @@
 #include "config/config_bounds.hpp"
 
-#include <fcntl.h>
 #include <fmt/format.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
+
+#include "cadapt/io/input_file.hpp"
 
 namespace cadapt::detail {
 namespace {
 
 [[noreturn]] void too_big(const std::string& origin, const std::string& what) {
   throw ConfigError("", fmt::format("{}: {}", origin, what));
-}
-
-// The name with control characters shown as \xNN (they would garble the one-line message).
-std::string printable(const std::string& s) {
-  std::string out;
-  for (const char ch : s) {
-    const auto u = static_cast<unsigned char>(ch);
-    out += u < 0x20 || u == 0x7f ? fmt::format("\\x{:02x}", u) : std::string(1, ch);
-  }
-  return out;
 }
 
 struct TreeCounter {
@@ -57,7 +44,7 @@ void scenario_name(const std::string& s) {
   const auto bad = [&](const std::string& expected) {
     throw ConfigError(key, fmt::format("{}: expected {} (it names the output folder "
                                        "out/<name>/), found '{}'",
-                                       key, expected, printable(s)));
+                                       key, expected, printable_name(s)));
   };
   if (s.size() > limits::kScenarioName) {
     throw ConfigError(key, fmt::format("{}: expected at most {} characters (it names the output "
@@ -75,50 +62,11 @@ void scenario_name(const std::string& s) {
 }  // namespace
 
 std::string read_config_file(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) {
-    throw ConfigError(
-        "", fmt::format("{}: cannot open the configuration file: {}", path, std::strerror(errno)));
+  try {
+    return read_input_file(path, "configuration file", limits::kConfigBytes);
+  } catch (const InputFileError& e) {
+    throw ConfigError("", e.what());
   }
-  struct Closer {
-    int fd;
-    ~Closer() { ::close(fd); }
-  } closer{fd};
-  struct stat st {};
-  if (::fstat(fd, &st) != 0) {
-    throw ConfigError(
-        "", fmt::format("{}: cannot read the configuration file: {}", path, std::strerror(errno)));
-  }
-  if (S_ISDIR(st.st_mode)) {
-    throw ConfigError("", fmt::format("{}: is a folder, not a configuration file", path));
-  }
-  const std::string bound = fmt::format(
-      "a configuration file is a regular file of at most {} "
-      "bytes ({} KiB)",
-      limits::kConfigBytes, limits::kConfigBytes / 1024);
-  if (!S_ISREG(st.st_mode)) too_big(path, "not a regular file; " + bound);
-  const auto too_long = [&](std::size_t size) {
-    too_big(path, fmt::format("{} bytes; {}", size, bound));
-  };
-  if (static_cast<std::size_t>(st.st_size) > limits::kConfigBytes) {
-    too_long(static_cast<std::size_t>(st.st_size));
-  }
-  // Read to the bound even if the size said less (a file that grows, /proc files of size 0).
-  std::string text(limits::kConfigBytes + 1, '\0');
-  std::size_t used = 0;
-  while (used < text.size()) {
-    const ssize_t r = ::read(fd, text.data() + used, text.size() - used);
-    if (r < 0 && errno == EINTR) continue;
-    if (r < 0) {
-      throw ConfigError("", fmt::format("{}: cannot read the configuration file: {}", path,
-                                        std::strerror(errno)));
-    }
-    if (r == 0) break;
-    used += static_cast<std::size_t>(r);
-  }
-  if (used > limits::kConfigBytes) too_long(used);
-  text.resize(used);
-  return text;
 }
 
 void check_text_size(const std::string& text, const std::string& origin) {

@@ -13,6 +13,7 @@
 
 #include "cadapt/config/config.hpp"
 #include "cadapt/config/factory.hpp"
+#include "cadapt/io/input_file.hpp"
 #include "config/config_bounds.hpp"
 #include "config/config_validate.hpp"
 #include "config/config_visit.hpp"
@@ -450,7 +451,7 @@ Config load_config(const std::vector<std::string>& paths,
   for (const std::string& path : paths) {
     const std::string text = detail::read_config_file(path);
     const std::string dir = std::filesystem::path(path).parent_path().string();
-    layers.push_back(parse_layer(text, path, dir.empty() ? "." : dir));
+    layers.push_back(parse_layer(text, printable_name(path), dir.empty() ? "." : dir));
   }
   return read(layers, overrides);
 }

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "cadapt/config/factory.hpp"
+#include "cadapt/io/input_file.hpp"
 #include "cadapt/model/chain_arm.hpp"
 #include "cadapt/model/two_link_arm.hpp"
 #include "cadapt/model/urdf.hpp"
@@ -170,7 +171,7 @@ std::shared_ptr<const ChainModel> urdf_chain(const Config::Robot& r) {
   o.gravity = spatial::Vector3(0.0, 0.0, -r.gravity);
   ChainSpec spec;
   try {
-    spec = urdf_chain_spec(read_urdf_file(r.urdf), o, r.urdf);
+    spec = urdf_chain_spec(read_urdf_file(r.urdf), o, printable_name(r.urdf));
   } catch (const UrdfError& e) {
     throw ConfigError("robot.urdf", fmt::format("robot.urdf: {}", e.what()));
   }

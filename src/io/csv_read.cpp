@@ -1,84 +1,103 @@
 #include "cadapt/io/csv_read.hpp"
 
-#include <fcntl.h>
 #include <fmt/format.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <charconv>
-#include <cstring>
 #include <set>
 #include <string_view>
+
+#include "cadapt/io/input_file.hpp"
 
 namespace cadapt {
 namespace {
 
-// The file, opened without blocking on a FIFO, checked to be a regular file within the bound.
-class InputFile {
+// The lines of the file, opened as every input file is (input_file.hpp: a regular file within
+// the bound, never blocking on a FIFO). A line ends at LF, CRLF or a lone CR (spreadsheets on
+// some systems still write CR alone); a UTF-8 byte-order mark before the header is dropped.
+class LineReader {
  public:
-  InputFile(const std::filesystem::path& path, std::uintmax_t max_bytes) : path_(path.string()) {
-    fd_ = ::open(path_.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-    if (fd_ < 0) fail(fmt::format("cannot open the file: {}", std::strerror(errno)));
-    struct stat st {};
-    if (::fstat(fd_, &st) != 0) fail(fmt::format("cannot read the file: {}", std::strerror(errno)));
-    if (S_ISDIR(st.st_mode)) fail("is a folder, not a CSV file");
-    if (!S_ISREG(st.st_mode)) fail("not a regular file (a CSV file is expected)");
-    if (static_cast<std::uintmax_t>(st.st_size) > max_bytes) {
-      fail(fmt::format("{} bytes; a CSV file is at most {} bytes", st.st_size, max_bytes));
-    }
-    max_bytes_ = max_bytes;
-  }
-  ~InputFile() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  InputFile(const InputFile&) = delete;
-  InputFile& operator=(const InputFile&) = delete;
+  LineReader(const std::filesystem::path& path, std::uintmax_t max_bytes)
+      : file_(open(path, max_bytes)) {}
 
-  // The next line without its newline (and without a trailing '\r'); false at the end.
+  // The next line without its line end; false at the end of the file.
   bool next_line(std::string& line, std::size_t max_line) {
     line.clear();
-    for (;;) {
-      if (pos_ == end_ && !refill()) return !line.empty();
+    bool ended = false;
+    while (!ended) {
+      if (pos_ == end_ && !refill()) {
+        if (line.empty() && !partial_) return false;
+        break;
+      }
+      if (after_cr_) {  // the LF of a CRLF split across two reads
+        after_cr_ = false;
+        if (buf_[pos_] == '\n') ++pos_;
+        continue;
+      }
       const char* begin = buf_.data() + pos_;
-      const char* stop = static_cast<const char*>(std::memchr(begin, '\n', end_ - pos_));
-      const std::size_t take = stop ? static_cast<std::size_t>(stop - begin) : end_ - pos_;
+      const char* stop = begin;
+      const char* last = buf_.data() + end_;
+      while (stop != last && *stop != '\n' && *stop != '\r') ++stop;
+      const auto take = static_cast<std::size_t>(stop - begin);
       if (line.size() + take > max_line) {
         fail(fmt::format("line {}: longer than {} bytes", line_ + 1, max_line));
       }
       line.append(begin, take);
-      pos_ += take + (stop ? 1 : 0);
-      if (stop) break;
+      partial_ = true;
+      pos_ += take;
+      if (stop != last) {
+        ended = true;
+        ++pos_;
+        if (*stop == '\r') {
+          if (pos_ < end_) {
+            if (buf_[pos_] == '\n') ++pos_;
+          } else {
+            after_cr_ = true;
+          }
+        }
+      }
     }
+    partial_ = false;
     ++line_;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line_ == 1) drop_byte_order_mark(line);
     return true;
   }
   std::size_t line_number() const { return line_; }
   [[noreturn]] void fail(const std::string& what) const {
-    throw CsvError(fmt::format("{}: {}", path_, what));
+    throw CsvError(fmt::format("{}: {}", file_.shown_name(), what));
   }
 
  private:
-  bool refill() {
-    if (buf_.empty()) buf_.resize(std::size_t{1} << 20);
-    for (;;) {
-      const ssize_t r = ::read(fd_, buf_.data(), buf_.size());
-      if (r < 0 && errno == EINTR) continue;
-      if (r < 0) fail(fmt::format("cannot read the file: {}", std::strerror(errno)));
-      read_ += static_cast<std::uintmax_t>(r);
-      if (read_ > max_bytes_) fail(fmt::format("more than {} bytes", max_bytes_));
-      pos_ = 0;
-      end_ = static_cast<std::size_t>(r);
-      return r > 0;
+  static InputFile open(const std::filesystem::path& path, std::uintmax_t max_bytes) {
+    try {
+      return InputFile(path, "CSV file", max_bytes);
+    } catch (const InputFileError& e) {
+      throw CsvError(e.what());
     }
   }
-  std::string path_;
-  int fd_ = -1;
-  std::uintmax_t max_bytes_ = 0, read_ = 0;
+  void drop_byte_order_mark(std::string& line) const {
+    if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
+    if (line.rfind("\xFF\xFE", 0) == 0 || line.rfind("\xFE\xFF", 0) == 0) {
+      fail("UTF-16 text (a byte-order mark FF FE or FE FF); a CSV file is read as UTF-8");
+    }
+  }
+  bool refill() {
+    if (buf_.empty()) buf_.resize(std::size_t{1} << 20);
+    std::size_t r = 0;
+    try {
+      r = file_.read_some(buf_.data(), buf_.size());
+    } catch (const InputFileError& e) {
+      throw CsvError(e.what());
+    }
+    pos_ = 0;
+    end_ = r;
+    return r > 0;
+  }
+  InputFile file_;
   std::vector<char> buf_;
   std::size_t pos_ = 0, end_ = 0, line_ = 0;
+  bool after_cr_ = false;  // the last line ended at a CR that was the last byte read
+  bool partial_ = false;   // some of the current line has been read
 };
 
 // Splits at commas (no quoting: a numeric table has none).
@@ -117,7 +136,7 @@ std::string shown(std::string_view s) {
   return s.size() > 40 ? t + "..." : t;
 }
 
-std::vector<std::string> read_header(InputFile& in, const CsvLimits& limits) {
+std::vector<std::string> read_header(LineReader& in, const CsvLimits& limits) {
   std::string line;
   while (in.next_line(line, limits.max_line)) {
     if (!trim(line).empty()) break;
@@ -157,7 +176,7 @@ long CsvColumns::find(const std::string& name) const {
 CsvColumns read_csv(const std::filesystem::path& path,
                     const std::function<bool(const std::string& name)>& keep,
                     const CsvLimits& limits) {
-  InputFile in(path, limits.max_bytes);
+  LineReader in(path, limits.max_bytes);
   CsvColumns out;
   out.header = read_header(in, limits);
   for (std::size_t j = 0; j < out.header.size(); ++j) {

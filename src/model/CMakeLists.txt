@@ -7,7 +7,7 @@ cadapt_library(model robot_model.cpp two_link_arm.cpp friction.cpp
                DEPS Eigen3::Eigen)
 
 # Serial chains from URDF (Debian: liburdfdom-dev; urdfdom's config file defines imported
-# targets), and the twin written as URDF.
+# targets), and the twin written as URDF; the file opened through cadapt_input (src/io/).
 find_package(urdfdom REQUIRED)
 cadapt_library(urdf urdf.cpp urdf_chain.cpp two_link_urdf.cpp
-               DEPS cadapt_model PRIVATE_DEPS urdfdom::urdfdom_model fmt::fmt)
+               DEPS cadapt_model PRIVATE_DEPS cadapt_input urdfdom::urdfdom_model fmt::fmt)

@@ -5,19 +5,17 @@
 #include "cadapt/model/urdf.hpp"
 
 #include <console_bridge/console.h>
-#include <sys/stat.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <map>
 #include <mutex>
 #include <sstream>
 
+#include "cadapt/io/input_file.hpp"
 #include "urdf_internal.hpp"
 
 namespace cadapt {
@@ -214,26 +212,11 @@ std::string number(double x) {
 }  // namespace detail
 
 std::string read_urdf_file(const std::string& path) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) {
-    throw UrdfError("URDF file '" + path + "': " + std::strerror(errno));
+  try {
+    return read_input_file(path, "URDF file", kMaxUrdfBytes);
+  } catch (const InputFileError& e) {
+    throw UrdfError(e.what());
   }
-  if (S_ISDIR(st.st_mode)) throw UrdfError("URDF file '" + path + "': is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw UrdfError("URDF file '" + path + "': cannot be opened for reading");
-  // Read at most one byte more than accepted (a FIFO or a device has no size to trust).
-  std::string text;
-  char buffer[1 << 16];
-  while (in && text.size() <= kMaxUrdfBytes) {
-    in.read(buffer, sizeof buffer);
-    text.append(buffer, static_cast<std::size_t>(in.gcount()));
-  }
-  if (text.size() > kMaxUrdfBytes) {
-    throw UrdfError("URDF file '" + path + "': larger than the " + std::to_string(kMaxUrdfBytes) +
-                    " bytes accepted");
-  }
-  if (in.bad()) throw UrdfError("URDF file '" + path + "': read error");
-  return text;
 }
 
 ChainSpec urdf_chain_spec(const std::string& xml, const UrdfOptions& options,
@@ -248,7 +231,7 @@ ChainModel load_urdf_string(const std::string& xml, const UrdfOptions& options) 
 }
 
 ChainModel load_urdf_file(const std::string& path, const UrdfOptions& options) {
-  const std::string source = "URDF file '" + path + "'";
+  const std::string source = "URDF file '" + printable_name(path) + "'";
   return detail::checked_model(urdf_chain_spec(read_urdf_file(path), options, source), source);
 }
 

@@ -9,4 +9,4 @@ else()
 endif()
 cadapt_library(sim plant.cpp faults.cpp closed_loop.cpp excitation_report.cpp log_sink.cpp run_metrics.cpp mjcf.cpp
                ${_mujoco_sources}
-               DEPS cadapt_control cadapt_safety PRIVATE_DEPS fmt::fmt ${_mujoco_deps})
+               DEPS cadapt_control cadapt_safety PRIVATE_DEPS cadapt_input fmt::fmt ${_mujoco_deps})

@@ -12,6 +12,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "cadapt/io/input_file.hpp"
+
 namespace cadapt {
 
 bool mujoco_available() { return true; }
@@ -33,28 +35,33 @@ struct MujocoPlant::Impl {
 };
 
 std::unique_ptr<MujocoPlant::Impl> MujocoPlant::load(const std::string& xml,
-                                                     const std::string& path,
+                                                     const std::string& file,
                                                      const std::string& origin) {
+  if (xml.size() > kMaxMjcfBytes) {
+    throw std::invalid_argument(fmt::format("{}: {} bytes of MJCF; at most {} bytes (16 MiB)",
+                                            origin, xml.size(), kMaxMjcfBytes));
+  }
+  // From memory through a one-file virtual file system (about 2 MB: on the heap). A model read
+  // from a file is named as if it were in that file's folder, where MuJoCo looks for the files
+  // it includes and its meshes; the name's own part is one no included file has (MuJoCo's file
+  // system keys its files by that part alone).
+  const std::string name =
+      file.empty() ? std::string("cadapt_model.xml")
+                   : (std::filesystem::path(file).parent_path() /
+                      (".cadapt-vfs-" + std::filesystem::path(file).filename().string()))
+                         .string();
   auto impl = std::make_unique<Impl>();
   char error[1024] = "";
-  if (path.empty()) {
-    // From memory through a one-file virtual file system (about 2 MB: on the heap).
-    auto vfs = std::make_unique<mjVFS>();
-    mj_defaultVFS(vfs.get());
-    const char* name = "cadapt_model.xml";
-    if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(xml.size())) != 0) {
-      throw std::runtime_error("MuJoCo: cannot create a virtual file for " + origin);
-    }
-    const int i = mj_findFileVFS(vfs.get(), name);
-    std::memcpy(vfs->filedata[i], xml.data(), xml.size());
-    impl->m = mj_loadXML(name, vfs.get(), error, sizeof error);
-    mj_deleteVFS(vfs.get());
-  } else {
-    if (!std::filesystem::is_regular_file(path)) {
-      throw std::invalid_argument(origin + ": no such file");
-    }
-    impl->m = mj_loadXML(path.c_str(), nullptr, error, sizeof error);
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  if (mj_makeEmptyFileVFS(vfs.get(), name.c_str(), static_cast<int>(xml.size())) != 0) {
+    throw std::runtime_error("MuJoCo: cannot create a virtual file for " + origin);
   }
+  const int i = mj_findFileVFS(vfs.get(), name.c_str());
+  if (i < 0) throw std::runtime_error("MuJoCo: cannot find the virtual file of " + origin);
+  std::memcpy(vfs->filedata[i], xml.data(), xml.size());
+  impl->m = mj_loadXML(name.c_str(), vfs.get(), error, sizeof error);
+  mj_deleteVFS(vfs.get());
   if (!impl->m) {
     // MuJoCo's message spans lines ("XML Error: ...\n\nElement 'x', line 3\n"): make it one.
     std::string msg;
@@ -81,8 +88,16 @@ MujocoPlant::MujocoPlant(const std::string& xml, std::shared_ptr<const FrictionM
 std::unique_ptr<MujocoPlant> MujocoPlant::from_file(const std::string& path,
                                                     std::shared_ptr<const FrictionModel> friction,
                                                     Vec torque_limits) {
-  const std::string origin = "plant.model_file: " + path;
-  return std::unique_ptr<MujocoPlant>(new MujocoPlant(load("", path, origin), std::move(friction),
+  const std::string origin = "plant.model_file: " + printable_name(path);
+  std::string xml;
+  try {
+    // Read here, as every input file is (a FIFO or a device is refused without blocking), and
+    // handed to MuJoCo as text: MuJoCo never opens the path itself.
+    xml = read_input_file(path, "MJCF file", kMaxMjcfBytes);
+  } catch (const InputFileError& e) {
+    throw std::invalid_argument("plant.model_file: " + std::string(e.what()));
+  }
+  return std::unique_ptr<MujocoPlant>(new MujocoPlant(load(xml, path, origin), std::move(friction),
                                                       std::move(torque_limits), origin));
 }
 

@@ -4,11 +4,13 @@
 // exit status 2 with a one-line message naming the key or file, and nothing written.
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <yaml-cpp/yaml.h>
 
 #include "cadapt/safety/supervisor.hpp"
+#include "cadapt/sim/mujoco_plant.hpp"
 #include "cli_runner.hpp"
 
 namespace cadapt {
@@ -137,11 +139,11 @@ TEST_F(CliInput, AbsurdDerivedQuantitiesAreBadInputNamingTheKey) {
 
 TEST_F(CliInput, UnboundedInputAndUnusableFoldersAreBadInput) {
   files_before_ = names(dir_).size();
-  expect_bad(run({"config", "/dev/zero"}), {"/dev/zero: not a regular file", "262144 bytes"},
-             "/dev/zero");
+  expect_bad(run({"config", "/dev/zero"}),
+             {"/dev/zero: a character device, not a regular file", "262144 bytes"}, "/dev/zero");
   ASSERT_EQ(::mkfifo((dir_ / "fifo").c_str(), 0644), 0);
   files_before_ = names(dir_).size();
-  expect_bad(run({"simulate", "fifo"}), {"fifo: not a regular file"}, "fifo");  // no blocking
+  expect_bad(run({"simulate", "fifo"}), {"fifo: a FIFO, not a regular file"}, "fifo");
   write("huge.yaml", "# " + std::string(300 * 1024, 'x') + "\n");
   expect_bad(run({"config", "huge.yaml"}), {"huge.yaml", "at most 262144 bytes"}, "huge");
 
@@ -168,6 +170,55 @@ TEST_F(CliInput, UnboundedInputAndUnusableFoldersAreBadInput) {
              "compare");
   expect_bad(run({"run", "--out", (dir_ / "a_file" / "x").string(), "--duration", "0.3"}),
              {"Not a directory"}, "run");
+}
+
+// Every file a command reads (configuration, URDF, MJCF, CSV log) is opened the same way: a FIFO,
+// a device or a file over its bound is bad input naming it, refused at once (a command that
+// blocked would be killed by the runner's deadline and fail).
+TEST_F(CliInput, EveryInputFileIsABoundedRegularFileAndNoneBlocks) {
+  ASSERT_EQ(::mkfifo((dir_ / "in.fifo").c_str(), 0644), 0);
+  write("big", "x");
+  fs::resize_file(dir_ / "big", (std::uintmax_t{2} << 30) + 1);  // sparse: over every bound
+  ASSERT_EQ(run({"simulate", "--no-plots", "-q", "--out", "run", "--set", "simulation.duration=2"})
+                .status,
+            0);
+  write("ok.yaml", "simulation:\n  duration: 0.3\n");
+  struct Special {
+    std::string name, found;
+  };
+  const std::vector<Special> specials{{"in.fifo", "a FIFO, not a regular file"},
+                                      {"/dev/zero", "a character device, not a regular file"},
+                                      {"big", "2147483649 bytes; "}};
+  for (const auto& [f, found] : specials) {
+    const std::string abs = f[0] == '/' ? f : (dir_ / f).string();
+    std::vector<std::vector<std::string>> commands{
+        {"config", f},
+        {"simulate", "--no-plots", f},
+        {"simulate", "--no-plots", "ok.yaml", f},
+        {"compare", f},
+        {"excite", f},
+        {"run", f},
+        {"bench", f},
+        {"plant-server", f},
+        {"identify", f, "ok.yaml"},
+        {"identify", "run/log.csv", "run/config.yaml", "--validate", f},
+        {"model", "--urdf", f, "--summary"},
+        {"config", "--set", "robot.model=urdf", "--set", "robot.urdf=" + f},
+        {"simulate", "--no-plots", "--set", "robot.model=urdf", "--set", "robot.urdf=" + f},
+    };
+    if (mujoco_available()) {
+      // (The MJCF is read when the run is built, after the results folder's parents are made:
+      // --out is out of the folder checked for what was written.)
+      commands.push_back({"simulate", "--no-plots", "--out", (io_ / "mjcf").string(), "--set",
+                          "plant.backend=mujoco", "--set", "plant.model_file=" + abs});
+    }
+    for (const auto& c : commands) {
+      const std::string what = fmt::format("{}", fmt::join(c, " "));
+      const CliResult r = run(c);
+      expect_bad(r, {found}, what);
+      EXPECT_TRUE(has(r.err, f)) << what << ": " << r.err;
+    }
+  }
 }
 
 // ---------------------------------------------------------------------------------------------

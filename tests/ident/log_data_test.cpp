@@ -103,6 +103,69 @@ TEST_F(LogDataTest, RefusesTooFewRowsAndRaggedRows) {
   EXPECT_TRUE(has(error_of(""), "empty"));
 }
 
+// Spreadsheets write CRLF, some a lone CR, Excel's "CSV UTF-8" a byte-order mark: each reads as
+// the LF file does (the same values, the same line numbers in messages).
+TEST_F(LogDataTest, ReadsEveryLineEndAndAByteOrderMark) {
+  const std::string lf = table(50);
+  std::string bad_lf = lf;  // a bad time on data row 7: line 8
+  bad_lf.replace(bad_lf.find("\n0.006,") + 1, 5, "0.00x");
+  const auto ends = [](const std::string& text, const std::string& end) {
+    std::string s;
+    for (const char c : text) s += c == '\n' ? end : std::string(1, c);
+    return s;
+  };
+  write_text(dir_ / "log.csv", lf);
+  const LogData reference = read_log(dir_ / "log.csv", 2, 4);
+  const std::string bom = "\xEF\xBB\xBF";
+  struct Variant {
+    std::string name, prefix, end;
+    bool last_end = true;
+  };
+  for (const auto& v : std::vector<Variant>{{"CRLF", "", "\r\n"},
+                                            {"CR", "", "\r"},
+                                            {"BOM + LF", bom, "\n"},
+                                            {"BOM + CRLF", bom, "\r\n"},
+                                            {"CR without a last one", "", "\r", false}}) {
+    std::string text = v.prefix + ends(lf, v.end);
+    if (!v.last_end) text.pop_back();
+    write_text(dir_ / "log.csv", text);
+    const LogData log = read_log(dir_ / "log.csv", 2, 4);
+    EXPECT_EQ(log.num_samples(), reference.num_samples()) << v.name;
+    EXPECT_EQ(log.q, reference.q) << v.name;
+    EXPECT_EQ(log.tau, reference.tau) << v.name;
+    // A bad value on data row 7 is on line 8 whatever the line ends.
+    const std::string e = error_of(v.prefix + ends(bad_lf, v.end));
+    EXPECT_TRUE(has(e, "line 8, column 't'")) << v.name << ": " << e;
+  }
+  // Mixed line ends and empty lines (CR CR is an empty line, CR LF one line end).
+  write_text(dir_ / "log.csv", "t,q1\r\n0,1\r\r1,2\n\n2,3\r\n3,4");
+  const CsvColumns c = read_csv(dir_ / "log.csv", [](const std::string&) { return true; });
+  EXPECT_EQ(c.rows, 4u);
+  EXPECT_EQ(c.data[1], (std::vector<double>{1, 2, 3, 4}));
+  // UTF-16 is refused by name, not read as a header of garbage.
+  EXPECT_TRUE(has(error_of("\xFF\xFEt\0,\0q\0"), "UTF-16")) << error_of("\xFF\xFE");
+}
+
+// A CRLF split between two reads of the file (the reader reads 1 MiB at a time) is one line end.
+TEST_F(LogDataTest, ACrlfAcrossTwoReadsIsOneLineEnd) {
+  std::string text;
+  for (const char c : table(25000)) text += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  const std::size_t chunk = std::size_t{1} << 20;
+  ASSERT_GT(text.size(), chunk + 100);
+  // Pad the header's first name (names are trimmed) so that a CR is the last byte of the first
+  // read and its LF the first of the second.
+  const std::size_t cr = text.rfind("\r\n", chunk - 1);
+  text.insert(0, std::string(chunk - 1 - cr, ' '));
+  ASSERT_EQ(text[chunk - 1], '\r');
+  ASSERT_EQ(text[chunk], '\n');
+  write_text(dir_ / "log.csv", text);
+  EXPECT_EQ(read_log(dir_ / "log.csv", 2, 4).num_samples(), 25000);
+  // And a line number after it counts that line end once.
+  std::string bad = text;
+  bad.replace(bad.find("\r\n24.5,") + 2, 4, "24.x");
+  EXPECT_TRUE(has(error_of(bad), "line 24502, column 't'")) << error_of(bad);
+}
+
 TEST_F(LogDataTest, BoundsHoldBeforeReading) {
   write_text(dir_ / "log.csv", table(100));
   CsvLimits small;

@@ -187,7 +187,10 @@ TEST(Urdf, ReadsFilesWithinTheSizeBound) {
     read_urdf_file(big.string());
     ADD_FAILURE() << "an oversized file was read";
   } catch (const UrdfError& e) {
-    EXPECT_NE(std::string(e.what()).find("larger than"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("16777217 bytes; URDF files are regular files of at "
+                                         "most 16777216 bytes"),
+              std::string::npos)
+        << e.what();
     EXPECT_NE(std::string(e.what()).find("big.urdf"), std::string::npos) << e.what();
   }
   EXPECT_THROW(read_urdf_file(dir.string()), UrdfError);  // a directory

@@ -259,6 +259,29 @@ TEST(MujocoBackend, UserModelFileIsLoaded) {
   EXPECT_EQ(from_file.theta_final, generated.theta_final);
 }
 
+// The file is read by cadapt (as every input file) and compiled from memory: the files it
+// includes are still found relative to its folder, also one of the same name in another folder.
+TEST(MujocoBackend, UserModelFileIncludesFilesRelativeToItsFolder) {
+  SKIP_WITHOUT_MUJOCO();
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("cadapt_mjcf_include_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir / "parts");
+  const std::string body = mjcf_two_link();
+  const auto open = body.find("<worldbody>"), close = body.find("</worldbody>") + 12;
+  std::ofstream(dir / "parts" / "arm.xml")
+      << "<mujoco>" << body.substr(open, close - open) << "</mujoco>\n";
+  std::ofstream(dir / "arm.xml") << body.substr(0, open) << "<include file=\"parts/arm.xml\"/>"
+                                 << body.substr(close);
+  const Config c =
+      parse_config("", {"plant.backend=mujoco", "plant.model_file=" + (dir / "arm.xml").string(),
+                        "simulation.duration=0.2"});
+  const Metrics included = simulate(c);
+  Config generated = c;
+  generated.plant.model_file.clear();
+  EXPECT_EQ(included.rms_error, simulate(generated).rms_error);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(MujocoBackend, BadModelFilesAreRejectedClearly) {
   SKIP_WITHOUT_MUJOCO();
   auto message = [](const std::vector<std::string>& sets) -> std::string {
@@ -270,7 +293,8 @@ TEST(MujocoBackend, BadModelFilesAreRejectedClearly) {
     return "(no std::invalid_argument)";
   };
   EXPECT_NE(message({"plant.backend=mujoco", "plant.model_file=/nonexistent/arm.xml"})
-                .find("plant.model_file: /nonexistent/arm.xml: no such file"),
+                .find("plant.model_file: /nonexistent/arm.xml: cannot open the MJCF file: No such "
+                      "file or directory"),
             std::string::npos);
   const std::string three =
       R"(<mujoco><worldbody><body><joint/><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>

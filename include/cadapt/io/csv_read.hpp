@@ -39,11 +39,13 @@ struct CsvColumns {
 };
 
 /// Reads the header of `path` and the values of the columns whose name satisfies `keep` in every
-/// row. The file must be a regular file within `limits`; the header a comma-separated list of
-/// distinct non-empty names; every row as many fields as the header, each kept field a number
-/// (decimal or scientific notation; `nan`, `inf` and `-inf` are numbers here, the caller
-/// decides what they mean). Empty lines and a final line without a newline are fine; a `\r`
-/// before the newline is dropped. Throws CsvError otherwise.
+/// row. The file must be a regular file within `limits` (opened as cadapt/io/input_file.hpp
+/// opens every input file: a FIFO or a device is refused without blocking on it); the header a
+/// comma-separated list of distinct non-empty names; every row as many fields as the header,
+/// each kept field a number (decimal or scientific notation; `nan`, `inf` and `-inf` are numbers
+/// here, the caller decides what they mean). Lines end at LF, CRLF or a lone CR; a UTF-8
+/// byte-order mark before the header is dropped (UTF-16 text is refused); empty lines and a
+/// final line without a line end are fine. Throws CsvError otherwise.
 CsvColumns read_csv(const std::filesystem::path& path,
                     const std::function<bool(const std::string& name)>& keep,
                     const CsvLimits& limits = {});

@@ -58,7 +58,9 @@ ChainModel load_urdf_string(const std::string& xml, const UrdfOptions& options =
 /// unreadable or oversized file).
 ChainModel load_urdf_file(const std::string& path, const UrdfOptions& options = {});
 
-/// The contents of a URDF file, bounded by kMaxUrdfBytes. Throws UrdfError.
+/// The contents of a URDF file: a regular file of at most kMaxUrdfBytes, read as
+/// cadapt/io/input_file.hpp reads every input file (a FIFO or a device is refused without
+/// blocking on it). Throws UrdfError naming the file.
 std::string read_urdf_file(const std::string& path);
 
 }  // namespace cadapt

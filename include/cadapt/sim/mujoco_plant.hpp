@@ -6,6 +6,7 @@
 /// The class is always declared; in a build of cadapt without MuJoCo (find_package(mujoco)
 /// failed) its constructors throw BackendUnavailable and mujoco_available() is false.
 
+#include <cstddef>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -23,6 +24,10 @@ class BackendUnavailable : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+/// Largest MJCF text or file accepted [bytes] (an arm's MJCF is a few KB; meshes are files of
+/// their own).
+inline constexpr std::size_t kMaxMjcfBytes = std::size_t{16} << 20;
 
 /// True if this build of cadapt has the MuJoCo backend.
 bool mujoco_available();
@@ -63,6 +68,9 @@ class MujocoPlant final : public Plant {
   MujocoPlant(const std::string& xml, std::shared_ptr<const FrictionModel> friction,
               Vec torque_limits, const std::string& origin = "the generated two-link model");
   /// Loads the MJCF file at `path` (include paths relative to it), otherwise as the constructor.
+  /// The file is read as every input file is (cadapt/io/input_file.hpp: a regular file of at
+  /// most kMaxMjcfBytes; a FIFO or a device is refused without blocking on it); the files it
+  /// includes and its meshes MuJoCo reads itself. Throws std::invalid_argument naming the file.
   static std::unique_ptr<MujocoPlant> from_file(const std::string& path,
                                                 std::shared_ptr<const FrictionModel> friction,
                                                 Vec torque_limits);
@@ -98,8 +106,9 @@ class MujocoPlant final : public Plant {
   // Takes the loaded model; checks its joints and sizes the workspace.
   MujocoPlant(std::unique_ptr<Impl> impl, std::shared_ptr<const FrictionModel> friction,
               Vec torque_limits, const std::string& origin);
-  // Compiles MJCF from the file `path`, or from the text `xml` if `path` is empty.
-  static std::unique_ptr<Impl> load(const std::string& xml, const std::string& path,
+  // Compiles the MJCF text `xml`, read from `file` (its folder is where included files are
+  // looked for) or given as text (`file` empty).
+  static std::unique_ptr<Impl> load(const std::string& xml, const std::string& file,
                                     const std::string& origin);
   std::unique_ptr<Impl> impl_;
   std::shared_ptr<const FrictionModel> friction_;
