@@ -76,10 +76,11 @@ void check_text_size(const std::string& text, const std::string& origin) {
   }
 }
 
-void check_tree_size(const YAML::Node& root, const std::string& origin) {
-  if (!root.IsDefined()) return;
+std::size_t check_tree_size(const YAML::Node& root, const std::string& origin) {
+  if (!root.IsDefined()) return 0;
   TreeCounter counter{origin};
   counter.walk(root, 0);
+  return counter.nodes;
 }
 
 void check_list_length(std::size_t count, std::size_t bound, const std::string& key,

@@ -20,8 +20,9 @@ void check_text_size(const std::string& text, const std::string& origin);
 
 /// Throws ConfigError (naming `origin`) if the tree, with every alias expanded, has more than
 /// limits::kConfigNodes nodes or is nested deeper than limits::kConfigDepth. Stops counting at
-/// the bound, so an alias bomb costs no more than a legitimate tree of that size.
-void check_tree_size(const YAML::Node& root, const std::string& origin);
+/// the bound, so an alias bomb costs no more than a legitimate tree of that size. Returns the
+/// number of nodes.
+std::size_t check_tree_size(const YAML::Node& root, const std::string& origin);
 
 /// Throws ConfigError naming `key` (and `from`, the file position or "--set") if a list of
 /// `count` items is longer than `bound` (what `what` counts).

@@ -3,6 +3,7 @@
 // robot and validated, every error naming where its value came from.
 
 #include <fmt/format.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <filesystem>
 #include <map>
 #include <set>
+#include <sstream>
 
 #include "cadapt/config/config.hpp"
 #include "cadapt/config/factory.hpp"
@@ -135,6 +137,77 @@ Config::Fault read_fault(const YAML::Node& f, const std::string& fp, const std::
 }
 
 // One configuration file (or text): its tree, its name in messages, its folder (empty: none).
+// Counts the documents of a YAML text and notes where the second one starts.
+class DocumentStarts : public YAML::EventHandler {
+ public:
+  int count = 0;
+  YAML::Mark second;
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (++count == 2) second = mark;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+// The one YAML document of `text` (null if it has none). yaml-cpp's Load reads the first
+// document and drops the others without a word: a second one (after a `---` line) is refused
+// instead, `refuse` called with the line (1-based) it starts on. Throws yaml-cpp's exceptions.
+template <class Refuse>
+YAML::Node load_one_document(const std::string& text, Refuse&& refuse) {
+  const std::vector<YAML::Node> documents = YAML::LoadAll(text);
+  if (documents.size() <= 1) return documents.empty() ? YAML::Node() : documents.front();
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentStarts starts;
+  while (starts.count < 2 && parser.HandleNextDocument(starts)) {
+  }
+  refuse(starts.second.line + 1);
+  return {};  // not reached: refuse throws
+}
+
+// All the configuration input of one reading (every file and every --set value together) is
+// bounded, not only each piece: many pieces within their own bounds could still exhaust memory.
+// The values together are bounded as one file's are (so the trees held at once take no more
+// than two of the largest file's), the text by kConfigTotalBytes.
+class TotalInput {
+ public:
+  // Counts `bytes` more of text from `origin` (a file, "--set key", "text").
+  void add_text(std::size_t bytes, const std::string& origin) {
+    bytes_ += bytes;
+    if (bytes_ <= limits::kConfigTotalBytes) return;
+    throw ConfigError("", fmt::format("{}: the configuration files and --set values given "
+                                      "together reach {} bytes with this one; at most {} bytes "
+                                      "({} MiB) in all",
+                                      origin, bytes_, limits::kConfigTotalBytes,
+                                      limits::kConfigTotalBytes >> 20));
+  }
+  // Counts the text of the `--set` values.
+  void add_text(const std::vector<std::string>& overrides) {
+    for (const std::string& o : overrides) add_text(o.size(), "--set " + o.substr(0, o.find('=')));
+  }
+  // Counts the `nodes` YAML values of `origin`'s tree (aliases expanded).
+  void add_nodes(std::size_t nodes, const std::string& origin) {
+    nodes_ += nodes;
+    if (nodes_ <= limits::kConfigNodes) return;
+    throw ConfigError("", fmt::format("{}: the configuration files and --set values given "
+                                      "together reach {} YAML values with this one; at most {} "
+                                      "in all (as in one file)",
+                                      origin, nodes_, limits::kConfigNodes));
+  }
+
+ private:
+  std::size_t bytes_ = 0, nodes_ = 0;
+};
+
 struct Layer {
   YAML::Node root;
   std::string origin;
@@ -338,7 +411,8 @@ void check_unknown(const YAML::Node& node, const std::string& prefix, const Know
 }
 
 // One `--set key=value` into the reader's overrides.
-void add_override(const std::string& o, const KnownPaths& known, Reader& reader) {
+void add_override(const std::string& o, const KnownPaths& known, Reader& reader,
+                  TotalInput& total) {
   const auto eq = o.find('=');
   if (eq == std::string::npos || eq == 0) {
     throw ConfigError("", fmt::format("--set '{}': expected key=value, e.g. "
@@ -354,7 +428,13 @@ void add_override(const std::string& o, const KnownPaths& known, Reader& reader)
   detail::check_text_size(value, "--set " + key);
   YAML::Node v;
   try {
-    v = YAML::Load(value);
+    v = load_one_document(value, [&](int line) {
+      throw ConfigError(key, fmt::format("--set {}: the value has a second YAML document (line "
+                                         "{}, after '---'); a value is one YAML document",
+                                         key, line));
+    });
+  } catch (const ConfigError&) {
+    throw;
   } catch (const YAML::DeepRecursion&) {
     throw ConfigError(key, fmt::format("--set {}: value nested deeper than {} levels", key,
                                        limits::kConfigDepth));
@@ -362,7 +442,7 @@ void add_override(const std::string& o, const KnownPaths& known, Reader& reader)
     throw ConfigError(
         key, fmt::format("--set {}: value '{}' is not valid YAML ({})", key, value, e.msg));
   }
-  detail::check_tree_size(v, "--set " + key);
+  total.add_nodes(detail::check_tree_size(v, "--set " + key), "--set " + key);
   reader.overrides[key] = {v, "--set"};
 }
 
@@ -384,7 +464,8 @@ void make_path_absolute(std::string& file, const char* key, const Reader& reader
 
 // The layers in order (each layer's base_dir: the folder of its file; empty: none, the working
 // directory), then the overrides.
-Config read(const std::vector<Layer>& layers, const std::vector<std::string>& overrides) {
+Config read(const std::vector<Layer>& layers, const std::vector<std::string>& overrides,
+            TotalInput& total) {
   const KnownPaths known;
   for (const Layer& l : layers) {
     if (!l.root.IsDefined() || l.root.IsNull()) continue;
@@ -396,7 +477,7 @@ Config read(const std::vector<Layer>& layers, const std::vector<std::string>& ov
   }
   Reader reader;
   reader.layers = layers;
-  for (const auto& o : overrides) add_override(o, known, reader);
+  for (const auto& o : overrides) add_override(o, known, reader, total);
   Config c;
   detail::visit(c, reader);
   make_path_absolute(c.plant.model_file, "plant.model_file", reader);
@@ -417,11 +498,18 @@ Config read(const std::vector<Layer>& layers, const std::vector<std::string>& ov
 }
 
 Layer parse_layer(const std::string& yaml_text, const std::string& origin,
-                  const std::string& base_dir) {
+                  const std::string& base_dir, TotalInput& total) {
   detail::check_text_size(yaml_text, origin);
   YAML::Node root;
   try {
-    root = YAML::Load(yaml_text);
+    root = load_one_document(yaml_text, [&](int line) {
+      throw ConfigError("", fmt::format("{}:{}: a second YAML document (after '---'); a "
+                                        "configuration file is one document (merge them, or "
+                                        "give each as a file of its own)",
+                                        origin, line));
+    });
+  } catch (const ConfigError&) {
+    throw;
   } catch (const YAML::DeepRecursion& e) {  // yaml-cpp's own bound, far above ours
     throw ConfigError("", fmt::format("{}:{}:{}: nested deeper than {} levels", origin,
                                       e.mark.line + 1, e.mark.column + 1, limits::kConfigDepth));
@@ -429,7 +517,7 @@ Layer parse_layer(const std::string& yaml_text, const std::string& origin,
     throw ConfigError("", fmt::format("{}:{}:{}: malformed YAML: {}", origin, e.mark.line + 1,
                                       e.mark.column + 1, e.msg));
   }
-  detail::check_tree_size(root, origin);
+  total.add_nodes(detail::check_tree_size(root, origin), origin);
   return {root, origin, base_dir};
 }
 
@@ -437,23 +525,34 @@ Layer parse_layer(const std::string& yaml_text, const std::string& origin,
 
 Config parse_config(const std::string& yaml_text, const std::vector<std::string>& overrides,
                     const std::string& origin) {
-  return read({parse_layer(yaml_text, origin, "")}, overrides);
+  TotalInput total;
+  total.add_text(overrides);
+  total.add_text(yaml_text.size(), origin);
+  return read({parse_layer(yaml_text, origin, "", total)}, overrides, total);
 }
 
 Config load_config(const std::string& path, const std::vector<std::string>& overrides) {
-  if (path.empty()) return read({}, overrides);
-  return load_config(std::vector<std::string>{path}, overrides);
+  return load_config(path.empty() ? std::vector<std::string>{} : std::vector<std::string>{path},
+                     overrides);
 }
 
 Config load_config(const std::vector<std::string>& paths,
                    const std::vector<std::string>& overrides) {
+  if (paths.size() > limits::kConfigFiles) {
+    throw ConfigError("", fmt::format("{} configuration files; at most {} together (merge "
+                                      "some of them)",
+                                      paths.size(), limits::kConfigFiles));
+  }
+  TotalInput total;
+  total.add_text(overrides);
   std::vector<Layer> layers;
   for (const std::string& path : paths) {
     const std::string text = detail::read_config_file(path);
+    total.add_text(text.size(), printable_name(path));
     const std::string dir = std::filesystem::path(path).parent_path().string();
-    layers.push_back(parse_layer(text, printable_name(path), dir.empty() ? "." : dir));
+    layers.push_back(parse_layer(text, printable_name(path), dir.empty() ? "." : dir, total));
   }
-  return read(layers, overrides);
+  return read(layers, overrides, total);
 }
 
 }  // namespace cadapt

@@ -78,6 +78,27 @@ TEST_F(CliInput, OversizedConfigurationsAreRejectedBeforeAllocating) {
   expect_bad(run({"config", "deep.yaml"}), {"deep.yaml", "nested deeper"}, "deep");
 }
 
+// All the configuration input of one command is bounded, not only each file (1000 valid files on
+// one `simulate` once took 4 GB and ended in bad_alloc); a second YAML document is not dropped.
+TEST_F(CliInput, TheWholeConfigurationInputIsBoundedAndOneDocument) {
+  write("ok.yaml", "simulation:\n  duration: 0.3\n");
+  std::vector<std::string> many{"simulate", "--no-plots"};
+  many.insert(many.end(), 65, "ok.yaml");
+  expect_bad(run(many), {"65 configuration files; at most 64 together"}, "65 files");
+  write("comments.yaml", "# " + std::string(250000, 'x') + "\n");
+  std::vector<std::string> big{"simulate", "--no-plots"};
+  big.insert(big.end(), 5, "comments.yaml");
+  expect_bad(run(big),
+             {"comments.yaml: the configuration files and --set values given together",
+              "at most 1048576 bytes (1 MiB) in all"},
+             "5 x 250 KB");
+  write("two.yaml", "simulation:\n  duration: 0.3\n---\nsimulation:\n  duration: 60\n");
+  expect_bad(run({"simulate", "--no-plots", "two.yaml"}),
+             {"two.yaml:3: a second YAML document (after '---')"}, "two documents");
+  expect_bad(run({"config", "--set", "scenario.name=a\n---\nb"}),
+             {"--set scenario.name: the value has a second YAML document"}, "--set");
+}
+
 // ---------------------------------------------------------------------------------------------
 // What a setting implies is checked against documented bounds.
 // ---------------------------------------------------------------------------------------------

@@ -674,5 +674,76 @@ TEST(configErrors, NonScalarKeyIsAConfigError) {
   expect_yaml_error("? [a, b]\n: 1\n", "", {"test.yaml:1:"});
 }
 
+// yaml-cpp's Load reads the first document of a text and drops the others: a second one is
+// refused, naming the line of its '---'.
+TEST(configErrors, ASecondYamlDocumentIsRefused) {
+  expect_yaml_error("scenario:\n  name: a\n---\nscenario:\n  name: b\n", "",
+                    {"test.yaml:3: a second YAML document", "one document"});
+  expect_yaml_error("scenario:\n  name: a\n---\n", "", {"test.yaml:3: a second YAML document"});
+  expect_yaml_error("---\nscenario: {name: a}\n--- # b\nsimulation: {duration: 1}\n", "",
+                    {"test.yaml:3: a second"});
+  expect_set_error("scenario.name=a\n---\nb", "scenario.name",
+                   {"--set scenario.name: the value has a second YAML document (line 2"});
+  // One document, with or without its markers, reads as before.
+  EXPECT_EQ(parse_config("---\nscenario:\n  name: a\n...\n").scenario.name, "a");
+  EXPECT_EQ(parse_config("scenario:\n  name: a\n...\n# the end\n").scenario.name, "a");
+  EXPECT_EQ(parse_config("").scenario.name, "paper");
+  EXPECT_EQ(parse_config("# nothing\n").scenario.name, "paper");
+  EXPECT_EQ(parse_config("", {"scenario.name=\"a---b\""}).scenario.name, "a---b");
+}
+
+// Each file and --set value within its own bound, but together over the bounds of one reading:
+// refused before more is read (1000 files of a configuration once took 4 GB).
+TEST(configErrors, TheTotalInputOfOneReadingIsBounded) {
+  char tmpl[] = "/tmp/cadapt_config_total_XXXXXX";
+  ASSERT_NE(::mkdtemp(tmpl), nullptr);
+  const std::filesystem::path dir = tmpl;
+  const auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  };
+  // The number of files.
+  const std::string small = write("small.yaml", "simulation:\n  duration: 1\n");
+  EXPECT_EQ(load_config(std::vector<std::string>(limits::kConfigFiles, small)).simulation.duration,
+            1.0);
+  expect_config_error(
+      [&] { load_config(std::vector<std::string>(limits::kConfigFiles + 1, small)); }, "",
+      {"65 configuration files; at most 64 together"}, "65 files");
+  // The bytes: five files of 250 KB of comments (each under 256 KiB), and --set values.
+  const std::string comments = write("comments.yaml", "# " + std::string(250000, 'x') + "\n");
+  expect_config_error(
+      [&] { load_config(std::vector<std::string>(5, comments)); }, "",
+      {"comments.yaml: the configuration files and --set values given together reach 1250015 "
+       "bytes with this one; at most 1048576 bytes (1 MiB) in all"},
+      "5 x 250 KB");
+  expect_config_error(
+      [&] {
+        load_config(
+            std::vector<std::string>(3, comments),
+            std::vector<std::string>(2, "scenario.name=\"" + std::string(200000, 'n') + "\""));
+      },
+      "", {"at most 1048576 bytes"}, "3 files and 2 --set");
+  expect_config_error(
+      [&] {
+        parse_config(
+            "", std::vector<std::string>(5, "scenario.name=\"" + std::string(250000, 'n') + "\""));
+      },
+      "", {"--set scenario.name: the configuration files and --set values given together"},
+      "5 --set");
+  // The YAML values: two files of 70 000 values each (each under 131 072), a file and a --set.
+  std::string list = "[";
+  for (int i = 0; i < 70000; ++i) list += i ? ",1" : "1";
+  list += "]";
+  const std::string values = write("values.yaml", "controller:\n  gains:\n    Lambda: " + list);
+  expect_config_error([&] { load_config(std::vector<std::string>(2, values)); }, "",
+                      {"values.yaml: the configuration files and --set values given together "
+                       "reach 140014 YAML values with this one; at most 131072"},
+                      "2 x 70 000 values");
+  expect_config_error([&] { load_config(values, {"faults=" + list}); }, "",
+                      {"--set faults: the configuration files and --set values given together"},
+                      "a file and a --set of 70 000 values");
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace cadapt

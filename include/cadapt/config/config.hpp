@@ -37,6 +37,11 @@ class ConfigError : public std::runtime_error {
 namespace limits {
 /// Bytes of a configuration file or text (a full configuration of the paper's arm is ~10 KB).
 inline constexpr std::size_t kConfigBytes = 256 * 1024;
+/// Bytes of all the configuration text of one reading: every file and every `--set` value
+/// together (each within its own bound; many of them could otherwise exhaust memory).
+inline constexpr std::size_t kConfigTotalBytes = 1024 * 1024;
+/// Configuration files of one reading (`cadapt simulate A.yaml B.yaml ...`).
+inline constexpr std::size_t kConfigFiles = 64;
 /// YAML nodes of a configuration after aliases are expanded (a 256 KiB text holds at most
 /// ~131 000 scalars; more can only come from aliases).
 inline constexpr std::size_t kConfigNodes = 131072;
