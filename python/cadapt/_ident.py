@@ -4,7 +4,7 @@ import math
 import os
 
 from . import _cadapt
-from ._runs import SimulationResult, _source
+from ._runs import SimulationResult, _path, _source
 
 # The arrays of identified.json that become NumPy arrays (null: NaN, not identifiable).
 _ARRAYS = ("estimates", "rel_std", "theta", "theta_std", "fc", "fc_std", "fc_pos", "fc_pos_std",
@@ -24,11 +24,8 @@ def _log_argument(log, name):
     """A log as _cadapt takes it: a path (str), or (name, columns, buffer) of a run in memory."""
     if isinstance(log, SimulationResult):
         return (f"{name} (a SimulationResult)", list(log._columns), log._buffer)
-    if isinstance(log, (str, os.PathLike)):
-        path = os.fspath(log)
-        if not path:
-            raise ValueError(f"{name}: expected a file name, got ''")
-        return path
+    if isinstance(log, (str, bytes, os.PathLike)):
+        return _path(log, name)
     raise ValueError(f"{name}: expected a path to a log.csv or a cadapt.SimulationResult, got "
                      f"{type(log).__name__}")
 
@@ -54,10 +51,7 @@ def _number(value, name, minimum=None, positive=False):
 def _out(out):
     if out is None:
         return ""
-    out = os.fspath(out)
-    if not out:
-        raise ValueError("out: expected a folder name, got ''")
-    return out
+    return _path(out, "out", "a folder name")
 
 
 class IdentificationResult:

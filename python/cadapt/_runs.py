@@ -46,6 +46,20 @@ def _yaml_value(value, key):
     raise ValueError(f"{key}: cannot be written as a configuration value: {value!r}")
 
 
+def _path(value, name, expected="a file name"):
+    """``value`` (str, bytes or os.PathLike) as a str path; ValueError naming ``name`` if it is
+    empty or has a NUL character (which the system would take as the end of the name, opening
+    another file)."""
+    path = os.fspath(value)
+    if isinstance(path, bytes):
+        path = os.fsdecode(path)
+    if not path:
+        raise ValueError(f"{name}: expected {expected}, got ''")
+    if "\0" in path:
+        raise ValueError(f"{name}: {path!r} has a NUL character; expected {expected} without one")
+    return path
+
+
 def _flatten(d, prefix, out):
     for k, v in d.items():
         if not isinstance(k, str):
@@ -66,10 +80,8 @@ def _source(config, overrides):
     sets = []
     if config is None:
         pass
-    elif isinstance(config, (str, os.PathLike)):
-        path = os.fspath(config)
-        if not path:
-            raise ValueError("config: expected a file name, got ''")
+    elif isinstance(config, (str, bytes, os.PathLike)):
+        path = _path(config, "config")
     elif isinstance(config, dict):
         _flatten(config, "", sets)
     else:
@@ -161,9 +173,7 @@ def simulate(config=None, overrides=None, out=None, plots=False, trajectory=None
     """
     path, sets = _source(config, overrides)
     if out is not None:
-        out = os.fspath(out)
-        if not out:
-            raise ValueError("out: expected a folder name, got ''")
+        out = _path(out, "out", "a folder name")
     if trajectory is not None and not isinstance(trajectory, _cadapt.Trajectory):
         raise ValueError(f"trajectory: expected a cadapt.Trajectory, got {type(trajectory).__name__}")
     raw = _cadapt._simulate(path, sets, out or "", bool(force), bool(plots), trajectory)
@@ -216,8 +226,9 @@ def compare(config=None, overrides=None, controllers=None, frictions=None, out=N
     controllers = list(controllers or [])
     frictions = list(frictions or [])
     if out is not None:
-        raw = _cadapt._compare(path, sets, controllers, frictions, os.fspath(out), bool(force),
-                               bool(plots), bool(run_plots), int(jobs))
+        out = _path(out, "out", "a folder name")
+        raw = _cadapt._compare(path, sets, controllers, frictions, out, bool(force), bool(plots),
+                               bool(run_plots), int(jobs))
         return ComparisonResult(raw, True)
     import tempfile
 

@@ -75,7 +75,7 @@ py::dict excite_impl(const std::string& config_path, const std::vector<std::stri
   d["stop_reason"] = r.stop_reason;
   const std::string yaml = excitation_yaml(r);
   d["yaml"] = yaml;
-  d["fragment"] = from_yaml(YAML::Load(yaml));
+  d["fragment"] = config_from_yaml(YAML::Load(yaml));
   d["markdown"] = excitation_markdown(e);
   d["folder"] = folder.empty() ? py::object(py::none()) : py::object(py::str(folder));
   d["figures_message"] = figures.ok ? std::string() : figures.message;

@@ -104,7 +104,7 @@ py::dict identify_impl(const py::object& log_obj, const py::object& validate_obj
   py::dict d;
   d["json"] = identification_json(r);
   d["yaml"] = identification_yaml(r);
-  d["fragment"] = from_yaml(YAML::Load(d["yaml"].cast<std::string>()));
+  d["fragment"] = config_from_yaml(YAML::Load(d["yaml"].cast<std::string>()));
   d["markdown"] = identification_markdown(r);
   d["table"] = estimates_table(r);
   d["config"] = path;

@@ -7,6 +7,7 @@
 
 #include "arrays.hpp"
 #include "bindings.hpp"
+#include "cadapt/io/input_file.hpp"
 #include "cadapt/model/chain_arm.hpp"
 #include "cadapt/model/friction.hpp"
 #include "cadapt/model/two_link_arm.hpp"
@@ -61,12 +62,24 @@ std::shared_ptr<TwoLinkArm> make_two_link(const py::kwargs& kwargs) {
   return std::make_shared<TwoLinkArm>(p);
 }
 
-std::shared_ptr<ChainArm> make_urdf_arm(const std::string& path, const py::object& base_link,
+// A path argument (str, bytes or os.PathLike) as a string; ValueError naming the argument if it
+// has a NUL character (the system would open the name cut short there, another file).
+std::string path_argument(const py::object& value, const char* name) {
+  const auto path = py::module_::import("os").attr("fsdecode")(value).cast<std::string>();
+  if (path.find('\0') != std::string::npos) {
+    throw py::value_error(
+        fmt::format("{}: '{}' has a NUL character; expected a file name without one", name,
+                    printable_name(path)));
+  }
+  return path;
+}
+
+std::shared_ptr<ChainArm> make_urdf_arm(const py::object& path, const py::object& base_link,
                                         const py::object& tip_link) {
   UrdfOptions o;
   if (!base_link.is_none()) o.base_link = base_link.cast<std::string>();
   if (!tip_link.is_none()) o.tip_link = tip_link.cast<std::string>();
-  auto chain = std::make_shared<const ChainModel>(load_urdf_file(path, o));
+  auto chain = std::make_shared<const ChainModel>(load_urdf_file(path_argument(path, "path"), o));
   return std::make_shared<ChainArm>(std::move(chain));
 }
 

@@ -32,7 +32,7 @@
 namespace cadapt::python {
 namespace {
 
-py::dict config_dict(const Config& c) { return from_yaml(YAML::Load(to_yaml(c))); }
+py::dict config_dict(const Config& c) { return config_from_yaml(YAML::Load(to_yaml(c))); }
 
 Config read_config(const std::string& path, const std::vector<std::string>& overrides) {
   return load_config(path, overrides);

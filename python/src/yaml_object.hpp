@@ -9,8 +9,11 @@ namespace cadapt::python {
 
 namespace py = pybind11;
 
-/// Maps become dicts, sequences lists; quoted scalars stay str, plain ones become bool, int,
-/// float (.nan, .inf too) or str; null None.
-py::object from_yaml(const YAML::Node& node);
+/// A configuration or a fragment of one (to_yaml, identified.yaml, excitation.yaml): maps become
+/// dicts, sequences lists, null None. The value of a string key (config_keys) is str whatever it
+/// looks like: a scenario named `1e3`, `0x10` or `true` stays that name, not 1000.0, 16 or True
+/// (the writer quotes no such string). The other scalars: quoted ones str, plain ones bool, int,
+/// float (.nan, .inf too) or str.
+py::object config_from_yaml(const YAML::Node& node);
 
 }  // namespace cadapt::python
