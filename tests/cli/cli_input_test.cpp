@@ -4,12 +4,14 @@
 // exit status 2 with a one-line message naming the key or file, and nothing written.
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <yaml-cpp/yaml.h>
 
 #include "cadapt/io/output_dir.hpp"
 #include "cadapt/safety/supervisor.hpp"
+#include "cadapt/sim/mujoco_plant.hpp"
 #include "cli_runner.hpp"
 
 namespace cadapt {
@@ -77,6 +79,27 @@ TEST_F(CliInput, OversizedConfigurationsAreRejectedBeforeAllocating) {
   expect_bad(run({"config", "deep.yaml"}), {"deep.yaml", "nested deeper"}, "deep");
 }
 
+// All the configuration input of one command is bounded, not only each file (1000 valid files on
+// one `simulate` once took 4 GB and ended in bad_alloc); a second YAML document is not dropped.
+TEST_F(CliInput, TheWholeConfigurationInputIsBoundedAndOneDocument) {
+  write("ok.yaml", "simulation:\n  duration: 0.3\n");
+  std::vector<std::string> many{"simulate", "--no-plots"};
+  many.insert(many.end(), 65, "ok.yaml");
+  expect_bad(run(many), {"65 configuration files; at most 64 together"}, "65 files");
+  write("comments.yaml", "# " + std::string(250000, 'x') + "\n");
+  std::vector<std::string> big{"simulate", "--no-plots"};
+  big.insert(big.end(), 5, "comments.yaml");
+  expect_bad(run(big),
+             {"comments.yaml: the configuration files and --set values given together",
+              "at most 1048576 bytes (1 MiB) in all"},
+             "5 x 250 KB");
+  write("two.yaml", "simulation:\n  duration: 0.3\n---\nsimulation:\n  duration: 60\n");
+  expect_bad(run({"simulate", "--no-plots", "two.yaml"}),
+             {"two.yaml:3: a second YAML document (after '---')"}, "two documents");
+  expect_bad(run({"config", "--set", "scenario.name=a\n---\nb"}),
+             {"--set scenario.name: the value has a second YAML document"}, "--set");
+}
+
 // ---------------------------------------------------------------------------------------------
 // What a setting implies is checked against documented bounds.
 // ---------------------------------------------------------------------------------------------
@@ -138,11 +161,11 @@ TEST_F(CliInput, AbsurdDerivedQuantitiesAreBadInputNamingTheKey) {
 
 TEST_F(CliInput, UnboundedInputAndUnusableFoldersAreBadInput) {
   files_before_ = names(dir_).size();
-  expect_bad(run({"config", "/dev/zero"}), {"/dev/zero: not a regular file", "262144 bytes"},
-             "/dev/zero");
+  expect_bad(run({"config", "/dev/zero"}),
+             {"/dev/zero: a character device, not a regular file", "262144 bytes"}, "/dev/zero");
   ASSERT_EQ(::mkfifo((dir_ / "fifo").c_str(), 0644), 0);
   files_before_ = names(dir_).size();
-  expect_bad(run({"simulate", "fifo"}), {"fifo: not a regular file"}, "fifo");  // no blocking
+  expect_bad(run({"simulate", "fifo"}), {"fifo: a FIFO, not a regular file"}, "fifo");
   write("huge.yaml", "# " + std::string(300 * 1024, 'x') + "\n");
   expect_bad(run({"config", "huge.yaml"}), {"huge.yaml", "at most 262144 bytes"}, "huge");
 
@@ -169,6 +192,55 @@ TEST_F(CliInput, UnboundedInputAndUnusableFoldersAreBadInput) {
              "compare");
   expect_bad(run({"run", "--out", (dir_ / "a_file" / "x").string(), "--duration", "0.3"}),
              {"Not a directory"}, "run");
+}
+
+// Every file a command reads (configuration, URDF, MJCF, CSV log) is opened the same way: a FIFO,
+// a device or a file over its bound is bad input naming it, refused at once (a command that
+// blocked would be killed by the runner's deadline and fail).
+TEST_F(CliInput, EveryInputFileIsABoundedRegularFileAndNoneBlocks) {
+  ASSERT_EQ(::mkfifo((dir_ / "in.fifo").c_str(), 0644), 0);
+  write("big", "x");
+  fs::resize_file(dir_ / "big", (std::uintmax_t{2} << 30) + 1);  // sparse: over every bound
+  ASSERT_EQ(run({"simulate", "--no-plots", "-q", "--out", "run", "--set", "simulation.duration=2"})
+                .status,
+            0);
+  write("ok.yaml", "simulation:\n  duration: 0.3\n");
+  struct Special {
+    std::string name, found;
+  };
+  const std::vector<Special> specials{{"in.fifo", "a FIFO, not a regular file"},
+                                      {"/dev/zero", "a character device, not a regular file"},
+                                      {"big", "2147483649 bytes; "}};
+  for (const auto& [f, found] : specials) {
+    const std::string abs = f[0] == '/' ? f : (dir_ / f).string();
+    std::vector<std::vector<std::string>> commands{
+        {"config", f},
+        {"simulate", "--no-plots", f},
+        {"simulate", "--no-plots", "ok.yaml", f},
+        {"compare", f},
+        {"excite", f},
+        {"run", f},
+        {"bench", f},
+        {"plant-server", f},
+        {"identify", f, "ok.yaml"},
+        {"identify", "run/log.csv", "run/config.yaml", "--validate", f},
+        {"model", "--urdf", f, "--summary"},
+        {"config", "--set", "robot.model=urdf", "--set", "robot.urdf=" + f},
+        {"simulate", "--no-plots", "--set", "robot.model=urdf", "--set", "robot.urdf=" + f},
+    };
+    if (mujoco_available()) {
+      // (The MJCF is read when the run is built, after the results folder's parents are made:
+      // --out is out of the folder checked for what was written.)
+      commands.push_back({"simulate", "--no-plots", "--out", (io_ / "mjcf").string(), "--set",
+                          "plant.backend=mujoco", "--set", "plant.model_file=" + abs});
+    }
+    for (const auto& c : commands) {
+      const std::string what = fmt::format("{}", fmt::join(c, " "));
+      const CliResult r = run(c);
+      expect_bad(r, {found}, what);
+      EXPECT_TRUE(has(r.err, f)) << what << ": " << r.err;
+    }
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
