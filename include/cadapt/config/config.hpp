@@ -436,14 +436,17 @@ std::vector<ConfigKey> config_keys();
 /// folder, one given by an override relative to the working directory; either is returned as an
 /// absolute path.
 /// The file must be a regular file of at most limits::kConfigBytes (a device, a FIFO or a bigger
-/// file is a ConfigError, read no further than the bound).
+/// file is a ConfigError, read no further than the bound; cadapt/io/input_file.hpp) holding one
+/// YAML document (a second one is a ConfigError naming its line).
 Config load_config(const std::string& path = "", const std::vector<std::string>& overrides = {});
 
 /// Reads several configuration files in order: each key a later file sets overrides the value of
 /// the earlier ones (e.g. a full configuration, then the fragment `cadapt identify` writes), then
 /// `overrides`, then resolution and validation as for one file. Messages name the file that set
 /// the offending value; a relative `plant.model_file` is relative to the folder of the file that
-/// sets it.
+/// sets it. At most limits::kConfigFiles files; all of them and `overrides` together at most
+/// limits::kConfigTotalBytes of text and limits::kConfigNodes YAML values (a ConfigError naming
+/// the file or override that crosses a bound, before anything after it is read).
 Config load_config(const std::vector<std::string>& paths,
                    const std::vector<std::string>& overrides = {});
 
