@@ -14,6 +14,7 @@ robot:
   urdf: ""  # urdf: the arm's URDF file; a relative path is relative to the configuration file that names it (to the working directory for --set).
   base_link: ""  # urdf: fixed link the chain starts at; empty: the URDF's root.
   tip_link: ""  # urdf: link the chain ends at; empty: follow the moving joints from the base while there is exactly one (docs/theory.md §10.6).
+  inertia_check: repair  # urdf: a link inertia outside the physical set (principal moments breaking the triangle inequality, or negative): repair replaces one within 10 % by the nearest physical inertia and warns (naming the link and the change); strict refuses it. Both refuse a larger one (docs/theory.md §10.6). (strict | repair)
   l1: 0.313  # Length of link 1 (the only geometry the controller knows). [m]
   l2: 0.3  # Length of link 2 (drawing only). [m]
   lc1: 0.12  # Joint 1 to the centre of mass of link 1. [m]

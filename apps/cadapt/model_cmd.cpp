@@ -87,6 +87,7 @@ ChainModel load(const UrdfModelOptions& o) {
   UrdfOptions u;
   u.base_link = o.base_link;
   u.tip_link = o.tip_link;
+  u.inertia_check = o.inertia_check == "strict" ? InertiaCheck::strict : InertiaCheck::repair;
   try {
     return load_urdf_file(o.urdf, u);
   } catch (const UrdfError& e) {
@@ -140,6 +141,7 @@ std::string summary_text(const UrdfModelOptions& o, const ChainModel& model,
     }
     s += "\n";
   }
+  for (const std::string& w : spec.warnings) s += "warning: " + w + "\n";
   s += fmt::format("\n{:>2}  {:<22} {:<10} {:<22} {:>9} {:>9} {:>9} {:>8}  {:<22} {:>9}\n", "#",
                    "joint", "type", "axis", "lower", "upper", "velocity", "effort", "body",
                    "mass[kg]");
@@ -186,13 +188,21 @@ void add_urdf_model_options(CLI::App& model, UrdfModelOptions& options) {
   model.add_flag("--summary", options.summary,
                  "With --urdf: print the joints, limits, masses and base parameters as a table "
                  "(no state needed)");
+  model
+      .add_option("--inertia-check", options.inertia_check,
+                  "With --urdf: a link inertia slightly outside the physical set (triangle "
+                  "inequality) is repaired with a warning (repair, the default) or refused "
+                  "(strict), as robot.inertia_check")
+      ->check(CLI::IsMember({"strict", "repair"}));
 }
 
 void reject_urdf_only_options(const UrdfModelOptions& o) {
-  if (o.summary || !o.base_link.empty() || !o.tip_link.empty()) {
-    throw UsageError(std::string(o.summary ? "--summary"
-                                           : (o.base_link.empty() ? "--tip-link" : "--base-link")) +
-                     " needs --urdf FILE");
+  if (o.summary || !o.base_link.empty() || !o.tip_link.empty() || o.inertia_check != "repair") {
+    const char* option = o.summary              ? "--summary"
+                         : !o.base_link.empty() ? "--base-link"
+                         : !o.tip_link.empty()  ? "--tip-link"
+                                                : "--inertia-check";
+    throw UsageError(std::string(option) + " needs --urdf FILE");
   }
 }
 
@@ -216,6 +226,7 @@ int cmd_model_urdf(const UrdfModelOptions& o, const std::string& q_text, const s
     const VectorXd v = v_text.empty() ? dq : parse_state(v_text, "--v", n);
     const VectorXd a = a_text.empty() ? VectorXd::Zero(n) : parse_state(a_text, "--a", n);
     out = state_json(model, base, q, dq, v, a);
+    for (const std::string& w : model.spec().warnings) fmt::print(stderr, "warning: {}\n", w);
   }
   if (std::fwrite(out.data(), 1, out.size(), stdout) != out.size() || std::fflush(stdout) != 0) {
     throw std::runtime_error("cannot write to standard output");

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "cadapt/config/config.hpp"
+#include "cadapt/config/factory.hpp"
 #include "cadapt/experiment/run_folder.hpp"
 #include "cadapt/io/run_report.hpp"
 #include "cli.hpp"
@@ -97,6 +98,7 @@ void print_summary(const Config& cfg, const RunResult& run, bool no_plots) {
 
 int cmd_simulate(const SimulateArgs& a) {
   const Config cfg = load_config(a.config_paths, a.sets);
+  for (const std::string& w : robot_warnings(cfg)) fmt::print(stderr, "warning: {}\n", w);
   const StopOnSignals stop_on_signals;  // Ctrl-C ends the run early, results kept (exit 3)
   RunOptions o;
   o.out = a.out;

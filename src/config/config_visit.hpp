@@ -49,6 +49,7 @@ void visit(Config::Robot& r, V& v) {
   v.field("robot.urdf", r.urdf, "", "urdf: the arm's URDF file; a relative path is relative to the configuration file that names it (to the working directory for --set).");
   v.field("robot.base_link", r.base_link, "", "urdf: fixed link the chain starts at; empty: the URDF's root.");
   v.field("robot.tip_link", r.tip_link, "", "urdf: link the chain ends at; empty: follow the moving joints from the base while there is exactly one (docs/theory.md §10.6).");
+  v.choice("robot.inertia_check", r.inertia_check, "urdf: a link inertia outside the physical set (principal moments breaking the triangle inequality, or negative): repair replaces one within 10 % by the nearest physical inertia and warns (naming the link and the change); strict refuses it. Both refuse a larger one (docs/theory.md §10.6).");
   v.field("robot.l1", r.l1, "m", "Length of link 1 (the only geometry the controller knows).");
   v.field("robot.l2", r.l2, "m", "Length of link 2 (drawing only).");
   v.field("robot.lc1", r.lc1, "m", "Joint 1 to the centre of mass of link 1.");

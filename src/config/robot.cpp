@@ -168,6 +168,8 @@ std::shared_ptr<const ChainModel> urdf_chain(const Config::Robot& r) {
   o.base_link = r.base_link;
   o.tip_link = r.tip_link;
   o.gravity = spatial::Vector3(0.0, 0.0, -r.gravity);
+  o.inertia_check = r.inertia_check == Config::Robot::InertiaCheck::kStrict ? InertiaCheck::strict
+                                                                            : InertiaCheck::repair;
   ChainSpec spec;
   try {
     spec = urdf_chain_spec(read_urdf_file(r.urdf), o, r.urdf);
@@ -227,6 +229,7 @@ Robot make_robot(const Config& config) {
       r.mjcf = mjcf_chain(arm->chain());
       for (int i = 0; i < arm->num_joints(); ++i) r.limits.push_back(arm->chain().joint(i).limits);
       r.defaults = detail::urdf_defaults(*arm, config);
+      r.warnings = arm->chain().spec().warnings;
       break;
     }
   }
@@ -241,6 +244,12 @@ Robot make_robot(const Config& config) {
         detail::nominal_estimate(r.truth->parameters(), init.nominal_error, init.nominal_seed);
   }
   return r;
+}
+
+std::vector<std::string> robot_warnings(const Config& config) {
+  if (config.robot.model != Config::Robot::Model::kUrdf) return {};
+  detail::validate_robot_parameters(config.robot);
+  return urdf_chain(config.robot)->spec().warnings;
 }
 
 void resolve(Config& config, const Robot& robot) {

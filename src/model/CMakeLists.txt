@@ -9,5 +9,5 @@ cadapt_library(model robot_model.cpp two_link_arm.cpp friction.cpp
 # Serial chains from URDF (Debian: liburdfdom-dev; urdfdom's config file defines imported
 # targets), and the twin written as URDF.
 find_package(urdfdom REQUIRED)
-cadapt_library(urdf urdf.cpp urdf_chain.cpp two_link_urdf.cpp
+cadapt_library(urdf urdf.cpp urdf_chain.cpp urdf_inertia.cpp two_link_urdf.cpp
                DEPS cadapt_model PRIVATE_DEPS urdfdom::urdfdom_model fmt::fmt)

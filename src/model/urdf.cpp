@@ -169,7 +169,8 @@ Transform pose_transform(const urdf::Pose& pose) {
                               Vector3(pose.position.x, pose.position.y, pose.position.z));
 }
 
-Params10 link_parameters(const urdf::Link& link, const std::string& source) {
+Params10 link_parameters(const urdf::Link& link, const std::string& source, InertiaCheck check,
+                         std::vector<std::string>& warnings) {
   if (!link.inertial) return Params10::Zero();
   const urdf::Inertial& in = *link.inertial;
   const std::string where = source + ": link '" + link.name + "'";
@@ -189,16 +190,9 @@ Params10 link_parameters(const urdf::Link& link, const std::string& source) {
     if (I.isZero(0.0)) return Params10::Zero();
     throw UrdfError(where + ": mass 0 kg with a non-zero inertia: expected a mass > 0");
   }
-  const Vector3 l = Eigen::SelfAdjointEigenSolver<Matrix3>(I, Eigen::EigenvaluesOnly).eigenvalues();
-  const std::string moments = "principal moments " + detail::number(l[0]) + ", " +
-                              detail::number(l[1]) + ", " + detail::number(l[2]) + " kg m^2";
-  if (!(l[0] > 0.0)) {
-    throw UrdfError(where + ": inertia is not positive definite (" + moments + ")");
-  }
-  if (l[0] + l[1] < l[2] * (1.0 - 1e-9)) {
-    throw UrdfError(where + ": inertia breaks the triangle inequality (" + moments +
-                    "): expected the two smaller to add up to at least the largest");
-  }
+  // Positive semi-definite and the triangle inequality: within round-off as it is; a small
+  // violation repaired (with a warning) unless `check` is strict; otherwise refused.
+  I = physical_inertia(I, check, where, warnings);
   // π in the inertial frame (about the centre of mass), then in the link frame.
   const Params10 at_com = spatial::inertia_parameters(in.mass, Vector3::Zero(), I);
   return spatial::inertia_to_parent(pose_transform(in.origin), at_com);

@@ -257,7 +257,8 @@ ChainSpec build_chain_spec(const urdf::ModelInterface& model, const UrdfOptions&
   for (const auto& [name, where] : walk.placed) {
     if (where.owner < 0) continue;  // the ground
     ChainBody& body = spec.bodies[static_cast<std::size_t>(where.owner)];
-    const Params10 pi = link_parameters(*model.links_.at(name), source);
+    const Params10 pi =
+        link_parameters(*model.links_.at(name), source, options.inertia_check, spec.warnings);
     body.inertia += spatial::inertia_to_parent(where.X, pi);
     if (name != body.link) body.merged_links.push_back(name);
   }

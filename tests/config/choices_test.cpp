@@ -42,6 +42,7 @@ std::string choices_of(const std::string& path) {
 
 TEST(Choices, EveryTableIsABijectionListedByConfigKeys) {
   expect_table_is_a_bijection<Config::Robot::Model>("robot.model");
+  expect_table_is_a_bijection<Config::Robot::InertiaCheck>("robot.inertia_check");
   expect_table_is_a_bijection<Config::Plant::Backend>("plant.backend");
   expect_table_is_a_bijection<Config::Plant::Integrator>("plant.mujoco_integrator");
   expect_table_is_a_bijection<Config::Plant::Friction::Model>("plant.friction.model");
@@ -58,6 +59,7 @@ TEST(Choices, EveryTableIsABijectionListedByConfigKeys) {
 
   const std::map<std::string, std::string> expected{
       {"robot.model", choice_list<Config::Robot::Model>()},
+      {"robot.inertia_check", choice_list<Config::Robot::InertiaCheck>()},
       {"plant.backend", choice_list<Config::Plant::Backend>()},
       {"plant.mujoco_integrator", choice_list<Config::Plant::Integrator>()},
       {"plant.friction.model", choice_list<Config::Plant::Friction::Model>()},

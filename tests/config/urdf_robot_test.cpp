@@ -164,6 +164,36 @@ TEST(UrdfConfig, BadInputNamesTheKeyTheJointsAndTheLimit) {
   EXPECT_NO_THROW(urdf_config(kPanda, {"trajectory.type=smooth_multisine", c5}));  // c5 unused
 }
 
+TEST(UrdfConfig, InertiaCheckRepairsOrRefuses) {
+  // The UR5 with its wrist_3_link's inertia made 2.5 % too flat (izz beyond ixx + iyy).
+  std::ifstream in(kUr5);
+  std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string link = "<link name=\"wrist_3_link\">";
+  const auto at = xml.find("<inertia ", xml.find(link));
+  ASSERT_NE(at, std::string::npos);
+  xml.replace(at, xml.find("/>", at) - at,
+              "<inertia ixx=\"0.0001\" ixy=\"0\" ixz=\"0\" iyy=\"0.0001\" iyz=\"0\" "
+              "izz=\"0.000205\"");
+  const fs::path file = fs::temp_directory_path() / "cadapt_inertia_check_test.urdf";
+  {
+    std::ofstream f(file);
+    f << xml;
+  }
+  // repair (the default): loads, and the robot reports the change for the commands to print.
+  const Config c = urdf_config(file.string());
+  EXPECT_EQ(c.robot.inertia_check, Config::Robot::InertiaCheck::kRepair);
+  const std::vector<std::string> w = robot_warnings(c);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("link 'wrist_3_link'"), std::string::npos) << w[0];
+  EXPECT_NE(w[0].find("repaired"), std::string::npos) << w[0];
+  EXPECT_EQ(make_robot(c).warnings, w);
+  EXPECT_TRUE(robot_warnings(urdf_config(kUr5)).empty());
+  // strict: refused, naming the key, the link and the rule.
+  expect_config_error([&] { urdf_config(file.string(), {"robot.inertia_check=strict"}); },
+                      "robot.urdf", {"wrist_3_link", "triangle inequality", "strict"});
+  fs::remove(file);
+}
+
 TEST(UrdfConfig, ArmatureReachesTheModel) {
   const Config c = urdf_config(kUr5, {"robot.armature=[0.5, 0.4, 0.3, 0.2, 0.1, 0.05]"});
   const Robot r = make_robot(c);

@@ -194,5 +194,29 @@ TEST_F(ModelCli, BadInputIsExitStatusTwo) {
   }
 }
 
+TEST_F(ModelCli, RepairedInertiaIsShownAndStrictRefusesIt) {
+  // l1's principal moments 0.01, 0.01, 0.0205: 2.5 % beyond the triangle inequality.
+  write("flat.urdf",
+        u::robot(u::link("base") +
+                 u::link("l1", u::inertial(1.0, "0 0 0", "0 0 0", 0.01, 0.01, 0.0205, 0, 0, 0)) +
+                 u::joint("j1", "revolute", "base", "l1") + u::link("l2", u::inertial(1.0)) +
+                 u::joint("j2", "revolute", "l1", "l2", "0 0 0.1", "0 0 0", "0 1 0")));
+  const std::string file = quote((dir_ / "flat.urdf").string());
+  const Result summary = run("model --urdf " + file + " --summary");
+  EXPECT_EQ(summary.status, 0) << summary.err;
+  EXPECT_NE(summary.out.find("warning: "), std::string::npos) << summary.out;
+  EXPECT_NE(summary.out.find("link 'l1'"), std::string::npos) << summary.out;
+  EXPECT_NE(summary.out.find("repaired to the nearest physical inertia"), std::string::npos)
+      << summary.out;
+  const Result json = run("model --urdf " + file + " --q 0,0 --dq 0,0");
+  EXPECT_EQ(json.status, 0) << json.err;
+  EXPECT_NE(json.err.find("warning: "), std::string::npos) << json.err;
+  const Result strict = run("model --urdf " + file + " --summary --inertia-check strict");
+  EXPECT_EQ(strict.status, 2);
+  EXPECT_NE(strict.err.find("strict inertia check"), std::string::npos) << strict.err;
+  EXPECT_TRUE(strict.out.empty()) << strict.out;
+  EXPECT_EQ(run("model --q 0,0 --dq 0,0 --inertia-check strict").status, 2);
+}
+
 }  // namespace
 }  // namespace cadapt

@@ -71,16 +71,33 @@ TEST(UrdfReject, NonPositiveMass) {
   expect_rejected(arm_with_l1(u::inertial(0.0)), {"link 'l1'", "mass 0"});
 }
 
-TEST(UrdfReject, InertiaNotPositiveDefinite) {
-  expect_rejected(arm_with_l1(u::inertial(1.0, "0 0 0", "0 0 0", 0.01, -0.01, 0.01, 0, 0, 0)),
-                  {"link 'l1'", "not positive definite"});
-  expect_rejected(arm_with_l1(u::inertial(1.0, "0 0 0", "0 0 0", 0, 0, 0, 0, 0, 0)),
-                  {"link 'l1'", "not positive definite"});
+TEST(UrdfReject, InertiaFarFromPositiveSemiDefinite) {
+  // Principal moments −0.01, 0.01, 0.01: the nearest physical inertia (0, 0.01, 0.01) is 58 %
+  // away, beyond what is repaired, in both modes.
+  for (const InertiaCheck check : {InertiaCheck::repair, InertiaCheck::strict}) {
+    UrdfOptions o;
+    o.inertia_check = check;
+    expect_rejected(arm_with_l1(u::inertial(1.0, "0 0 0", "0 0 0", 0.01, -0.01, 0.01, 0, 0, 0)),
+                    {"link 'l1'", "not positive semi-definite", "-0.01", "57.7"}, o);
+  }
 }
 
-TEST(UrdfReject, InertiaBreaksTheTriangleInequality) {
-  expect_rejected(arm_with_l1(u::inertial(1.0, "0 0 0", "0 0 0", 0.01, 0.01, 0.05, 0, 0, 0)),
-                  {"link 'l1'", "triangle inequality"});
+TEST(UrdfReject, InertiaFarFromTheTriangleInequality) {
+  // 0.01 + 0.01 < 0.05: the nearest physical inertia (0.02, 0.02, 0.04) differs by 33 %.
+  for (const InertiaCheck check : {InertiaCheck::repair, InertiaCheck::strict}) {
+    UrdfOptions o;
+    o.inertia_check = check;
+    expect_rejected(arm_with_l1(u::inertial(1.0, "0 0 0", "0 0 0", 0.01, 0.01, 0.05, 0, 0, 0)),
+                    {"link 'l1'", "triangle inequality", "0.05", "33.3", "more than the 10 %"}, o);
+  }
+}
+
+TEST(UrdfReject, StrictRefusesASmallTriangleViolation) {
+  UrdfOptions o;
+  o.inertia_check = InertiaCheck::strict;
+  // 1 + 1 < 2.05: repaired by default (urdf_test), refused under strict.
+  expect_rejected(arm_with_l1(u::inertial(1.0, "0 0 0", "0 0 0", 0.01, 0.01, 0.0205, 0, 0, 0)),
+                  {"link 'l1'", "triangle inequality", "0.0205", "strict"}, o);
 }
 
 TEST(UrdfReject, ClosedLoop) {

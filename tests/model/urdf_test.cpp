@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -175,6 +177,103 @@ TEST(Urdf, DeepTreesLoad) {
   const ChainModel m = load_urdf_string(u::robot(links));
   EXPECT_EQ(m.num_joints(), 1);
   EXPECT_EQ(m.body(0).merged_links.size(), static_cast<std::size_t>(depth - 1));
+}
+
+// Link l1 with the <inertial> `inner` (a second link l2 carries mass), as a chain of two joints.
+ChainModel arm_with_l1(const std::string& inner, const UrdfOptions& options = {}) {
+  return load_urdf_string(
+      u::robot(u::link("base") + u::link("l1", inner) + u::joint("j1", "revolute", "base", "l1") +
+               u::link("l2", u::inertial(1.0)) +
+               u::joint("j2", "revolute", "l1", "l2", "0 0 0.1", "0 0 0", "0 1 0")),
+      options);
+}
+
+// The rotational inertia about the body frame's origin of a body whose centre of mass is there.
+spatial::Matrix3 rotational(const ChainBody& b) {
+  const spatial::Params10& p = b.inertia;  // m, mc, Ixx, Ixy, Iyy, Ixz, Iyz, Izz
+  spatial::Matrix3 I;
+  I << p[4], p[5], p[7], p[5], p[6], p[8], p[7], p[8], p[9];
+  return I;
+}
+
+TEST(Urdf, PointMassesAndMasslessFramesLoad) {
+  // A point mass (Baxter's left_gripper: 0.1 g, zero rotational inertia) is a physical body.
+  for (const InertiaCheck check : {InertiaCheck::strict, InertiaCheck::repair}) {
+    UrdfOptions o;
+    o.inertia_check = check;
+    const ChainModel m = arm_with_l1(u::inertial(0.0001, "0.1 0 0", "0 0 0", 0, 0, 0, 0, 0, 0), o);
+    EXPECT_DOUBLE_EQ(m.body(0).inertia[0], 0.0001);
+    EXPECT_TRUE(m.spec().warnings.empty());
+    // A massless frame (mass and inertia zero) too.
+    EXPECT_EQ(arm_with_l1(u::inertial(0.0, "0 0 0", "0 0 0", 0, 0, 0, 0, 0, 0), o).body(0).inertia,
+              spatial::Params10::Zero());
+  }
+}
+
+TEST(Urdf, ASmallInertiaViolationIsRepairedToTheNearestPhysicalInertia) {
+  // Principal moments 0.01, 0.01, 0.0205 (2.5 % beyond the triangle inequality, as TALOS's gripper
+  // motor), in an inertial frame turned by rpy: the nearest physical inertia moves each moment by
+  // a third of the excess δ = 0.0005 towards the others, about the same axes.
+  const std::string rpy = "0.3 -0.2 0.5";
+  const ChainModel m = arm_with_l1(u::inertial(2.0, "0 0 0", rpy, 0.01, 0.01, 0.0205, 0, 0, 0));
+  ASSERT_EQ(m.spec().warnings.size(), 1u);
+  const std::string& w = m.spec().warnings[0];
+  for (const std::string needle :
+       {"link 'l1'", "triangle inequality", "0.0205", "repaired", "0.0101667", "0.0203333"}) {
+    EXPECT_NE(w.find(needle), std::string::npos) << "lacks '" << needle << "': " << w;
+  }
+  const double d = 0.0005 / 3.0;
+  const spatial::Matrix3 R = Eigen::AngleAxisd(0.5, spatial::Vector3::UnitZ()) *
+                             Eigen::AngleAxisd(-0.2, spatial::Vector3::UnitY()) *
+                             Eigen::AngleAxisd(0.3, spatial::Vector3::UnitX()).toRotationMatrix();
+  const spatial::Matrix3 want =
+      R * spatial::Vector3(0.01 + d, 0.01 + d, 0.0205 - d).asDiagonal() * R.transpose();
+  const spatial::Matrix3 got = rotational(m.body(0));
+  EXPECT_LE((got - want).cwiseAbs().maxCoeff(), 1e-15) << got;
+  const spatial::Vector3 l =
+      Eigen::SelfAdjointEigenSolver<spatial::Matrix3>(got).eigenvalues();  // ascending
+  EXPECT_GE(l[0] + l[1] - l[2], -1e-15) << l.transpose();
+  // Nearest: no physical set of moments closer to the file's (seeded samples around the repair).
+  const spatial::Vector3 file(0.01, 0.01, 0.0205);
+  const double distance = (l - file).norm();
+  std::mt19937_64 rng(test::seed());
+  std::uniform_real_distribution<double> jitter(-1e-3, 1e-3);
+  int physical = 0;
+  for (int k = 0; k < 20000; ++k) {
+    spatial::Vector3 c = l + spatial::Vector3(jitter(rng), jitter(rng), jitter(rng));
+    std::sort(c.data(), c.data() + 3);
+    if (c[0] + c[1] < c[2]) continue;
+    ++physical;
+    EXPECT_GE((c - file).norm(), distance - 1e-15) << c.transpose();
+  }
+  EXPECT_GT(physical, 1000);
+  // MuJoCo's balanceinertia (all three set to their mean) is farther: 5.6 mkg m^2 against 0.29.
+  EXPECT_GT((spatial::Vector3::Constant(file.mean()) - file).norm(), 10.0 * distance);
+}
+
+TEST(Urdf, SharedRobotsLoad) {
+  // The real files of ../shared/robots (beside the clone, as CI has it): every one loads with
+  // the default repair; TALOS's gripper motor (2.5 % off) is repaired with a warning.
+  const fs::path dir = fs::path(CADAPT_SOURCE_DIR) / ".." / "shared" / "robots";
+  if (!fs::is_directory(dir)) GTEST_SKIP() << dir << " is not there";
+  for (const char* file : {"panda.urdf", "ur5_robot.urdf", "ur3_robot.urdf", "double_pendulum.urdf",
+                           "talos_left_arm.urdf"}) {
+    EXPECT_NO_THROW(load_urdf_file((dir / file).string())) << file;
+  }
+  const ChainModel talos = load_urdf_file((dir / "talos_left_arm.urdf").string());
+  ASSERT_EQ(talos.spec().warnings.size(), 1u);
+  EXPECT_NE(talos.spec().warnings[0].find("gripper_left_motor_single_link"), std::string::npos);
+  UrdfOptions strict;
+  strict.inertia_check = InertiaCheck::strict;
+  EXPECT_THROW(load_urdf_file((dir / "talos_left_arm.urdf").string(), strict), UrdfError);
+  // Baxter's left arm, from the torso to the wrist and to the gripper's point mass.
+  for (const char* tip : {"left_wrist", "left_gripper"}) {
+    UrdfOptions o;
+    o.base_link = "torso";
+    o.tip_link = tip;
+    const ChainModel baxter = load_urdf_file((dir / "baxter.urdf").string(), o);
+    EXPECT_EQ(baxter.num_joints(), 7) << tip;
+  }
 }
 
 TEST(Urdf, ReadsFilesWithinTheSizeBound) {

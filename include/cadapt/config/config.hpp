@@ -87,7 +87,9 @@ struct Config {
     std::string urdf;       ///< urdf: the URDF file (relative to the configuration file).
     std::string base_link;  ///< urdf: fixed link the chain starts at (empty: the root).
     std::string tip_link;   ///< urdf: link the chain ends at (empty: the loader's rule).
-    Vec armature;           ///< Rotor inertia per joint (n) [kg·m² or kg].
+    enum class InertiaCheck { kStrict, kRepair };        ///< robot.inertia_check: strict | repair.
+    InertiaCheck inertia_check = InertiaCheck::kRepair;  ///< urdf: inertias outside physics.
+    Vec armature;  ///< Rotor inertia per joint (n) [kg·m² or kg].
     double l1 = 0.313, l2 = 0.30, lc1 = 0.12, lc2 = 0.06;  ///< Lengths [m].
     double m1 = 12.0, m2 = 3.0;                            ///< Masses [kg].
     double I1 = 0.35, I2 = 0.025;                          ///< Inertias about the CoMs [kg·m²].
@@ -327,6 +329,11 @@ template <>
 struct Choices<Config::Robot::Model> {
   using E = Config::Robot::Model;
   static constexpr Choice<E> table[] = {{"two_link", E::kTwoLink}, {"urdf", E::kUrdf}};
+};
+template <>
+struct Choices<Config::Robot::InertiaCheck> {
+  using E = Config::Robot::InertiaCheck;
+  static constexpr Choice<E> table[] = {{"strict", E::kStrict}, {"repair", E::kRepair}};
 };
 template <>
 struct Choices<Config::Plant::Backend> {

@@ -26,11 +26,18 @@ struct Robot {
   /// the robot"). Only those keys are read; two_link: the paper's twin (docs/theory.md §2.4);
   /// urdf: derived from the arm (docs/theory.md §10.9).
   Config defaults;
+  /// What loading the arm changed, one message each (urdf: the inertias repaired under
+  /// robot.inertia_check: repair, naming the link and the change).
+  std::vector<std::string> warnings;
 };
 
 /// Builds the arm of `config.robot` (robot.* checked first: throws ConfigError naming the key)
 /// with its defaults.
 Robot make_robot(const Config& config);
+
+/// The warnings of loading `config.robot` (Robot::warnings) without deriving the defaults: for a
+/// command to print before it runs. Throws ConfigError as make_robot does.
+std::vector<std::string> robot_warnings(const Config& config);
 
 /// Sets every per-joint and per-parameter key that `config` leaves empty to `robot.defaults`'s
 /// value; keys already set are kept (their sizes are validate's to check). Throws

@@ -73,6 +73,7 @@ struct ChainSpec {
   /// Acceleration of gravity in the base frame [m/s²] (the URDF root's −z, 9.81).
   spatial::Vector3 gravity = spatial::Vector3(0.0, 0.0, -9.81);
   std::vector<std::string> locked_joints;  ///< Off-chain joints locked at 0 (report only).
+  std::vector<std::string> warnings;       ///< What loading changed, e.g. a repaired inertia.
 };
 
 /// The constant model of a serial chain: a validated ChainSpec plus what the algorithms

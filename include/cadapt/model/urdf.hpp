@@ -36,6 +36,18 @@ inline constexpr std::size_t kMaxUrdfNesting = 64;
 /// Most moving joints on a chain (the base parameters' QR grows as the cube of it).
 inline constexpr int kMaxChainJoints = 64;
 
+/// What loading does with a link inertia outside the physical set (docs/theory.md §10.6): the
+/// principal moments must satisfy the triangle inequality (which makes them ≥ 0 too).
+enum class InertiaCheck {
+  strict,  ///< Refuse any violation beyond round-off (relative 1e-9).
+  repair,  ///< Replace a small one (≤ kInertiaRepairLimit) by the nearest physical inertia.
+};
+
+/// Largest violation `InertiaCheck::repair` repairs: the repair's change of the inertia relative
+/// to the inertia, ‖I′ − I‖_F / ‖I‖_F (CAD exports are off by a few per cent; beyond 10 % the
+/// numbers are not an inertia with a rounding error but something else).
+inline constexpr double kInertiaRepairLimit = 0.1;
+
 /// Choices for building the chain from a URDF.
 struct UrdfOptions {
   std::string base_link;  ///< Fixed link the chain starts at (empty: the root link).
@@ -44,6 +56,9 @@ struct UrdfOptions {
   spatial::Vector3 gravity = spatial::Vector3(0.0, 0.0, -9.81);
   /// Rotor inertia per chain joint, base to tip (empty: zeros) [kg·m² or kg].
   std::vector<double> armature;
+  /// Link inertias outside the physical set: refused, or repaired with a warning
+  /// (ChainSpec::warnings).
+  InertiaCheck inertia_check = InertiaCheck::repair;
 };
 
 /// The chain description of a URDF document (before ChainModel's precomputation, so a caller
