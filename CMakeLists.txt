@@ -152,6 +152,8 @@ target_compile_definitions(cadapt_cli PRIVATE
   CADAPT_VERSION="${PROJECT_VERSION}"
   CADAPT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
+add_subdirectory(tools)  # arm_survey: the derived defaults on random arms (docs/arms.md)
+
 if(CADAPT_HAS_PYTHON)
   add_subdirectory(python)
 endif()

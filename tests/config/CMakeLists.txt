@@ -4,3 +4,5 @@ cadapt_test(fuzz_corpus_test)
 cadapt_test(robot_test)
 cadapt_test(choices_test)
 cadapt_test(urdf_robot_test)
+cadapt_test(random_arm_test)  # tools/random_arm.hpp
+target_include_directories(random_arm_test PRIVATE ${PROJECT_SOURCE_DIR}/tools)
