@@ -18,8 +18,15 @@ using std::numbers::pi;
 
 constexpr double kMargin = 0.8;  // the defaults use 80 % of every URDF limit
 // ω_D: K_D = ω_D M(home), ω_D = 0.2 / T_s [1/s] (200/s at 1 kHz; on the Panda 400/s tracks
-// better still, 800/s diverges).
-double damping_rate(double sample_time) { return 0.2 / sample_time; }
+// better still, 800/s diverges) -- raised, up to 0.4 / T_s, where the start-up needs it: with
+// θ̂(0) = 0 the arm first falls under gravity until the damping holds it, at about
+// |(K_D⁻¹ g(home))_i| = |(M⁻¹ g)_i| / ω_D, and that speed must stay within half of joint i's
+// velocity limit, or the supervisor trips on it in the first milliseconds (docs/theory.md §10.9).
+double damping_rate(double sample_time, const Mat& m_home, const Vec& g_home, const Vec& velocity) {
+  const Vec fall = m_home.ldlt().solve(g_home).cwiseAbs();  // ω_D × the fall speed [rad/s²]
+  const double needed = 2.0 * (fall.array() / velocity.array()).maxCoeff();
+  return std::clamp(needed, 0.2 / sample_time, 0.4 / sample_time);
+}
 constexpr double kCoulombShare = 0.03;  // friction truth: F_C = 3 % of the effort limit
 constexpr double kViscousShare = 0.01;  // F_v = 1 % of it per rad/s [s/rad]
 constexpr int kSamples = 2000;          // trajectory samples for the effort check and Γ1
@@ -172,13 +179,16 @@ bool is_panda(const ChainModel& chain) {
 // the bandwidth ω_D at home however the joints are coupled (the Panda's joints 1 and 3 are
 // coaxial there); the integral actions of the estimators (Γ1 Yᵀ s, Γ2 Y_Cᵀ s, Γ3 Y_vᵀ s) stay below
 // ω_D²/16 per unit of inertia, a quarter of the critical value.
-void gain_defaults(Config& d, const Vec& effort, const Mat& m_home, const Vec& energy) {
+void gain_defaults(Config& d, const Vec& effort, const Mat& m_home, const Vec& energy,
+                   double damping) {
   auto& g = d.controller.gains;
   const auto n = effort.size();
-  const double rate = damping_rate(d.simulation.sample_time);
+  // The adaptation keeps the base rate 0.2 / T_s when the damping is raised for the start-up
+  // (raising both stopped 10 of 200 random arms that had completed, docs/arms.md).
+  const double rate = 0.2 / d.simulation.sample_time;
   const double integral = rate * rate / 16.0;  // [1/s²]
   g.Lambda = Vec::Constant(n, 3.0).asDiagonal();
-  g.K_D = rate * m_home;
+  g.K_D = damping * m_home;
   // Γ1 = 1 / (T_a E_k), E_k the mean over the trajectory of Σ_i Y_ik² / M_ii(home) (floored at
   // 10⁻⁶ of the largest), T_a = r / (n ω_D²/16): the mean of Σ_k Γ_kk Y_ik² / M_ii over the joints
   // is then ω_D²/16.
@@ -200,7 +210,7 @@ void gain_defaults(Config& d, const Vec& effort, const Mat& m_home, const Vec& e
 }
 
 void safety_defaults(Config& d, const std::vector<JointInfo>& info, const Mat& m_home,
-                     double sample_time) {
+                     double sample_time, double rate) {
   const auto n = static_cast<Eigen::Index>(info.size());
   auto& sf = d.safety;
   sf.position_min = sf.position_max = sf.velocity_max = Vec(n);
@@ -216,7 +226,7 @@ void safety_defaults(Config& d, const std::vector<JointInfo>& info, const Mat& m
   // The damping action −D q̇ (diagonal): D_ii = 0.2 ω_D / (M⁻¹)_ii, the inertia joint i moves
   // when the others are free, so that the eigenvalues of M⁻¹D stay below 0.2 ω_D n (their sum)
   // however the joints are coupled (the twin's D is K_D / 5).
-  sf.damping = 0.2 * damping_rate(sample_time) * m_home.inverse().diagonal().cwiseInverse();
+  sf.damping = 0.2 * rate * m_home.inverse().diagonal().cwiseInverse();
 }
 
 }  // namespace
@@ -266,8 +276,12 @@ Config urdf_defaults(const ChainArm& arm, const Config& config) {
   // The gains along the trajectory that will run (the keys the configuration sets included).
   take_set_keys(config, traj);
   a = along(arm, traj, config.simulation.duration, fc, fv, m_home);
-  gain_defaults(d, effort, M_home, a.column_energy);
-  safety_defaults(d, info, M_home, config.simulation.sample_time);
+  Vec velocity(n);
+  for (int i = 0; i < n; ++i) velocity[i] = info[static_cast<std::size_t>(i)].velocity;
+  const double rate =
+      damping_rate(config.simulation.sample_time, M_home, gravity(arm, home), velocity);
+  gain_defaults(d, effort, M_home, a.column_energy, rate);
+  safety_defaults(d, info, M_home, config.simulation.sample_time, rate);
 
   // Base parameters have either sign: boxes symmetric about 0, wide enough for the truth.
   const Vec beta = arm.parameters().cwiseAbs();

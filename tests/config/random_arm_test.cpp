@@ -10,6 +10,8 @@
 #include <set>
 
 #include "cadapt/config/config.hpp"
+#include "cadapt/model/chain_arm.hpp"
+#include "cadapt/model/urdf.hpp"
 
 namespace cadapt {
 namespace {
@@ -65,6 +67,38 @@ TEST(RandomArm, TheDefaultsDeriveFromTheUrdfAlone) {
     EXPECT_EQ(c.robot.torque_limits.size(), arm.joints);
     EXPECT_EQ(c.safety.velocity_max.size(), arm.joints);
   }
+  fs::remove(file);
+}
+
+TEST(RandomArm, TheDampingHoldsTheStartUpFallWithinHalfTheSpeedLimits) {
+  // With theta(0) = 0 the arm falls under gravity until K_D s holds it, at |K_D^-1 g(home)|:
+  // K_D = w_D M(home) with w_D from 0.2 / T_s up to 0.4 / T_s as that needs (docs/theory.md
+  // §10.9). Seed 1 stopped on its wrist's speed limit at 9 ms with 200/s (docs/arms.md).
+  const fs::path file = fs::temp_directory_path() / "cadapt_random_arm_fall_test.urdf";
+  int raised = 0;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    SCOPED_TRACE(seed);
+    {
+      std::ofstream f(file);
+      f << tools::random_arm(seed).urdf;
+    }
+    const Config c = parse_config("", {"robot.model=urdf", "robot.urdf=" + file.string()});
+    const ChainArm arm(std::make_shared<const ChainModel>(load_urdf_file(file.string())));
+    const Vec& home = c.plant.initial_q;
+    const Mat M = mass_matrix(arm, home);
+    const double rate = c.controller.gains.K_D(0, 0) / M(0, 0);
+    EXPECT_LE((c.controller.gains.K_D - rate * M).cwiseAbs().maxCoeff(), 1e-9 * M.norm());
+    EXPECT_GE(rate, 200.0 * (1 - 1e-12));
+    EXPECT_LE(rate, 400.0 * (1 + 1e-12));
+    const Vec fall = c.controller.gains.K_D.ldlt().solve(gravity(arm, home)).cwiseAbs();
+    if (rate < 400.0 * (1 - 1e-12)) {
+      for (int i = 0; i < arm.num_joints(); ++i) {
+        EXPECT_LE(fall[i], 0.5 * c.safety.velocity_max[i] * (1 + 1e-9)) << "joint " << i + 1;
+      }
+    }
+    raised += rate > 200.0 * (1 + 1e-12);
+  }
+  EXPECT_GT(raised, 0);
   fs::remove(file);
 }
 
