@@ -489,8 +489,10 @@ TEST(HardwareInTheLoop, AFullDiskNamesEveryFileThatFailed) {
 TEST(HardwareInTheLoop, BadHostsAndOptionsAreBadInput) {
   const fs::path dir = fresh_dir("bad");
   fs::create_directories(dir);
+  test::CliOptions in_dir;
+  in_dir.cwd = dir;
   const auto cli = [&](std::vector<std::string> args) {
-    const int st = test::wait_status(test::start_cli(args, {dir, 0, ""}, dir / "out", dir / "err"));
+    const int st = test::wait_status(test::start_cli(args, in_dir, dir / "out", dir / "err"));
     return std::pair{st, read_text(dir / "err")};
   };
   for (const char* host : {"localhost", "999.1.1.1"}) {
