@@ -114,6 +114,34 @@ inline bool eventually(const std::function<bool()>& done) {
   return done();
 }
 
+/// Whether process `pid` has a handler for `sig` (its SigCgt mask in /proc/<pid>/status): cadapt
+/// is past installing StopOnSignals, so a signal now is its stop request and cannot end the
+/// process before the handler is there.
+inline bool catches(pid_t pid, int sig) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("SigCgt:", 0) == 0) {
+      const unsigned long long mask = std::stoull(line.substr(7), nullptr, 16);
+      return (mask >> (sig - 1)) & 1ULL;
+    }
+  }
+  return false;
+}
+
+/// Waits for `pid` (started by start_cli) to catch SIGINT, then sends `sig`; its exit status
+/// (-1: it never caught SIGINT, or it did not end). A signal sent after a fixed sleep instead may
+/// come before the handler (the default action kills cadapt) on a busy machine.
+inline int signal_when_caught(pid_t pid, int sig) {
+  if (!eventually([&] { return catches(pid, SIGINT); })) {
+    ADD_FAILURE() << "cadapt never installed its SIGINT handler";
+    ::kill(pid, SIGKILL);
+    wait_status(pid);
+    return -1;
+  }
+  ::kill(pid, sig);
+  return wait_status(pid);
+}
+
 /// A fresh folder under /tmp per test; run() runs cadapt there (or in `cwd`).
 class CliTest : public ::testing::Test {
  protected:

@@ -63,28 +63,6 @@ inline Vec uniform(std::mt19937_64& rng, Eigen::Index n, double lo, double hi) {
 /// Max-norm of the difference, for EXPECT_LE(max_abs_diff(a, b), tol).
 inline double max_abs_diff(const Mat& a, const Mat& b) { return (a - b).cwiseAbs().maxCoeff(); }
 
-/// Runs `sh -c "exec <command>"` in `cwd` (the shell is replaced by the command, so the signal
-/// reaches it), sends `sig` after `after_s` seconds and returns the exit status (WEXITSTATUS), or
-/// 128 + the signal if it was killed by one, or −1.
-inline int run_and_signal(const std::string& command, const std::string& cwd, double after_s,
-                          int sig) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    if (::chdir(cwd.c_str()) != 0) ::_exit(127);
-    const std::string line = "exec " + command;
-    ::execl("/bin/sh", "sh", "-c", line.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  if (pid < 0) return -1;
-  std::this_thread::sleep_for(std::chrono::duration<double>(after_s));
-  ::kill(pid, sig);
-  int raw = 0;
-  if (::waitpid(pid, &raw, 0) != pid) return -1;
-  if (WIFEXITED(raw)) return WEXITSTATUS(raw);
-  if (WIFSIGNALED(raw)) return 128 + WTERMSIG(raw);
-  return -1;
-}
-
 /// A stand-in `gnuplot` at `bin/gnuplot` (bin created) that runs `body`, a sh script: its
 /// first argument ($1) is the script cadapt asks it to run, its working folder the figures'.
 inline std::filesystem::path fake_gnuplot(const std::filesystem::path& bin,

@@ -52,30 +52,6 @@ class CliResults : public test::CliTest {
   }
 };
 
-// Whether process `pid` has a handler for `sig` (its SigCgt mask in /proc): cadapt is past
-// installing StopOnSignals.
-bool catches(pid_t pid, int sig) {
-  std::ifstream in(fmt::format("/proc/{}/status", pid));
-  for (std::string line; std::getline(in, line);) {
-    if (line.rfind("SigCgt:", 0) == 0) {
-      const unsigned long long mask = std::stoull(line.substr(7), nullptr, 16);
-      return (mask >> (sig - 1)) & 1ULL;
-    }
-  }
-  return false;
-}
-
-// Waits for `pid` to catch SIGINT, then sends `sig`; its exit status (-1: never caught it).
-int signal_when_caught(pid_t pid, int sig) {
-  if (!test::eventually([&] { return catches(pid, SIGINT); })) {
-    ::kill(pid, SIGKILL);
-    test::wait_status(pid);
-    return -1;
-  }
-  ::kill(pid, sig);
-  return test::wait_status(pid);
-}
-
 // ---------------------------------------------------------------------------------------------
 // Signals that would end the process silently: the failed write is reported instead.
 // ---------------------------------------------------------------------------------------------
@@ -217,7 +193,7 @@ TEST_F(CliResults, ExciteStopsOnSigintAndSigterm) {
     const pid_t pid = test::start_cli({"excite", "--no-plots", "--out", "E", "--evaluations",
                                        "1000000", "--set", "simulation.duration=600"},
                                       o, io_ / "e.out", io_ / "e.err");
-    EXPECT_EQ(signal_when_caught(pid, sig), 3) << read_text(io_ / "e.err");
+    EXPECT_EQ(test::signal_when_caught(pid, sig), 3) << read_text(io_ / "e.err");
     const std::string err = read_text(io_ / "e.err");
     EXPECT_TRUE(has(err, "the excitation's optimization stopped before it finished")) << err;
     EXPECT_TRUE(has(err, "nothing was written")) << err;
@@ -237,7 +213,7 @@ TEST_F(CliResults, IdentifyStopsOnSigintAndSigterm) {
       o.cwd = dir_;
       const pid_t pid = test::start_cli({"identify", log.string(), "--no-plots", "--out", "I"}, o,
                                         io_ / "i.out", io_ / "i.err");
-      status = signal_when_caught(pid, sig);
+      status = test::signal_when_caught(pid, sig);
       err = read_text(io_ / "i.err");
       if (status == 0) fs::remove_all(dir_ / "I");
     }

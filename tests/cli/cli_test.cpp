@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "cadapt/config/config.hpp"
+#include "cli_runner.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -356,20 +357,24 @@ TEST_F(cli, DefaultOutputFolderIsNewPerRunWithLatestLink) {
 }
 
 // SIGINT in the middle of `simulate`: the run stops at its next period and keeps everything up to
-// there (log, metrics with status "stopped" and stop_reason "interrupted"), exit status 3.
+// there (log, metrics with status "stopped" and stop_reason "interrupted"), exit status 3. The
+// signal goes once cadapt has its handler (not after a fixed sleep); 600 s of simulated time
+// cannot end before it on any machine.
 TEST_F(cli, SigintStopsSimulateAndKeepsTheResults) {
-  const std::string cmd =
-      quote(CADAPT_CLI) +
-      " simulate --no-plots -q --out run --set simulation.duration=600 > /dev/null"
-      " 2> .err < /dev/null";
-  EXPECT_EQ(test::run_and_signal(cmd, dir_.string(), 0.5, SIGINT), 3) << read_text(dir_ / ".err");
+  test::CliOptions o;
+  o.cwd = dir_;
+  const pid_t pid = test::start_cli(
+      {"simulate", "--no-plots", "-q", "--out", "run", "--set", "simulation.duration=600"}, o,
+      dir_ / ".out", dir_ / ".err");
+  EXPECT_EQ(test::signal_when_caught(pid, SIGINT), 3) << read_text(dir_ / ".err");
   const YAML::Node m = YAML::LoadFile((dir_ / "run" / "metrics.json").string());
   EXPECT_EQ(m["status"].as<std::string>(), "stopped");
   EXPECT_EQ(m["stop_reason"].as<std::string>(), "interrupted");
+  // 0 when the signal came before the first period (a busy machine): still the stopped run.
   const double t = m["stop_time"].as<double>();
-  EXPECT_GT(t, 0.0);
+  EXPECT_GE(t, 0.0);
   EXPECT_LT(t, 600.0);
-  // One log row per period up to the stop.
+  // One log row per period up to the stop (the stop's own row included).
   const auto rows = split(read_text(dir_ / "run" / "log.csv"), '\n');
   EXPECT_EQ(static_cast<long>(rows.size()) - 1, std::lround(t / 1e-3) + 1);
 }

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_runner.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -159,14 +160,15 @@ TEST_F(compare_cli, ATripNearTheEndStopsTheRun) {
 // skipped, and the table, each stopped run's outputs and exit status 3 remain (nothing
 // half-written).
 TEST_F(compare_cli, SigtermStopsTheRunsAndKeepsTheTable) {
-  // (append, not "'" + std::string: GCC 12 warns -Wrestrict, falsely, on the latter here)
-  const std::string cmd =
-      std::string("'")
-          .append(CADAPT_CLI)
-          .append(
-              "' compare --no-plots -q --jobs 2 --out cmp --set simulation.duration=600"
-              " > .stdout 2> .stderr < /dev/null");
-  const int status = cadapt::test::run_and_signal(cmd, dir_.string(), 0.7, SIGTERM);
+  // The signal goes once cadapt has its handler (not after a fixed sleep: on a busy machine it
+  // came before it); 600 s of simulated time per run cannot end before it. Whether a run had
+  // started by then does not matter: stopped or not run, the table is there.
+  cadapt::test::CliOptions o;
+  o.cwd = dir_;
+  const pid_t pid = cadapt::test::start_cli({"compare", "--no-plots", "-q", "--jobs", "2", "--out",
+                                             "cmp", "--set", "simulation.duration=600"},
+                                            o, dir_ / ".stdout", dir_ / ".stderr");
+  const int status = cadapt::test::signal_when_caught(pid, SIGTERM);
   EXPECT_EQ(status, 3) << read_text(dir_ / ".stderr");
   ASSERT_TRUE(fs::is_regular_file(dir_ / "cmp" / "summary.csv")) << read_text(dir_ / ".stderr");
   const auto lines = split(read_text(dir_ / "cmp" / "summary.csv"), '\n');
