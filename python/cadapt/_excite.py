@@ -83,7 +83,9 @@ def excite(config=None, overrides=None, max_evaluations=2000, max_acceleration=N
 
     Raises:
         ValueError (cadapt.ConfigError for the configuration) for bad input; RuntimeError
-        without NLopt (cadapt.excite_available()). The GIL is released while C++ runs.
+        without NLopt (cadapt.excite_available()). KeyboardInterrupt: Ctrl-C; the
+        optimization stops as on SIGINT, nothing written (once out is being written: the folder
+        is committed, then KeyboardInterrupt). The GIL is released while C++ runs.
     """
     path, sets = _source(config, overrides)
     if isinstance(max_evaluations, bool) or not isinstance(max_evaluations, int) \

@@ -172,6 +172,8 @@ def identify(log, config=None, overrides=None, validate=None, feasible=False, as
             (a ValueError): a bad configuration. RuntimeError: feasible=True without NLopt
             (cadapt.feasible_available()).
         OSError: a results folder that cannot be written.
+        KeyboardInterrupt: Ctrl-C; the identification stops as on SIGINT, nothing written (once
+            out is being written: the folder is committed, then KeyboardInterrupt).
 
     The GIL is released while C++ runs.
     """

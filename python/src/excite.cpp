@@ -1,10 +1,12 @@
 // Exciting trajectories (docs/identification.md, "Exciting trajectories"): excite() over the
-// experiment layer the command line calls, the GIL released while C++ runs.
+// experiment layer the command line calls, the GIL released while C++ runs, Ctrl-C turned into
+// its stop request.
 
 #include <fmt/format.h>
 #include <pybind11/stl.h>
 #include <yaml-cpp/yaml.h>
 
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -12,6 +14,7 @@
 #include "bindings.hpp"
 #include "cadapt/experiment/excitation.hpp"
 #include "cadapt/io/output_dir.hpp"
+#include "interruptible.hpp"
 #include "yaml_object.hpp"
 
 namespace cadapt::python {
@@ -33,8 +36,7 @@ py::dict excite_impl(const std::string& config_path, const std::vector<std::stri
   Excitation e;
   FiguresResult figures;
   std::string folder;
-  {
-    py::gil_scoped_release release;
+  run_interruptibly([&](const std::atomic<bool>* stop) {
     const Config cfg = load_config(config_path, sets);
     const Robot robot = make_robot(cfg);
     if (!settings.max_acceleration.empty() &&
@@ -43,14 +45,17 @@ py::dict excite_impl(const std::string& config_path, const std::vector<std::stri
                                               settings.max_acceleration.size(),
                                               cfg.trajectory.b.size()));
     }
-    e = excite_configured(cfg, robot, settings);
+    ExciteSettings s = settings;
+    s.stop_request = stop;  // Ctrl-C: nothing written, KeyboardInterrupt (figures: results kept)
+    e = excite_configured(cfg, robot, s);
     if (!out.empty()) {
       OutputDir dir(out, "excite", force);
       figures = dir.writing([&] { return write_excitation(dir.staging(), e, plots); });
       dir.commit();
       folder = dir.final_path().string();
     }
-  }
+    e.options.stop_request = nullptr;  // the flag ends with this call; the result outlives it
+  });
   const ExciteResult& r = e.result;
   py::dict d;
   d["condition_initial"] = r.condition_initial;

@@ -1,10 +1,11 @@
 // Offline identification (docs/identification.md): identify() over the experiment layer the
-// command line calls, the GIL released while C++ runs.
+// command line calls, the GIL released while C++ runs, Ctrl-C turned into its stop request.
 
 #include <fmt/format.h>
 #include <pybind11/stl.h>
 #include <yaml-cpp/yaml.h>
 
+#include <atomic>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,6 +15,7 @@
 #include "cadapt/experiment/identification.hpp"
 #include "cadapt/ident/feasible.hpp"
 #include "cadapt/io/output_dir.hpp"
+#include "interruptible.hpp"
 #include "yaml_object.hpp"
 
 namespace cadapt::python {
@@ -85,22 +87,24 @@ py::dict identify_impl(const py::object& log_obj, const py::object& validate_obj
   if (log_config && !log_in.table) path = log_configuration(log_in.path).string();
   IdentificationReport r;
   FiguresResult figures;
-  {
-    py::gil_scoped_release release;
+  run_interruptibly([&](const std::atomic<bool>* stop) {
+    IdentifySettings s = settings;
+    s.stop_request = stop;  // Ctrl-C: nothing written, KeyboardInterrupt (figures: results kept)
     const Config cfg = load_config(path, sets);
     const Robot robot = make_robot(cfg);
-    const LogData log = read_input(log_in, *robot.controller, settings);
+    const LogData log = read_input(log_in, *robot.controller, s);
     std::optional<LogData> second;
-    if (val_in) second = read_input(*val_in, *robot.controller, settings);
+    if (val_in) second = read_input(*val_in, *robot.controller, s);
     r = identify_configured(cfg, robot, log, label(log_in), second ? &*second : nullptr,
-                            val_in ? label(*val_in) : std::string(), settings);
+                            val_in ? label(*val_in) : std::string(), s);
     if (!out.empty()) {  // everything computed: only now is a folder made
       OutputDir dir(out, "identify", force);
       figures = dir.writing([&] { return write_identification(dir.staging(), r, plots); });
       dir.commit();
       folder = dir.final_path().string();
     }
-  }
+    r.options.stop_request = nullptr;  // the flag ends with this call; the result outlives it
+  });
   py::dict d;
   d["json"] = identification_json(r);
   d["yaml"] = identification_yaml(r);

@@ -12,10 +12,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <exception>
-#include <future>
 #include <memory>
 #include <optional>
-#include <thread>
 
 #include "arrays.hpp"
 #include "bindings.hpp"
@@ -26,6 +24,7 @@
 #include "cadapt/io/figures.hpp"
 #include "cadapt/io/metrics_json.hpp"
 #include "cadapt/io/output_dir.hpp"
+#include "interruptible.hpp"
 #include "trajectory.hpp"
 #include "yaml_object.hpp"
 
@@ -36,39 +35,6 @@ py::dict config_dict(const Config& c) { return from_yaml(YAML::Load(to_yaml(c)))
 
 Config read_config(const std::string& path, const std::vector<std::string>& overrides) {
   return load_config(path, overrides);
-}
-
-// Runs job(stop) on a worker thread with the GIL released; the calling thread checks for
-// signals every 20 ms and sets `stop` on one (the run ends at its next period, as on SIGINT).
-// Rethrows what the job threw; then raises the signal's exception (KeyboardInterrupt).
-template <class Job>
-void run_interruptibly(Job&& job) {
-  std::atomic<bool> stop{false};
-  std::exception_ptr error;
-  std::optional<py::error_already_set> signal;
-  {
-    py::gil_scoped_release release;
-    std::promise<void> done;
-    std::future<void> finished = done.get_future();
-    std::thread worker([&] {
-      try {
-        job(&stop);
-      } catch (...) {
-        error = std::current_exception();
-      }
-      done.set_value();
-    });
-    while (finished.wait_for(std::chrono::milliseconds(20)) != std::future_status::ready) {
-      py::gil_scoped_acquire gil;
-      if (!signal && PyErr_CheckSignals() != 0) {
-        signal.emplace();  // fetches the pending exception
-        stop = true;
-      }
-    }
-    worker.join();
-  }
-  if (error) std::rethrow_exception(error);
-  if (signal) throw std::move(*signal);
 }
 
 // The log in memory, column-major: one buffer of columns × max_rows doubles, written in place

@@ -1,9 +1,14 @@
 """Shared helpers of the Python tests: the command line (the oracle) and seeded states."""
 
+import contextlib
 import json
 import math
 import os
+import signal
 import subprocess
+import sys
+import threading
+import time
 
 import numpy as np
 import pytest
@@ -59,3 +64,36 @@ def rng():
 
 def model_file(name):
     return os.path.join(SOURCE_DIR, "models", name)
+
+
+@contextlib.contextmanager
+def ctrl_c_inside(name):
+    """SIGINT to this process once the main thread is inside the extension's function `name`
+    (e.g. "_identify"), as a Ctrl-C during that call: a profile hook sees the call begin, a
+    thread sends the signal once the hook has returned (the main thread then goes straight into
+    the call, with no point where Python would handle the signal before it). Not a sleep of a
+    guessed length: on a busy machine that came before the call or after its end."""
+    called = threading.Event()
+    finished = threading.Event()
+    main = threading.get_ident()
+
+    def hook(frame, event, arg):
+        if event == "c_call" and getattr(arg, "__name__", None) == name:
+            called.set()
+
+    def send():
+        while not finished.is_set():
+            if called.is_set() and sys._current_frames()[main].f_code is not hook.__code__:
+                os.kill(os.getpid(), signal.SIGINT)
+                return
+            time.sleep(0.001)  # a poll, not a threshold
+
+    sender = threading.Thread(target=send)
+    sender.start()
+    sys.setprofile(hook)
+    try:
+        yield
+    finally:
+        sys.setprofile(None)
+        finished.set()
+        sender.join()

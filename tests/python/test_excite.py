@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import cadapt
-from conftest import files, run_cli
+from conftest import ctrl_c_inside, files, run_cli
 
 
 def read(path):
@@ -61,4 +61,19 @@ def test_bad_arguments_raise_value_error(tmp_path, monkeypatch):
         with pytest.raises(ValueError) as e:
             cadapt.excite(**kwargs)
         assert what in str(e.value), (kwargs, str(e.value))
+    assert os.listdir(tmp_path) == []
+
+
+def test_ctrl_c_stops_excite_and_nothing_is_written(tmp_path):
+    if not cadapt.excite_available():
+        pytest.skip("no NLopt: excite() raises RuntimeError (test_excite_equals_the_command_line)")
+    # Ctrl-C once excite() runs: its stop request ends the optimization, KeyboardInterrupt, no
+    # folder (as `cadapt excite` on SIGINT). A budget and a trajectory long enough that only the
+    # signal ends it.
+    out = tmp_path / "E"
+    with pytest.raises(KeyboardInterrupt):
+        with ctrl_c_inside("_excite"):
+            cadapt.excite(overrides={"simulation.duration": 600.0}, max_evaluations=1000000,
+                          out=out)
+    assert not out.exists()
     assert os.listdir(tmp_path) == []

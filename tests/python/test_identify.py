@@ -4,13 +4,14 @@ fragment that starts a run; nothing written without out."""
 import json
 import math
 import os
+import shutil
 import threading
 
 import numpy as np
 import pytest
 
 import cadapt
-from conftest import files, run_cli, same
+from conftest import ctrl_c_inside, files, run_cli, same
 
 DURATION = 4.0  # s: a short run of the twin, enough to determine its 8 unknowns
 
@@ -211,3 +212,24 @@ def test_the_gil_is_released_during_identify(runs):
     worker.join()
     assert result["r"].rank == 8
     assert ticks > 1
+
+
+def test_ctrl_c_stops_identify_and_nothing_is_written(tmp_path):
+    # Ctrl-C once identify() runs: its stop request ends the identification, KeyboardInterrupt,
+    # no folder (as `cadapt identify` on SIGINT). A log long enough that the identification still
+    # runs when the signal comes; if the machine beat it even so, once more with a log ten times
+    # as long (a bounded retry of the timing, not a threshold). Without the stop request the
+    # call finishes, writes out and only then raises: that fails below.
+    for seconds in (20.0, 200.0):
+        run = cadapt.simulate(overrides={"simulation.duration": seconds})
+        out = tmp_path / f"I{seconds:g}"
+        try:
+            with ctrl_c_inside("_identify"):
+                cadapt.identify(run, out=out)
+        except KeyboardInterrupt:
+            if not out.exists():
+                break  # stopped in the computation
+        shutil.rmtree(out, ignore_errors=True)  # it had finished before the signal
+    else:
+        pytest.fail("identify() finished before Ctrl-C, even with a log of 200 s")
+    assert os.listdir(tmp_path) == []

@@ -2,14 +2,13 @@
 
 import json
 import os
-import signal
 import threading
 
 import numpy as np
 import pytest
 
 import cadapt
-from conftest import run_cli, same
+from conftest import ctrl_c_inside, run_cli, same
 
 
 def read_log(path):
@@ -168,13 +167,11 @@ def test_python_trajectory_errors_propagate():
 
 
 def test_ctrl_c_stops_the_run_and_keeps_the_results(tmp_path):
-    timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
-    timer.start()
-    try:
-        with pytest.raises(KeyboardInterrupt):
+    # The signal comes once the run has begun (not after a fixed sleep, which on a busy machine
+    # came before the call); 3000 s of simulated time cannot end before it.
+    with pytest.raises(KeyboardInterrupt):
+        with ctrl_c_inside("_simulate"):
             cadapt.simulate(overrides={"simulation.duration": 3000.0}, out=tmp_path / "run")
-    finally:
-        timer.cancel()
     with open(tmp_path / "run" / "metrics.json") as f:
         m = json.load(f)
     assert m["status"] == "stopped" and m["stop_reason"] == "interrupted"
