@@ -490,7 +490,9 @@ TEST(HardwareInTheLoop, BadHostsAndOptionsAreBadInput) {
   const fs::path dir = fresh_dir("bad");
   fs::create_directories(dir);
   const auto cli = [&](std::vector<std::string> args) {
-    const int st = test::wait_status(test::start_cli(args, {dir, 0, ""}, dir / "out", dir / "err"));
+    test::CliOptions o;
+    o.cwd = dir;
+    const int st = test::wait_status(test::start_cli(args, o, dir / "out", dir / "err"));
     return std::pair{st, read_text(dir / "err")};
   };
   for (const char* host : {"localhost", "999.1.1.1"}) {
