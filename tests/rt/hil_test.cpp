@@ -44,6 +44,7 @@
 #include "cadapt/config/factory.hpp"
 #include "cadapt/io/csv_log.hpp"
 #include "cadapt/io/metrics_json.hpp"
+#include "cadapt/io/output_dir.hpp"
 #include "cadapt/rt/hardware.hpp"
 #include "cli_runner.hpp"
 #include "test_support.hpp"
@@ -170,13 +171,13 @@ bool ended(pid_t pid, int& status) {
   return true;
 }
 
-// The staging folder of the run `pid` writing to `out`: ".<name>.tmp-<pid>" beside `out`.
+// The staging folder of the run `pid` writing to a new folder `out` (beside it, named by the
+// output layer's own rule).
 fs::path staging_of(const fs::path& out, pid_t pid) {
-  return out.parent_path() / fmt::format(".{}.tmp-{}", out.filename().string(), pid);
+  return out.parent_path() / staging_folder_name(out.filename().string(), pid);
 }
 
-// The complete data rows the run `pid` writing to `out` has flushed so far to its staging log.csv
-// (".<name>.tmp-<pid>" beside `out`).
+// The complete data rows the run `pid` writing to `out` has flushed so far to its staging log.csv.
 long staged_rows(const fs::path& out, pid_t pid) {
   const fs::path log = staging_of(out, pid) / "log.csv";
   const std::string text = read_text(log);
@@ -489,10 +490,10 @@ TEST(HardwareInTheLoop, AFullDiskNamesEveryFileThatFailed) {
 TEST(HardwareInTheLoop, BadHostsAndOptionsAreBadInput) {
   const fs::path dir = fresh_dir("bad");
   fs::create_directories(dir);
-  test::CliOptions in_dir;
-  in_dir.cwd = dir;
   const auto cli = [&](std::vector<std::string> args) {
-    const int st = test::wait_status(test::start_cli(args, in_dir, dir / "out", dir / "err"));
+    test::CliOptions o;
+    o.cwd = dir;
+    const int st = test::wait_status(test::start_cli(args, o, dir / "out", dir / "err"));
     return std::pair{st, read_text(dir / "err")};
   };
   for (const char* host : {"localhost", "999.1.1.1"}) {
