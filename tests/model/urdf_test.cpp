@@ -252,13 +252,14 @@ TEST(Urdf, ASmallInertiaViolationIsRepairedToTheNearestPhysicalInertia) {
 }
 
 TEST(Urdf, SharedRobotsLoad) {
-  // The real files of ../shared/robots (beside the clone, as CI has it): every one loads with
+  // Vendor files as their packages ship them (tests/data/robots, models/): every one loads with
   // the default repair; TALOS's gripper motor (2.5 % off) is repaired with a warning.
-  const fs::path dir = fs::path(CADAPT_SOURCE_DIR) / ".." / "shared" / "robots";
-  if (!fs::is_directory(dir)) GTEST_SKIP() << dir << " is not there";
-  for (const char* file : {"panda.urdf", "ur5_robot.urdf", "ur3_robot.urdf", "double_pendulum.urdf",
-                           "talos_left_arm.urdf"}) {
-    EXPECT_NO_THROW(load_urdf_file((dir / file).string())) << file;
+  const fs::path dir = fs::path(CADAPT_SOURCE_DIR) / "tests" / "data" / "robots";
+  const fs::path models = fs::path(CADAPT_SOURCE_DIR) / "models";
+  for (const fs::path& file :
+       {models / "panda.urdf", models / "ur5_robot.urdf", dir / "ur3_robot.urdf",
+        dir / "double_pendulum.urdf", dir / "talos_left_arm.urdf"}) {
+    EXPECT_NO_THROW(load_urdf_file(file.string())) << file;
   }
   const ChainModel talos = load_urdf_file((dir / "talos_left_arm.urdf").string());
   ASSERT_EQ(talos.spec().warnings.size(), 1u);
