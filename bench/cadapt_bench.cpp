@@ -294,6 +294,8 @@ void register_all() {
       {"composite_friction/implicit/friction_filter_reference",
        {"controller.friction_filter_argument=reference"}},
       {"composite_friction/implicit/dead_zone", {"controller.dead_zone=0.002"}},
+      {"composite_friction/least_squares", {"controller.adaptation=least_squares"}},
+      {"composite_friction/memory", {"controller.adaptation=memory"}},
       {"composite_friction_lumped/implicit", {"controller.type=composite_friction_lumped"}},
       {"composite_friction_lumped/euler",
        {"controller.type=composite_friction_lumped", "controller.update=euler"}},

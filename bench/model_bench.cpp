@@ -270,8 +270,10 @@ BENCHMARK(BM_MujocoInverseDynamics)->Name("MuJoCo/inverse_dynamics");
 // ---------------------------------------------------
 
 // One control period of the paper's law (run-time sizes, r base parameters, implicit update)
-// along the seeded states: `cholesky` solves the r×r system, otherwise the Woodbury form.
-void BM_ControlStep(benchmark::State& state, bool cholesky) {
+// along the seeded states: `cholesky` solves the r×r system, otherwise the Woodbury form; `law`
+// the adaptation law (docs/theory.md §6.8).
+void BM_ControlStep(benchmark::State& state, bool cholesky,
+                    AdaptationLaw law = AdaptationLaw::kGradient) {
   const Arm& A = arm();
   const auto chain = std::make_shared<const ChainModel>(A.model);
   const auto model = std::make_shared<const ChainArm>(chain);
@@ -284,6 +286,7 @@ void BM_ControlStep(benchmark::State& state, bool cholesky) {
   g.Gamma2 = g.Gamma3 = Eigen::MatrixXd::Identity(n, n);
   CompositeOptions o;
   o.torque_limits = VectorXd::Constant(n, 80.0);
+  o.adaptation = law;
   CompositeAdaptiveController ctrl(model->kinematics_only(), g, o);
   if (cholesky) ctrl.use_cholesky_update();
   ctrl.reset(0.0, A.q[0], A.dq[0]);
@@ -302,6 +305,10 @@ void BM_ControlStep(benchmark::State& state, bool cholesky) {
 }
 BENCHMARK_CAPTURE(BM_ControlStep, woodbury, false)->Name("Panda/control_step_woodbury");
 BENCHMARK_CAPTURE(BM_ControlStep, cholesky, true)->Name("Panda/control_step_cholesky");
+BENCHMARK_CAPTURE(BM_ControlStep, least_squares, false, AdaptationLaw::kLeastSquares)
+    ->Name("Panda/control_step_least_squares");
+BENCHMARK_CAPTURE(BM_ControlStep, memory, false, AdaptationLaw::kMemory)
+    ->Name("Panda/control_step_memory");
 
 // One RK4 plant substep (four forward dynamics, CRBA + Cholesky) with friction-free joints.
 void BM_PlantSubstep(benchmark::State& state) {

@@ -87,6 +87,22 @@ void bind_gain_structs(py::module_& m) {
                {{"measured", FrictionFilterArgument::kMeasured},
                 {"reference", FrictionFilterArgument::kReference}},
                "Velocity of the friction swapping filters: 'measured' | 'reference'.");
+  choice_field(o, "adaptation", &CompositeOptions::adaptation,
+               {{"gradient", AdaptationLaw::kGradient},
+                {"least_squares", AdaptationLaw::kLeastSquares},
+                {"memory", AdaptationLaw::kMemory}},
+               "Adaptation law of theta^ (docs/theory.md 6.8): 'gradient' | 'least_squares' | "
+               "'memory'.");
+  o.def_readwrite("ls_forgetting", &CompositeOptions::ls_forgetting,
+                  "least_squares: forgetting rate lambda_0 [1/s].")
+      .def_readwrite("ls_gain_bound", &CompositeOptions::ls_gain_bound,
+                     "least_squares: k_0, bound of tr(Gamma1^-1 P)/p.")
+      .def_readwrite("ls_initial_gain", &CompositeOptions::ls_initial_gain,
+                     "least_squares: P(0) = ls_initial_gain Gamma1.")
+      .def_readwrite("memory_forgetting", &CompositeOptions::memory_forgetting,
+                     "memory: forgetting rate sigma [1/s].")
+      .def_readwrite("memory_weight", &CompositeOptions::memory_weight,
+                     "memory: weight w of the memory's prediction error.");
   o.def_readwrite("use_prediction_error", &CompositeOptions::use_prediction_error)
       .def_readwrite("estimate_friction", &CompositeOptions::estimate_friction)
       .def_readwrite("composite_friction_terms", &CompositeOptions::composite_friction_terms)
@@ -119,7 +135,10 @@ void bind_controllers(py::module_& m) {
            py::arg("model"), py::arg("gains"), py::arg("options"))
       .def_property_readonly(
           "W", [](const CompositeAdaptiveController& c) { return to_numpy(c.W()); },
-          "Filtered regressor W (n, p) of the last update.");
+          "Filtered regressor W (n, p) of the last update.")
+      .def_property_readonly(
+          "gain", [](const CompositeAdaptiveController& c) { return to_numpy(c.gain()); },
+          "least_squares: the gain P (p, p) after the last update (empty otherwise).");
   py::class_<PdGravityController, Controller, std::shared_ptr<PdGravityController>>(
       m, "PdGravityController", "tau = g(q) - Kp q~ - Kv dq~, saturated (model: supplies g).")
       .def(py::init([](ModelPtr model, py::object Kp, py::object Kv, py::object limits) {

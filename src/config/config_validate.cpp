@@ -210,6 +210,37 @@ void filter_bandwidth(double lambda_f, double sample_time) {
   }
 }
 
+// A number in [lo, hi] (open at lo if `open_lo`), finite.
+void within(double v, double lo, double hi, bool open_lo, const std::string& key,
+            const std::string& what = "") {
+  if (std::isfinite(v) && v <= hi && (open_lo ? v > lo : v >= lo)) return;
+  throw ConfigError(key, fmt::format("{}: expected a number {} {:g} and <= {:g}{}, found {}", key,
+                                     open_lo ? ">" : ">=", lo, hi, what, v));
+}
+
+// controller.adaptation and its keys (docs/theory.md §6.8), checked whatever the law.
+void adaptation(const Config::Controller& c, double sample_time) {
+  using Type = Config::Controller::Type;
+  const auto& ls = c.least_squares;
+  const auto& mem = c.memory;
+  const double ts = sample_time > 0.0 ? sample_time : 1.0;
+  const std::string per_period = fmt::format(" (0.1 / simulation.sample_time)");
+  within(ls.forgetting, 0.0, 0.1 / ts, false, "controller.least_squares.forgetting", per_period);
+  within(ls.gain_bound, 0.0, 1e12, true, "controller.least_squares.gain_bound");
+  within(ls.initial_gain, 0.0, 1e12, true, "controller.least_squares.initial_gain");
+  within(mem.forgetting, 0.0, 0.1 / ts, true, "controller.memory.forgetting", per_period);
+  within(mem.weight, 0.0, 1e6, false, "controller.memory.weight");
+  const bool composite = c.type == Type::kCompositeFriction || c.type == Type::kComposite;
+  if (composite && c.adaptation != Config::Controller::Adaptation::kGradient &&
+      c.update == Config::Controller::Update::kEuler) {
+    throw ConfigError("controller.update",
+                      fmt::format("controller.update: euler applies to controller.adaptation "
+                                  "gradient only (found controller.adaptation {}; its "
+                                  "discretization is its own, docs/theory.md §6.8)",
+                                  to_string(c.adaptation)));
+  }
+}
+
 void validate(const Config::Controller& c, const Dims& d, double sample_time) {
   check_sizes(c, d);
   const auto& g = c.gains;
@@ -227,6 +258,7 @@ void validate(const Config::Controller& c, const Dims& d, double sample_time) {
     spd(*m, key);
   }
   nonnegative(c.dead_zone, "controller.dead_zone");
+  adaptation(c, sample_time);
   if (!(c.model_error > -1.0)) {
     throw ConfigError(
         "controller.model_error",

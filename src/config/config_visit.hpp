@@ -112,6 +112,12 @@ void visit(Config::Controller& c, V& v) {
   v.field("controller.tanh_slope", c.tanh_slope, "s/rad", "Slope k of the controller's tanh(k x) regressor.");
   v.field("controller.composite_friction_terms", c.composite_friction_terms, "", "composite_friction: add the composite terms -Gamma2 W_C^T kappa e, -Gamma3 W_v^T kappa e to the friction estimators (docs/theory.md §5.3).");
   v.field("controller.dead_zone", c.dead_zone, "rad/s", "Width delta of a dead zone on s in the adaptation laws (docs/theory.md §5.3): the tracking terms use s_i - delta sat(s_i/delta), zero while abs(s_i) <= delta; the control law keeps s. 0 = off.");
+  v.choice("controller.adaptation", c.adaptation, "Adaptation law of theta (composite, composite_friction; docs/theory.md §6.8): gradient, the paper's constant gain Gamma1; least_squares, the gain P of dP/dt = lambda(t) P - P W^T kappa W P with bounded-gain forgetting; memory, Gamma1 and a forgetting memory of the filtered regressor (composite learning).");
+  v.field("controller.least_squares.forgetting", c.least_squares.forgetting, "1/s", "least_squares: forgetting rate lambda_0 of lambda(t) = lambda_0 max(0, 1 - tr(Gamma1^-1 P) / (p k_0)); 0 = no forgetting; lambda_0 T_s at most 0.1.");
+  v.field("controller.least_squares.gain_bound", c.least_squares.gain_bound, "", "least_squares: k_0 > 0, the bound of tr(Gamma1^-1 P) / p at which forgetting stops (the mean gain in units of Gamma1; the largest is below p k_0); at most 1e12.");
+  v.field("controller.least_squares.initial_gain", c.least_squares.initial_gain, "", "least_squares: P(0) = initial_gain Gamma1 (> 0, at most 1e12).");
+  v.field("controller.memory.forgetting", c.memory.forgetting, "1/s", "memory: forgetting rate sigma > 0 of the memory M = sigma int exp(-sigma (t - tau)) W^T kappa W dtau (its time constant 1/sigma); sigma T_s at most 0.1.");
+  v.field("controller.memory.weight", c.memory.weight, "", "memory: weight w >= 0 (at most 1e6) of the memory's prediction error M theta + M_C theta_C + M_v theta_v - m_y beside W^T kappa e in the update of theta.");
   v.field("controller.model_error", c.model_error, "", "computed_torque: relative error of its model (masses, inertias and friction scaled by 1 + model_error; 0 = the true model).");
   v.field("controller.gains.Lambda", c.gains.Lambda, Size::kJoints, "1/s", "Sliding-surface slope (n x n SPD; a list is a diagonal).");
   v.field("controller.gains.K_D", c.gains.K_D, Size::kJoints, "N m s/rad", "Damping on s (n x n SPD).");

@@ -78,6 +78,19 @@ std::shared_ptr<const FrictionModel> make_friction(const Config& c, int n,
   return std::make_shared<PaperFriction>(p);
 }
 
+// controller.adaptation and its keys (docs/theory.md §6.8).
+void adaptation_options(const Config::Controller& cc, CompositeOptions& o) {
+  using A = Config::Controller::Adaptation;
+  o.adaptation = cc.adaptation == A::kLeastSquares ? AdaptationLaw::kLeastSquares
+                 : cc.adaptation == A::kMemory     ? AdaptationLaw::kMemory
+                                                   : AdaptationLaw::kGradient;
+  o.ls_forgetting = cc.least_squares.forgetting;
+  o.ls_gain_bound = cc.least_squares.gain_bound;
+  o.ls_initial_gain = cc.least_squares.initial_gain;
+  o.memory_forgetting = cc.memory.forgetting;
+  o.memory_weight = cc.memory.weight;
+}
+
 // The paper's law and its variants (composite, slotine_li, the lumped-friction baseline).
 std::unique_ptr<Controller> make_composite(const Config& c, const RobotModel& model) {
   using Type = Config::Controller::Type;
@@ -112,6 +125,10 @@ std::unique_ptr<Controller> make_composite(const Config& c, const RobotModel& mo
   o.fv_min = cc.projection.fv_min;
   o.fv_max = cc.projection.fv_max;
   o.dead_zone = cc.dead_zone;
+  // Only the composite laws have a prediction error: the other types keep the gradient law.
+  if (cc.type == Type::kCompositeFriction || cc.type == Type::kComposite) {
+    adaptation_options(cc, o);
+  }
   o.theta0 = cc.initial.theta;
   o.fc0 = cc.initial.fc;
   o.fv0 = cc.initial.fv;

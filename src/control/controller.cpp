@@ -79,6 +79,36 @@ CompositeAdaptiveController::CompositeAdaptiveController(std::shared_ptr<const R
     require_size(o_.fv_min, n_, "controller.projection.fv_min");
     require_size(o_.fv_max, n_, "controller.projection.fv_max");
   }
+  if (o_.adaptation != AdaptationLaw::kGradient) {
+    if (!o_.use_prediction_error) {
+      throw std::invalid_argument(
+          "controller.adaptation: least_squares and memory need the prediction error "
+          "(controller.type composite_friction or composite)");
+    }
+    if (o_.update != UpdateMethod::kImplicit) {
+      throw std::invalid_argument(
+          "controller.update: euler applies to controller.adaptation gradient only");
+    }
+  }
+  const auto finite_in = [](double v, double lo, double hi, bool open_lo, const char* key) {
+    if (!std::isfinite(v) || v > hi || (open_lo ? !(v > lo) : !(v >= lo))) {
+      std::ostringstream msg;
+      msg << key << ": expected a number " << (open_lo ? "> " : ">= ") << lo << " and <= " << hi
+          << ", found " << v;
+      throw std::invalid_argument(msg.str());
+    }
+  };
+  if (o_.adaptation == AdaptationLaw::kLeastSquares) {
+    finite_in(o_.ls_forgetting * o_.sample_time, 0.0, 0.1, false,
+              "controller.least_squares.forgetting (times simulation.sample_time)");
+    finite_in(o_.ls_initial_gain, 0.0, 1e12, true, "controller.least_squares.initial_gain");
+    finite_in(o_.ls_gain_bound, 0.0, 1e12, true, "controller.least_squares.gain_bound");
+  }
+  if (o_.adaptation == AdaptationLaw::kMemory) {
+    finite_in(o_.memory_forgetting * o_.sample_time, 0.0, 0.1, true,
+              "controller.memory.forgetting (times simulation.sample_time)");
+    finite_in(o_.memory_weight, 0.0, 1e6, false, "controller.memory.weight");
+  }
   require_size(o_.theta0, p_, "controller.initial.theta");
   require_size(o_.fc0, n_, "controller.initial.fc");
   require_size(o_.fv0, n_, "controller.initial.fv");
@@ -95,6 +125,17 @@ CompositeAdaptiveController::CompositeAdaptiveController(std::shared_ptr<const R
   // Many more parameters than joints: the implicit update by the Woodbury identity (an n×n
   // instead of a p×p factorization per period, docs/theory.md §6.5).
   if (p_ > 2 * n_) step_->use_woodbury(g_.Gamma1, g_.kappa, o_.sample_time);
+  gamma1_diagonal_ = g_.Gamma1.isDiagonal(0.0);
+  if (o_.adaptation != AdaptationLaw::kGradient) {
+    law_ = std::make_unique<detail::LawWorkspace>();
+    law_->resize(n_, p_, g_.kappa, o_.sample_time);
+  }
+  if (o_.adaptation == AdaptationLaw::kLeastSquares) P_ = o_.ls_initial_gain * g_.Gamma1;
+  if (o_.adaptation == AdaptationLaw::kMemory) {
+    M_ = Mat::Zero(p_, p_);
+    M_C_ = M_v_ = Mat::Zero(p_, n_);
+    m_y_ = Vec::Zero(p_);
+  }
   tau_prev_ = Vec::Zero(n_);
   q_tilde_ = dq_tilde_ = dq_r_ = ddq_r_ = yc_ = tmp_n_ = tmp_n2_ = s_dz_ = Vec::Zero(n_);
   r_p_ = lyap_p_ = lyap_p2_ = Vec::Zero(p_);
@@ -131,6 +172,14 @@ void CompositeAdaptiveController::reset(double /*t0*/, const VecCRef& /*q0*/,
   diag_.s.setZero();
   diag_.e.setZero();
   tau_prev_.setZero();
+  if (o_.adaptation == AdaptationLaw::kLeastSquares) P_ = o_.ls_initial_gain * g_.Gamma1;
+  gain_refused_ = 0;
+  if (o_.adaptation == AdaptationLaw::kMemory) {
+    M_.setZero();
+    M_C_.setZero();
+    M_v_.setZero();
+    m_y_.setZero();
+  }
 }
 
 void CompositeAdaptiveController::update(double /*t*/, const VecCRef& q, const VecCRef& dq,
@@ -237,7 +286,32 @@ void CompositeAdaptiveController::adapt() {
 
   detail::dead_zone(cview<VecN>(diag_.s), o_.dead_zone, s_a);
   detail::matTvec(cview<Eigen::Matrix<double, N, P>>(Y_), s_a, r);  // tracking term Y_SLᵀ s
-  if (o_.use_prediction_error) {
+  if (o_.use_prediction_error && o_.adaptation == AdaptationLaw::kLeastSquares) {
+    // docs/theory.md §6.8: P⁺ from P (information form by Woodbury), then
+    // θ̂⁺ = θ̂ − T_s P⁺ (Y_SLᵀ s + Wᵀ κ e), the backward-Euler step of the prediction term.
+    auto Pm = view<MatPP>(P_);
+    double tr = 0.0;
+    if (gamma1_diagonal_) {
+      for (Eigen::Index i = 0; i < p; ++i) tr += Gamma1_inv_(i, i) * Pm(i, i);
+    } else {
+      tr = cview<MatPP>(Gamma1_inv_).cwiseProduct(Pm).sum();
+    }
+    const double lambda =
+        o_.ls_forgetting * std::max(0.0, 1.0 - tr / (static_cast<double>(p) * o_.ls_gain_bound));
+    if (!detail::least_squares_gain<N, P>(W, lambda, Ts, Pm, *law_)) ++gain_refused_;
+    detail::matvec(kappa, e, tmp);
+    for (Eigen::Index j = 0; j < p; ++j) r[j] = r[j] + detail::col_dot(W, j, tmp);
+    auto v = detail::scratch<VecP>(law_->v);
+    v.noalias() = Pm * r;
+    theta -= Ts * v;
+  } else if (o_.use_prediction_error && o_.adaptation == AdaptationLaw::kMemory) {
+    detail::memory_step<N, P>(W, kappa, cview<MatPP>(Gamma1_inv_), cview<VecN>(filter_.W_C()),
+                              cview<VecN>(filter_.W_v()), cview<VecN>(filter_.y()),
+                              cview<VecN>(diag_.fc), cview<VecN>(diag_.fv), e_rest,
+                              o_.memory_forgetting, o_.memory_weight, Ts, r, theta, view<MatPP>(M_),
+                              view<Eigen::Matrix<double, P, N>>(M_C_),
+                              view<Eigen::Matrix<double, P, N>>(M_v_), view<VecP>(m_y_), *law_);
+  } else if (o_.use_prediction_error) {
     // (37): implicit (Γ1⁻¹ + T_s Wᵀκ W) θ̂⁺ = Γ1⁻¹ θ̂ − T_s (Y_SLᵀ s + Wᵀ κ (W_C θ̂_C + W_v θ̂_v − y)),
     // or forward Euler θ̂⁺ = θ̂ − T_s Γ1 (Y_SLᵀ s + Wᵀ κ e).
     detail::composite_step<N, P>(o_.update, W, kappa, Gamma1, cview<MatPP>(Gamma1_inv_), e, e_rest,

@@ -290,4 +290,124 @@ void composite_step(UpdateMethod update, const CMNP& W, const CMNN& kappa, const
   theta = b;
 }
 
+/// Workspace of the least_squares and memory laws (docs/theory.md §6.8) for run-time sizes, sized
+/// once by `resize`; fixed sizes work on the stack.
+struct LawWorkspace {
+  Mat G, H;               ///< p×n: P Wᵀ, then P Wᵀ L⁻ᵀ (S = L Lᵀ).
+  Mat S;                  ///< n×n: e^{−λT} (T κ)⁻¹ + W P Wᵀ.
+  Mat kappa_inv_Ts;       ///< n×n: (T κ)⁻¹.
+  Mat kW;                 ///< n×p: κ W.
+  Mat B, A;               ///< p×p: Wᵀ κ W and Γ1⁻¹ + T (Wᵀ κ W + w M).
+  Vec v, b;               ///< p: the update direction; the right-hand side, then θ⁺.
+  Eigen::LLT<Mat> llt_n;  ///< Cholesky factor of S.
+  Eigen::LLT<Mat> llt_p;  ///< Cholesky factor of A.
+
+  /// n joints, p estimates, the prediction-error weight κ and the period T.
+  void resize(Eigen::Index n, Eigen::Index p, const Mat& kappa, double Ts) {
+    G = H = Mat::Zero(p, n);
+    S = Mat::Zero(n, n);
+    kappa_inv_Ts = (Ts * kappa).inverse();
+    kW = Mat::Zero(n, p);
+    B = A = Mat::Zero(p, p);
+    v = b = Vec::Zero(p);
+    llt_n.compute(Mat::Identity(n, n));  // sizes the factors once
+    llt_p.compute(Mat::Identity(p, p));
+  }
+};
+
+/// The least-squares gain over one period (docs/theory.md §6.8), in the information form
+/// R⁺ = e^{−λT} R + T Wᵀ κ W, R = P⁻¹, computed on P by the Woodbury identity:
+///   P⁺ = e^{λT} [P − H Hᵀ],  H = P Wᵀ L⁻ᵀ,  L Lᵀ = S = e^{−λT} (T κ)⁻¹ + W P Wᵀ
+/// (an n×n factorization). Works on the lower triangle and mirrors it, so P stays exactly
+/// symmetric. Refuses the update (P kept, returns false) if S is not positive definite or a
+/// diagonal entry of P − H Hᵀ would not stay positive (a necessary condition of positive
+/// definiteness that rounding could break when P is ill-conditioned). `Pm` is full (both
+/// triangles) on entry and on return.
+template <int N, int P, class CMNP, class MPP>
+bool least_squares_gain(const CMNP& W, double lambda, double Ts, MPP& Pm, LawWorkspace& w) {
+  using MatNN = Eigen::Matrix<double, N, N>;
+  using MatPN = Eigen::Matrix<double, P, N>;
+  const Eigen::Index p = W.cols();
+  const double decay = std::exp(-lambda * Ts);
+  auto G = scratch<MatPN>(w.G);
+  auto H = scratch<MatPN>(w.H);
+  auto S = scratch<MatNN>(w.S);
+  G.noalias() = Pm * W.transpose();
+  S = decay * cview<MatNN>(w.kappa_inv_Ts);
+  S.noalias() += W * G;
+  H = G;
+  if constexpr (N == Eigen::Dynamic) {
+    w.llt_n.compute(S);
+    if (w.llt_n.info() != Eigen::Success) return false;
+    w.llt_n.matrixU().template solveInPlace<Eigen::OnTheRight>(H);
+  } else {
+    Eigen::LLT<MatNN> llt(S);
+    if (llt.info() != Eigen::Success) return false;
+    llt.matrixU().template solveInPlace<Eigen::OnTheRight>(H);
+  }
+  for (Eigen::Index i = 0; i < p; ++i) {
+    const double d = Pm(i, i) - H.row(i).squaredNorm();
+    if (!(d > 0.0) || !std::isfinite(d)) return false;
+  }
+  Pm.template selfadjointView<Eigen::Lower>().rankUpdate(H, -1.0);
+  const double grow = 1.0 / decay;
+  for (Eigen::Index j = 0; j < p; ++j) {
+    for (Eigen::Index i = j; i < p; ++i) {
+      const double x = Pm(i, j) * grow;
+      Pm(i, j) = x;
+      Pm(j, i) = x;
+    }
+  }
+  return true;
+}
+
+/// The memory law's step (docs/theory.md §6.8): the memory advances by the exact discretization
+/// of Ṁ = σ (Wᵀ κ W − M), likewise M_C, M_v (the friction cross terms) and m_y,
+///   M⁺ = a M + (1 − a) Wᵀ κ W,  a = e^{−σT},
+/// then θ̂ by backward Euler on every term in θ̂ (the prediction error and the memory's):
+///   (Γ1⁻¹ + T (Wᵀ κ W + w M⁺)) θ̂⁺ = Γ1⁻¹ θ̂ − T (r + Wᵀ κ e_rest + w (M_C⁺ θ̂_C + M_v⁺ θ̂_v − m_y⁺)),
+/// a p×p Cholesky solve (the matrix is symmetric positive definite: Γ1⁻¹ SPD plus PSD terms).
+/// `r` is Yᵀ s on entry (overwritten).
+template <int N, int P, class CMNP, class CMNN, class CMPP, class CVN, class VER, class VR,
+          class VP, class MPP, class MPN, class VMP>
+void memory_step(const CMNP& W, const CMNN& kappa, const CMPP& Gamma_inv, const CVN& W_C,
+                 const CVN& W_v, const CVN& y, const CVN& fc, const CVN& fv, const VER& e_rest,
+                 double sigma, double weight, double Ts, VR& r, VP& theta, MPP M, MPN M_C, MPN M_v,
+                 VMP m_y, LawWorkspace& w) {
+  using VecP = Eigen::Matrix<double, P, 1>;
+  using MatNP = Eigen::Matrix<double, N, P>;
+  using MatPP = Eigen::Matrix<double, P, P>;
+  const Eigen::Index n = W.rows();
+  const double a = std::exp(-sigma * Ts), b1 = 1.0 - a;
+  auto kW = scratch<MatNP>(w.kW);
+  auto B = scratch<MatPP>(w.B);
+  auto A = scratch<MatPP>(w.A);
+  auto rhs = scratch<VecP>(w.b);
+  kW.noalias() = kappa * W;
+  B.noalias() = W.transpose() * kW;
+  M = a * M + b1 * B;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    M_C.col(i) = a * M_C.col(i) + (b1 * W_C[i]) * kW.row(i).transpose();
+    M_v.col(i) = a * M_v.col(i) + (b1 * W_v[i]) * kW.row(i).transpose();
+  }
+  m_y = a * m_y;
+  m_y.noalias() += b1 * (kW.transpose() * y);
+  // r ← r + Wᵀ κ e_rest + w (M_C θ̂_C + M_v θ̂_v − m_y).
+  r.noalias() += kW.transpose() * e_rest;
+  r.noalias() += weight * (M_C * fc);
+  r.noalias() += weight * (M_v * fv);
+  r -= weight * m_y;
+  A = Gamma_inv + Ts * (B + weight * M);
+  rhs.noalias() = Gamma_inv * theta;
+  rhs -= Ts * r;
+  if constexpr (P == Eigen::Dynamic) {
+    w.llt_p.compute(A);
+    w.llt_p.solveInPlace(rhs);
+  } else {
+    Eigen::LLT<MatPP> llt(A);
+    llt.solveInPlace(rhs);
+  }
+  theta = rhs;
+}
+
 }  // namespace cadapt::detail

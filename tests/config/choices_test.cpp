@@ -51,6 +51,7 @@ TEST(Choices, EveryTableIsABijectionListedByConfigKeys) {
   expect_table_is_a_bijection<Config::Controller::Type>("controller.type");
   expect_table_is_a_bijection<Config::Controller::Update>("controller.update");
   expect_table_is_a_bijection<Config::Controller::Regressor>("controller.regressor");
+  expect_table_is_a_bijection<Config::Controller::Adaptation>("controller.adaptation");
   expect_table_is_a_bijection<Config::Controller::FilterArgument>("friction_filter_argument");
   expect_table_is_a_bijection<Config::Controller::Initial::Theta>("controller.initial.theta_from");
   expect_table_is_a_bijection<Config::Trajectory::Type>("trajectory.type");
@@ -68,6 +69,7 @@ TEST(Choices, EveryTableIsABijectionListedByConfigKeys) {
       {"controller.type", choice_list<Config::Controller::Type>()},
       {"controller.update", choice_list<Config::Controller::Update>()},
       {"controller.regressor", choice_list<Config::Controller::Regressor>()},
+      {"controller.adaptation", choice_list<Config::Controller::Adaptation>()},
       {"controller.friction_filter_argument", choice_list<Config::Controller::FilterArgument>()},
       {"controller.initial.theta_from", choice_list<Config::Controller::Initial::Theta>()},
       {"trajectory.type", choice_list<Config::Trajectory::Type>()},

@@ -597,6 +597,25 @@ TEST(configErrors, Substeps) {
   expect_yaml_error("simulation:\n  substeps: 2.5\n", "simulation.substeps", {"an integer"});
   expect_yaml_error("log:\n  decimation: 0\n", "log.decimation", {">= 1"});
   expect_set_error("controller.dead_zone=-0.01", "controller.dead_zone", {">= 0", "-0.01"});
+  // The adaptation laws' keys (docs/theory.md §6.8): bounded, finite, named.
+  expect_set_error("controller.adaptation=kalman", "controller.adaptation",
+                   {"gradient | least_squares | memory"});
+  expect_set_error("controller.least_squares.forgetting=101", "controller.least_squares.forgetting",
+                   {"<= 100", "sample_time", "101"});
+  expect_set_error("controller.least_squares.gain_bound=-2", "controller.least_squares.gain_bound",
+                   {"> 0", "-2"});
+  expect_set_error("controller.least_squares.initial_gain=.inf",
+                   "controller.least_squares.initial_gain", {"> 0"});
+  expect_set_error("controller.memory.forgetting=-0.1", "controller.memory.forgetting", {"> 0"});
+  expect_set_error("controller.memory.weight=2e6", "controller.memory.weight", {"<= 1e+06"});
+  expect_config_error(
+      [] {
+        parse_config("", {"controller.adaptation=least_squares", "controller.update=euler"});
+      },
+      "controller.update", {"gradient only"}, "least_squares with euler");
+  // Other types keep the gradient law: the key is no error there (compare's rows share it).
+  EXPECT_NO_THROW(
+      parse_config("", {"controller.adaptation=least_squares", "controller.type=slotine_li"}));
   // Bounds in the wrong order would make the supervisor trip at once, or never.
   expect_set_error("safety.position_max=[3, -4]", "safety.position_max",
                    {"safety.position_max[1]", "> the lower bound -3.14159", "found -4"});

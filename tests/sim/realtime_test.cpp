@@ -190,6 +190,13 @@ INSTANTIATE_TEST_SUITE_P(
         std::vector<std::string>{"controller.type=composite_friction_lumped",
                                  "controller.dead_zone=0.01"},
         std::vector<std::string>{"controller.friction_filter_argument=reference"},
+        // The adaptation laws (docs/theory.md §6.8), fixed-size on the twin.
+        std::vector<std::string>{"controller.adaptation=least_squares"},
+        std::vector<std::string>{"controller.adaptation=least_squares",
+                                 "controller.least_squares.forgetting=0"},
+        std::vector<std::string>{"controller.adaptation=memory"},
+        std::vector<std::string>{"controller.adaptation=memory", "controller.type=composite",
+                                 "controller.dead_zone=0.01"},
         std::vector<std::string>{"plant.friction.model=none", "sensors.velocity=ideal"},
         std::vector<std::string>{"plant.friction.model=stribeck"},
         std::vector<std::string>{"plant.friction.model=lugre"},
@@ -199,7 +206,9 @@ INSTANTIATE_TEST_SUITE_P(
         // path), its sigmoid friction, and the baselines on the chain.
         kPanda, with(kPanda, "controller.update=euler"),
         with(kPanda, "controller.type=computed_torque"), with(kPanda, "controller.type=pd_gravity"),
-        with(kPanda, "controller.type=composite_friction_lumped")));
+        with(kPanda, "controller.type=composite_friction_lumped"),
+        with(kPanda, "controller.adaptation=least_squares"),
+        with(kPanda, "controller.adaptation=memory")));
 
 }  // namespace
 }  // namespace cadapt

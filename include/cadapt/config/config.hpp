@@ -162,14 +162,30 @@ struct Config {
     enum class Update { kImplicit, kEuler };              ///< implicit | euler.
     enum class Regressor { kSlotineLi, kPaper };          ///< slotine_li | paper.
     enum class FilterArgument { kMeasured, kReference };  ///< measured | reference.
-    Type type = Type::kCompositeFriction;                 ///< The control law.
-    Update update = Update::kImplicit;                    ///< Discretization of the update law.
-    Regressor regressor = Regressor::kSlotineLi;          ///< Regressor of the tracking terms.
+    enum class Adaptation {
+      kGradient,
+      kLeastSquares,
+      kMemory
+    };                                            ///< gradient | least_squares | memory.
+    Type type = Type::kCompositeFriction;         ///< The control law.
+    Update update = Update::kImplicit;            ///< Discretization of the update law.
+    Regressor regressor = Regressor::kSlotineLi;  ///< Regressor of the tracking terms.
     FilterArgument friction_filter_argument = FilterArgument::kMeasured;  ///< Velocity of W_C, W_v.
     double tanh_slope = 100.0;              ///< k of the controller's tanh(k x) [s/rad].
     bool composite_friction_terms = false;  ///< Add -Gamma2 W_C^T kappa e (and v) to (41)-(42).
     double dead_zone = 0.0;    ///< Dead zone on s in the tracking terms [rad/s] (0: off).
     double model_error = 0.0;  ///< computed_torque: relative error of its model.
+    /// The adaptation law of theta (docs/theory.md §6.8); gradient is the paper's.
+    Adaptation adaptation = Adaptation::kGradient;
+    struct LeastSquares {
+      double forgetting = 0.1;     ///< lambda_0 of the bounded-gain forgetting [1/s].
+      double gain_bound = 1000.0;  ///< k_0: forgetting stops at tr(Gamma1^-1 P)/p = k_0.
+      double initial_gain = 10.0;  ///< P(0) = initial_gain Gamma1.
+    } least_squares;
+    struct Memory {
+      double forgetting = 0.05;  ///< sigma of the regressor memory [1/s].
+      double weight = 1000.0;    ///< w, weight of the memory's prediction error.
+    } memory;
     struct Gains {
       Mat Lambda;               ///< Sliding-surface slope (n × n) [1/s].
       Mat K_D;                  ///< Damping on s (n × n) [N·m·s/rad].
@@ -385,6 +401,12 @@ template <>
 struct Choices<Config::Controller::Update> {
   using E = Config::Controller::Update;
   static constexpr Choice<E> table[] = {{"implicit", E::kImplicit}, {"euler", E::kEuler}};
+};
+template <>
+struct Choices<Config::Controller::Adaptation> {
+  using E = Config::Controller::Adaptation;
+  static constexpr Choice<E> table[] = {
+      {"gradient", E::kGradient}, {"least_squares", E::kLeastSquares}, {"memory", E::kMemory}};
 };
 template <>
 struct Choices<Config::Controller::Regressor> {

@@ -16,7 +16,8 @@ namespace cadapt {
 
 namespace detail {
 struct CompositeStepWorkspace;
-}
+struct LawWorkspace;
+}  // namespace detail
 
 /// Signals a controller exposes for logging, each sized at construction; a signal that does not
 /// apply to a controller type is left empty (size 0).
@@ -72,6 +73,13 @@ enum class UpdateMethod {
   kEuler,     ///< Plain forward Euler.
 };
 
+/// The adaptation law of θ̂ (docs/theory.md §6.8): the gain of the composite update.
+enum class AdaptationLaw {
+  kGradient,      ///< Constant gain Γ1: the paper's law (37) (default).
+  kLeastSquares,  ///< Time-varying gain P, Ṗ = λ(t) P − P Wᵀ κ W P, bounded-gain forgetting.
+  kMemory,        ///< Γ1 and a forgetting memory of Wᵀ κ W (composite learning).
+};
+
 /// Which regressor multiplies θ̂ in the control law (docs/theory.md §3.1).
 enum class RegressorForm {
   kSlotineLi,  ///< Y_SL(q, q̇, q̇_r, q̈_r): the form the Lyapunov proof needs (default).
@@ -113,6 +121,19 @@ struct CompositeOptions {
   /// the control law and the prediction-error term are unchanged. 0 (default) = off; when on,
   /// `update` takes the generic path.
   double dead_zone = 0.0;
+  /// The adaptation law of θ̂ (docs/theory.md §6.8); least_squares and memory need the
+  /// prediction error (use_prediction_error) and the implicit update.
+  AdaptationLaw adaptation = AdaptationLaw::kGradient;
+  /// least_squares: forgetting rate λ0 ≥ 0 [1/s] of λ(t) = λ0 max(0, 1 − tr(Γ1⁻¹ P) / (p k0)).
+  double ls_forgetting = 0.1;
+  /// least_squares: the gain bound k0 > 0: forgetting stops once tr(Γ1⁻¹ P) / p reaches k0.
+  double ls_gain_bound = 1000.0;
+  /// least_squares: P(0) = ls_initial_gain · Γ1 (> 0).
+  double ls_initial_gain = 10.0;
+  /// memory: forgetting rate σ > 0 [1/s] of the regressor memory (its time constant 1/σ).
+  double memory_forgetting = 0.05;
+  /// memory: weight w ≥ 0 of the memory's prediction error beside Wᵀ κ e.
+  double memory_weight = 1000.0;
   bool project = false;      ///< Box projection of every estimate after each update.
   Vec theta_min, theta_max;  ///< Projection box of θ̂ (p), used when `project`.
   Vec fc_min, fc_max;        ///< Projection box of θ̂_C (n) [N·m].
@@ -150,7 +171,8 @@ class CompositeAdaptiveController final : public Controller {
   /// diagnostic; allocation-free (uses the controller's own workspace, so not thread-safe).
   double lyapunov(const MatCRef& M, const VecCRef& s, const VecCRef& theta_true,
                   const VecCRef& fc_true, const VecCRef& fv_true) const override;
-  bool has_lyapunov() const override { return true; }
+  /// The gradient and memory laws: V with Γ1; least_squares has no V with a constant gain.
+  bool has_lyapunov() const override { return o_.adaptation != AdaptationLaw::kLeastSquares; }
   const SwappingFilter* swapping_filter() const override { return &filter_; }
   const Mat* sliding_gain() const override { return &g_.Lambda; }
 
@@ -162,6 +184,16 @@ class CompositeAdaptiveController final : public Controller {
   const CompositeGains& gains() const { return g_; }
   /// The options.
   const CompositeOptions& options() const { return o_; }
+
+  /// least_squares: the gain P (p×p, symmetric positive definite) after the last update; empty
+  /// for the other laws.
+  const Mat& gain() const { return P_; }
+  /// least_squares: periods whose P update was refused because it would have lost positive
+  /// definiteness in floating point (P kept; docs/theory.md §6.8). 0 in every run measured.
+  long gain_updates_refused() const { return gain_refused_; }
+  /// memory: the memory M = σ ∫ e^{−σ(t−τ)} Wᵀ κ W dτ (p×p) after the last update; empty for the
+  /// other laws.
+  const Mat& memory() const { return M_; }
 
   /// Test hook: the same controller with the run-time-size instantiation of the law whatever
   /// the sizes (the oracle of the fixed-size one).
@@ -183,6 +215,12 @@ class CompositeAdaptiveController final : public Controller {
   Mat Y_, Yp_, Yh_;
   Vec q_tilde_, dq_tilde_, dq_r_, ddq_r_, yc_, tmp_n_, tmp_n2_, s_dz_, r_p_;
   std::unique_ptr<detail::CompositeStepWorkspace> step_;
+  // least_squares: the gain P, its workspace; memory: M, M_C, M_v, m_y (docs/theory.md §6.8).
+  Mat P_, M_, M_C_, M_v_;
+  Vec m_y_;
+  long gain_refused_ = 0;
+  bool gamma1_diagonal_ = true;
+  std::unique_ptr<detail::LawWorkspace> law_;
   mutable Vec lyap_n_, lyap_n2_, lyap_p_, lyap_p2_;  // workspace of lyapunov()
   // The law instantiated for the sizes (see update_sized).
   using UpdateFn = void (CompositeAdaptiveController::*)(const VecCRef&, const VecCRef&,
@@ -196,6 +234,10 @@ class CompositeAdaptiveController final : public Controller {
   void control_law(VecRef tau);
   template <int N, int P>
   void adapt();
+  template <int N, int P>
+  void least_squares_step();
+  template <int N, int P>
+  void memory_step();
 };
 
 /// docs/theory.md §5.7 gains for the two-link twin: Λ = diag(3, 3), K_D = diag(100, 10), λ_f = 130,
