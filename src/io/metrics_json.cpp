@@ -110,6 +110,8 @@ std::string to_json(const Metrics& m) {
   arr("theta_true", m.theta_true);
   arr("theta_rel_error", m.theta_rel_error);
   num("theta_error_norm_final", m.theta_error_norm_final);
+  num("theta_learn_time_10pct", m.theta_learn_time_10);
+  num("theta_learn_time_5pct", m.theta_learn_time_5);
   arr("fc_final", m.fc_final);
   arr("fv_final", m.fv_final);
   arr("fc_true", m.fc_true);

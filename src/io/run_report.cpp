@@ -88,7 +88,14 @@ std::string parameter_digest(const Metrics& m, int worst) {
   }
   std::string s = fmt::format("  theta: {} parameters, |est - truth| / |truth| = {:.1f} %", p,
                               100.0 * std::sqrt(norm_err / norm_true));
-  if (kept.empty()) return s + '\n';
+  // Measured learning: when the relative error entered each band for good.
+  const auto since = [](double t) {
+    return std::isfinite(t) ? fmt::format("from t = {:.2f} s", t) : std::string("never");
+  };
+  const std::string learned =
+      fmt::format("  theta learned: below 10 % {}, below 5 % {}\n", since(m.theta_learn_time_10),
+                  since(m.theta_learn_time_5));
+  if (kept.empty()) return s + '\n' + learned;
   std::vector<double> mags;
   for (const std::size_t k : kept) mags.push_back(std::abs(rel[k]));
   std::sort(mags.begin(), mags.end());
@@ -97,7 +104,7 @@ std::string parameter_digest(const Metrics& m, int worst) {
   s += fmt::format("; per parameter: median {:.1f} %, max {:.1f} %", 100.0 * median,
                    100.0 * mags.back());
   if (kept.size() < p) s += fmt::format(" ({} with truth 0 left out)", p - kept.size());
-  s += '\n';
+  s += '\n' + learned;
   std::sort(kept.begin(), kept.end(),
             [&](std::size_t a, std::size_t b) { return std::abs(rel[a]) > std::abs(rel[b]); });
   const std::size_t shown = std::min(kept.size(), static_cast<std::size_t>(std::max(worst, 0)));

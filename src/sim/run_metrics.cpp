@@ -159,7 +159,8 @@ RunMonitor::RunMonitor(const Controller& ctrl, std::shared_ptr<const RobotModel>
       n_(model->num_joints()),
       p_(model->num_parameters()),
       acc_(n_, torque_limits, Ts, tail_start),
-      V_(kNaN) {
+      V_(kNaN),
+      Ts_(Ts) {
   set_model(std::move(model));
   const ControllerDiagnostics& d = ctrl_.diagnostics();
   theta_k_ = d.theta;
@@ -173,6 +174,7 @@ void RunMonitor::set_model(std::shared_ptr<const RobotModel> model) {
   model_ = std::move(model);
   data_ = model_->make_data();
   theta_true_ = model_->parameters();
+  theta_true_norm_ = theta_true_.norm();
 }
 
 void RunMonitor::observe(long k, double t, const Vec& q, const Vec& dq,
@@ -193,6 +195,13 @@ void RunMonitor::observe(long k, double t, const Vec& q, const Vec& dq,
     acc_.add_lyapunov(k, V_);
   }
   theta_err_ = theta_k_.size() ? (theta_k_ - theta_true_).norm() : 0.0;
+  // Measured learning (NaN compares false: a NaN estimate counts as above both bands).
+  if (theta_k_.size()) {
+    const double rel = theta_err_ / theta_true_norm_;
+    if (!(rel < 0.10)) last_above_10_ = k;
+    if (!(rel < 0.05)) last_above_5_ = k;
+  }
+  observed_ = k + 1;
 }
 
 std::size_t RunMonitor::fill_row(double t, const Vec& q, const TrajectoryPoint& ref, const Vec& dq,
@@ -225,6 +234,13 @@ void RunMonitor::finish(bool stopped, double t_end, Metrics& m) const {
   Vec fc_true = Vec::Zero(n_), fv_true = Vec::Zero(n_);
   friction_->equivalent_coefficients(t_end, fc_true, fv_true);
   fill_estimate_metrics(theta_k_, theta_true_, fc_k_, fv_k_, fc_true, fv_true, m);
+  // The first sample time after the last period above the band; NaN if that is the last one.
+  const auto learn_time = [&](long last_above) {
+    if (theta_k_.size() == 0 || observed_ == 0 || last_above >= observed_ - 1) return kNaN;
+    return static_cast<double>(last_above + 1) * Ts_;
+  };
+  m.theta_learn_time_10 = learn_time(last_above_10_);
+  m.theta_learn_time_5 = learn_time(last_above_5_);
 }
 
 }  // namespace cadapt::detail

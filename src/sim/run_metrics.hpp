@@ -114,6 +114,10 @@ class RunMonitor {
   Mat M_;
   double V_;
   double theta_err_ = 0.0;
+  // Measured learning: the last period with ‖θ̃‖/‖θ*‖ ≥ 10 % and ≥ 5 % (−1: none yet), the
+  // periods observed, the period.
+  long last_above_10_ = -1, last_above_5_ = -1, observed_ = 0;
+  double Ts_ = 0.0, theta_true_norm_ = 0.0;
 };
 
 }  // namespace cadapt::detail

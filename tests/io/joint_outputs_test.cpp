@@ -246,7 +246,8 @@ TEST(JointReport, OneRowPerJointAndTheParametersSummarised) {
   const std::string digest = parameter_digest(r.metrics, 3);
   EXPECT_TRUE(contains(digest, fmt::format("theta: {} parameters", r.arm->num_parameters())));
   EXPECT_TRUE(contains(digest, "median"));
-  EXPECT_EQ(std::count(digest.begin(), digest.end(), '\n'), 1 + 1 + 3) << digest;
+  EXPECT_EQ(std::count(digest.begin(), digest.end(), '\n'), 1 + 1 + 1 + 3) << digest;
+  EXPECT_TRUE(contains(digest, "theta learned: below 10 % "));
 }
 
 TEST(JointReport, TheDigestRanksByRelativeErrorAndLeavesOutZeroTruths) {

@@ -42,15 +42,21 @@ struct Metrics {
   std::vector<double> theta_true;       ///< θ* of the plant.
   std::vector<double> theta_rel_error;  ///< (θ̂ − θ*)/θ* at the end.
   double theta_error_norm_final = 0.0;  ///< ‖θ̂ − θ*‖ at the end.
-  std::vector<double> fc_final;         ///< θ̂_C at the end [N·m].
-  std::vector<double> fv_final;         ///< θ̂_v at the end [N·m·s/rad].
-  std::vector<double> fc_true;          ///< Truth Coulomb level at the end (mean of F_C±) [N·m].
-  std::vector<double> fv_true;          ///< Truth viscous coefficient at the end [N·m·s/rad].
-  std::vector<double> fc_rel_error;     ///< (θ̂_C − fc_true)/fc_true (NaN where truth is 0).
-  std::vector<double> fv_rel_error;     ///< (θ̂_v − fv_true)/fv_true (NaN where truth is 0).
-  double V_initial = 0.0;               ///< Lyapunov function (43) at t = 0.
-  double V_final = 0.0;                 ///< Lyapunov function at the end.
-  double V_max_increase = 0.0;          ///< Largest single-period increase of V.
+  /// Measured learning: the first sample time after which ‖θ̂ − θ*‖/‖θ*‖ stays below 10 % to the
+  /// end of the run [s] (θ* the arm's at each period: after a payload change, the new truth); NaN
+  /// (null) if it is 10 % or more at the last period, or θ is not estimated.
+  double theta_learn_time_10 = std::numeric_limits<double>::quiet_NaN();
+  /// The same for 5 % [s].
+  double theta_learn_time_5 = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> fc_final;      ///< θ̂_C at the end [N·m].
+  std::vector<double> fv_final;      ///< θ̂_v at the end [N·m·s/rad].
+  std::vector<double> fc_true;       ///< Truth Coulomb level at the end (mean of F_C±) [N·m].
+  std::vector<double> fv_true;       ///< Truth viscous coefficient at the end [N·m·s/rad].
+  std::vector<double> fc_rel_error;  ///< (θ̂_C − fc_true)/fc_true (NaN where truth is 0).
+  std::vector<double> fv_rel_error;  ///< (θ̂_v − fv_true)/fv_true (NaN where truth is 0).
+  double V_initial = 0.0;            ///< Lyapunov function (43) at t = 0.
+  double V_final = 0.0;              ///< Lyapunov function at the end.
+  double V_max_increase = 0.0;       ///< Largest single-period increase of V.
   /// Persistent excitation: the smallest, over the run, of λ_min(∫ WᵀW dt over the last
   /// `simulation.pe_window` seconds) (the paper's (19), docs/theory.md §8.1); NaN for controllers
   /// without a swapping filter or runs shorter than the window.
