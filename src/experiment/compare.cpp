@@ -17,8 +17,14 @@ namespace fs = std::filesystem;
 namespace cadapt {
 
 std::vector<std::string> default_compare_controllers() {
-  return {"composite_friction", "composite_friction_lumped", "composite",
-          "slotine_li",         "computed_torque",           "pd_gravity"};
+  return {"composite_friction",
+          "composite_friction+least_squares",
+          "composite_friction+memory",
+          "composite_friction_lumped",
+          "composite",
+          "slotine_li",
+          "computed_torque",
+          "pd_gravity"};
 }
 
 namespace {
@@ -46,7 +52,10 @@ std::vector<Job> make_jobs(const CompareOptions& opt, const std::vector<std::str
     for (const auto& c : controllers) {
       std::vector<std::string> sets = opt.overrides;
       sets.push_back("plant.friction.model=" + f);
-      sets.push_back("controller.type=" + c);
+      // A row `type+law` is controller.type `type` with controller.adaptation `law`.
+      const auto plus = c.find('+');
+      sets.push_back("controller.type=" + c.substr(0, plus));
+      if (plus != std::string::npos) sets.push_back("controller.adaptation=" + c.substr(plus + 1));
       Job j;
       j.run.friction = f;
       j.run.controller = c;

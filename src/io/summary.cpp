@@ -37,7 +37,9 @@ bool has_results(const ComparedRun& r) {
   return r.outcome == RunOutcome::kCompleted || r.outcome == RunOutcome::kStopped;
 }
 
-bool estimates_friction(const std::string& type) {
+// A row's controller.type: its name up to a `+law` (controller.adaptation) suffix.
+bool estimates_friction(const std::string& row) {
+  const std::string type = row.substr(0, row.find('+'));
   return type == "composite_friction" || type == "composite_friction_lumped";
 }
 

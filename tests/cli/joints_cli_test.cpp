@@ -51,7 +51,7 @@ TEST_F(JointsCli, SimulateOnThePandaWritesNVectorsNamesATableAndGridFigures) {
   EXPECT_FALSE(fs::exists(dir_ / "run" / "figures" / "fig04_position_q1.png"));
 }
 
-TEST_F(JointsCli, CompareOnThePandaRunsAllSixControllers) {
+TEST_F(JointsCli, CompareOnThePandaRunsAllControllersAndLaws) {
   const bool plots = !find_program("gnuplot").empty();
   std::vector<std::string> args{"compare", kPanda, "--out", "cmp",
                                 "-j",      "2",    "--set", "simulation.duration=0.3"};
@@ -60,14 +60,15 @@ TEST_F(JointsCli, CompareOnThePandaRunsAllSixControllers) {
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string md = read_text(dir_ / "cmp" / "summary.md");
   EXPECT_TRUE(has(md, "| controller | status | q̃1 | q̃2 | q̃3 | q̃4 | q̃5 | q̃6 | q̃7 |")) << md;
-  for (const char* c : {"composite_friction", "composite_friction_lumped", "composite",
-                        "slotine_li", "computed_torque", "pd_gravity"}) {
+  for (const char* c :
+       {"composite_friction", "composite_friction+least_squares", "composite_friction+memory",
+        "composite_friction_lumped", "composite", "slotine_li", "computed_torque", "pd_gravity"}) {
     EXPECT_TRUE(has(md, fmt::format("\n| {} | completed |", c))) << c << "\n" << md;
     EXPECT_TRUE(fs::exists(dir_ / "cmp" / "runs" / "sigmoid" / c / "metrics.json")) << c;
   }
   const std::string csv = read_text(dir_ / "cmp" / "summary.csv");
   EXPECT_TRUE(has(csv, ",tail_rms_err7_mrad,"));
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 7);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 9);
   if (!plots) return;
   EXPECT_TRUE(fs::exists(dir_ / "cmp" / "figures" / "sigmoid_errors.png"));
   EXPECT_TRUE(fs::exists(dir_ / "cmp" / "figures" / "sigmoid_torques.png"));

@@ -86,6 +86,21 @@ TEST(Summary, ARowPerRunFromItsMetrics) {
   EXPECT_EQ(csv[4], "paper,pd_gravity,not run" + std::string(13, ',')) << csv[4];
 }
 
+// A row of compare's `type+law` form (controller.adaptation) is its type's: composite_friction
+// with another adaptation law still has friction errors.
+TEST(Summary, AnAdaptationLawRowKeepsItsTypesColumns) {
+  const SummaryTables t =
+      summary_tables({completed("paper", "composite_friction+least_squares"),
+                      completed("paper", "composite+memory")},
+                     {"paper"}, 2, 60.0);
+  const auto csv = lines(t.csv);
+  ASSERT_EQ(csv.size(), 3u);
+  EXPECT_EQ(csv[1],
+            "paper,composite_friction+least_squares,completed,1.234,0.500,4.000,2.000,12.35,1.50,"
+            "3.25,never,10.0,+5.2,-10.0,,+25.0");
+  EXPECT_TRUE(csv[2].ends_with(",10.0,,,,")) << csv[2];
+}
+
 TEST(Summary, OneMarkdownTablePerFrictionTruth) {
   const std::vector<ComparedRun> runs = {completed("paper", "composite"),
                                          completed("lugre", "composite"),

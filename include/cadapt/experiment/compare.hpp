@@ -16,12 +16,13 @@ namespace cadapt {
 
 /// What to compare and where the results go.
 struct CompareOptions {
-  std::string config_path;               ///< YAML configuration (empty: the built-in defaults).
-  std::vector<std::string> overrides;    ///< key=value overrides (as --set), for every run.
-  std::vector<std::string> controllers;  ///< controller.type of each row (empty: all, in
-                                         ///< default_compare_controllers() order).
-  std::vector<std::string> frictions;    ///< plant.friction.model of each table (empty: the
-                                         ///< configuration's).
+  std::string config_path;             ///< YAML configuration (empty: the built-in defaults).
+  std::vector<std::string> overrides;  ///< key=value overrides (as --set), for every run.
+  /// controller.type of each row, or `type+law`: that type with controller.adaptation `law`
+  /// (e.g. composite_friction+least_squares); empty: default_compare_controllers().
+  std::vector<std::string> controllers;
+  std::vector<std::string> frictions;  ///< plant.friction.model of each table (empty: the
+                                       ///< configuration's).
   /// Results folder (empty: a new out/<scenario.name>-compare/<date-time>/); as RunOptions::out.
   std::string out;
   bool force = false;        ///< Replace the contents of a non-empty `out`.
@@ -49,7 +50,9 @@ struct CompareResult {
   bool interrupted = false;      ///< `*stop_request` was set by the end.
 };
 
-/// The controllers compared by default, in table order (the paper's scheme first).
+/// The controllers compared by default, in table order: the paper's scheme first, then its
+/// least_squares and memory adaptation laws (composite_friction+least_squares, +memory), then
+/// the other types.
 std::vector<std::string> default_compare_controllers();
 
 /// Runs the comparison into `options.out`: runs/<friction>/<controller>/ for each run (as
