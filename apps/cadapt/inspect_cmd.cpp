@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <memory>
 
 #include "cadapt/config/benchmark.hpp"
@@ -135,6 +136,11 @@ int cmd_bench(const BenchArgs& args) {
              r.sample_time_s * 1e3, o.config.simulation.substeps);
   fmt::print("  control_step_ns      {:10.1f}   ({} batches, {} steps; {:.3g} % of the period)\n",
              r.control_step_ns, r.repetitions, r.control_steps, 100.0 * r.control_period_share);
+  if (std::isfinite(r.gradient_control_step_ns)) {
+    fmt::print(
+        "  gradient_control_step_ns {:6.1f}   (the gradient law on the same states, same run)\n",
+        r.gradient_control_step_ns);
+  }
   fmt::print("  plant_substep_ns     {:10.1f}   ({} batches, {} substeps)\n", r.plant_substep_ns,
              r.repetitions, r.plant_substeps);
   fmt::print(

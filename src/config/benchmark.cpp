@@ -206,8 +206,9 @@ BenchmarkResult run_benchmark(const BenchmarkOptions& options) {
   res.sample_time_s = Ts;
   res.log_to_csv = options.log_to_csv;
   res.controller =
-      fmt::format("{} (update {}, regressor {})", to_string(cfg.controller.type),
-                  to_string(cfg.controller.update), to_string(cfg.controller.regressor));
+      fmt::format("{} (update {}, regressor {}, adaptation {})", to_string(cfg.controller.type),
+                  to_string(cfg.controller.update), to_string(cfg.controller.regressor),
+                  to_string(cfg.controller.adaptation));
   const int batches =
       std::max(10, options.repetitions > 0 ? options.repetitions : (options.quick ? 10 : 20));
   res.repetitions = batches;
@@ -220,6 +221,18 @@ BenchmarkResult run_benchmark(const BenchmarkOptions& options) {
   const ClosedLoopRecording rec = record_closed_loop(sc, start, window);
 
   time_control_step(*sc.controller, rec, batches, res);
+  // Another adaptation law: the gradient law's step on the same recording, side by side.
+  using Type = Config::Controller::Type;
+  if (cfg.controller.adaptation != Config::Controller::Adaptation::kGradient &&
+      (cfg.controller.type == Type::kCompositeFriction ||
+       cfg.controller.type == Type::kComposite)) {
+    Config gradient = cfg;
+    gradient.controller.adaptation = Config::Controller::Adaptation::kGradient;
+    Scenario gsc = build_scenario(gradient);
+    BenchmarkResult g = res;
+    time_control_step(*gsc.controller, rec, batches, g);
+    res.gradient_control_step_ns = g.control_step_ns;
+  }
   time_plant_substep(*sc.plant, rec, cfg.simulation.substeps, batches, res);
   time_simulation(options, res);
   return res;
@@ -240,6 +253,7 @@ std::string to_json(const BenchmarkResult& r) {
   s += fmt::format("  \"repetitions\": {},\n", r.repetitions);
   s += fmt::format("  \"sim_runs\": {},\n", r.sim_runs);
   s += fmt::format("  \"log_to_csv\": {},\n", r.log_to_csv ? "true" : "false");
+  s += fmt::format("  \"gradient_control_step_ns\": {},\n", num(r.gradient_control_step_ns));
   s += fmt::format("  \"controller\": \"{}\"\n}}\n", r.controller);
   return s;
 }

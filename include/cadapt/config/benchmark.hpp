@@ -5,6 +5,7 @@
 /// the median of several repetitions of batches. The Google-Benchmark suite in bench/ measures
 /// the same and more; this one needs no extra library and runs on any installed cadapt.
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -57,7 +58,10 @@ struct BenchmarkResult {
   int repetitions = 0;                ///< Batches of the step timings.
   int sim_runs = 0;                   ///< Timed simulation runs.
   bool log_to_csv = true;             ///< Whether the simulation runs wrote a CSV log.
-  std::string controller;             ///< Controller type, update and regressor measured.
+  std::string controller;             ///< Controller type, update, regressor, adaptation measured.
+  /// With controller.adaptation least_squares or memory: the gradient law's control step on the
+  /// same recording in the same run (side by side) [ns]; NaN otherwise.
+  double gradient_control_step_ns = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Measures the scenario of `options.config`: records one closed-loop run's measurements and
