@@ -37,7 +37,8 @@ struct Input {
 };
 Input input_at(double t, const Vec& phase) {
   Input in;
-  in.q = in.dq = Vec(2);
+  in.q = Vec::Zero(2);
+  in.dq = Vec::Zero(2);
   for (int i = 0; i < 2; ++i) {
     const double w = 1.3 + 0.7 * i;
     in.q[i] = 0.8 * std::sin(w * t + phase[i]) + 0.3 * std::sin(3.1 * w * t);
