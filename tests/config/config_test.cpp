@@ -605,6 +605,8 @@ TEST(configErrors, Substeps) {
   expect_set_error("controller.least_squares.gain_bound=-2", "controller.least_squares.gain_bound",
                    {"> 0", "-2"});
   expect_set_error("controller.least_squares.initial_gain=.inf",
+                   "controller.least_squares.initial_gain", {"finite"});
+  expect_set_error("controller.least_squares.initial_gain=0",
                    "controller.least_squares.initial_gain", {"> 0"});
   expect_set_error("controller.memory.forgetting=-0.1", "controller.memory.forgetting", {"> 0"});
   expect_set_error("controller.memory.weight=2e6", "controller.memory.weight", {"<= 1e+06"});
