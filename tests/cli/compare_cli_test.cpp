@@ -172,7 +172,7 @@ TEST_F(compare_cli, SigtermStopsTheRunsAndKeepsTheTable) {
   EXPECT_EQ(status, 3) << read_text(dir_ / ".stderr");
   ASSERT_TRUE(fs::is_regular_file(dir_ / "cmp" / "summary.csv")) << read_text(dir_ / ".stderr");
   const auto lines = split(read_text(dir_ / "cmp" / "summary.csv"), '\n');
-  ASSERT_EQ(lines.size(), 7u);  // header + 6 controllers
+  ASSERT_EQ(lines.size(), 9u);  // header + 8 rows (6 types, 2 more adaptation laws)
   int stopped = 0, not_run = 0;
   for (std::size_t r = 1; r < lines.size(); ++r) {
     const auto cells = split(lines[r], ',');
@@ -184,7 +184,7 @@ TEST_F(compare_cli, SigtermStopsTheRunsAndKeepsTheTable) {
     }
     not_run += cells[2] == "not run";
   }
-  EXPECT_EQ(stopped + not_run, 6) << read_text(dir_ / "cmp" / "summary.csv");
+  EXPECT_EQ(stopped + not_run, 8) << read_text(dir_ / "cmp" / "summary.csv");
   for (const auto& e : fs::directory_iterator(dir_)) {
     EXPECT_EQ(e.path().filename().string().find(".cmp.tmp"), std::string::npos) << e.path();
   }

@@ -1,6 +1,6 @@
 // The command line on an arm of any size, end to end on the Panda (configs/panda.yaml, 7 joints,
 // 48 base parameters), briefly: `simulate` writes metrics.json with 7- and 48-vectors and their
-// names, the terminal table of one row per joint and the grid figures; `compare` runs all six
+// names, the terminal table of one row per joint and the grid figures; `compare` runs all eight
 // controllers and writes the summarised table and the grid overlays.
 
 #include <fmt/format.h>

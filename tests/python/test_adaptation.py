@@ -76,3 +76,18 @@ def test_options_build_the_configured_least_squares_controller():
 def test_bad_values_name_the_key(key, value):
     with pytest.raises(cadapt.ConfigError, match=key.replace(".", r"\.")):
         cadapt.simulate(overrides={"simulation.duration": 0.1, key: value})
+
+
+def test_compare_rows_of_the_laws_equal_plain_runs():
+    c = cadapt.compare(overrides={"simulation.duration": DURATION},
+                       controllers=["composite_friction", "composite_friction+least_squares",
+                                    "composite_friction+memory"], jobs=2)
+    assert [r["outcome"] for r in c.runs] == ["completed"] * 3
+    for run, law in zip(c.runs, ["gradient", "least_squares", "memory"]):
+        alone = cadapt.simulate(overrides={"simulation.duration": DURATION,
+                                           "controller.adaptation": law})
+        assert same(run["metrics"], alone.metrics), law
+    assert "composite_friction+memory" in c.summary_markdown
+    with pytest.raises(cadapt.ConfigError, match="controller.adaptation"):
+        cadapt.compare(overrides={"simulation.duration": 0.1},
+                       controllers=["composite_friction+kalman"])
