@@ -89,10 +89,9 @@ TEST(Summary, ARowPerRunFromItsMetrics) {
 // A row of compare's `type+law` form (controller.adaptation) is its type's: composite_friction
 // with another adaptation law still has friction errors.
 TEST(Summary, AnAdaptationLawRowKeepsItsTypesColumns) {
-  const SummaryTables t =
-      summary_tables({completed("paper", "composite_friction+least_squares"),
-                      completed("paper", "composite+memory")},
-                     {"paper"}, 2, 60.0);
+  const SummaryTables t = summary_tables({completed("paper", "composite_friction+least_squares"),
+                                          completed("paper", "composite+memory")},
+                                         {"paper"}, 2, 60.0);
   const auto csv = lines(t.csv);
   ASSERT_EQ(csv.size(), 3u);
   EXPECT_EQ(csv[1],
