@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 
@@ -62,10 +63,10 @@ void print_summary(const Config& cfg, const RunResult& run, bool no_plots) {
   const Metrics& m = run.metrics;
   const auto& c = cfg.controller;
   fmt::print(
-      "cadapt simulate: scenario '{}', controller {} (update {}, regressor {}), "
+      "cadapt simulate: scenario '{}', controller {} (update {}, regressor {}, adaptation {}), "
       "friction truth '{}'\n",
       cfg.scenario.name, to_string(c.type), to_string(c.update), to_string(c.regressor),
-      to_string(cfg.plant.friction.model));
+      to_string(c.adaptation), to_string(cfg.plant.friction.model));
   fmt::print("  {:.0f} s at {:.0f} Hz, plant {} at {:.0f} Hz\n", cfg.simulation.duration,
              1.0 / cfg.simulation.sample_time,
              cfg.plant.backend == Config::Plant::Backend::kMujoco ? "MuJoCo RK4" : "RK4",
@@ -86,6 +87,12 @@ void print_summary(const Config& cfg, const RunResult& run, bool no_plots) {
   if (!m.theta_final.empty()) {
     fmt::print("  theta  estimate  {}\n         truth     {}\n",
                fmt_vec(m.theta_final, 1, "{:10.5g}"), fmt_vec(m.theta_true, 1, "{:10.5g}"));
+    // Measured learning (metrics.json theta_learn_time_10pct, _5pct).
+    const auto since = [](double t) {
+      return std::isfinite(t) ? fmt::format("from t = {:.2f} s", t) : std::string("never");
+    };
+    fmt::print("         learned   |est - truth| / |truth| below 10 % {}, below 5 % {}\n",
+               since(m.theta_learn_time_10), since(m.theta_learn_time_5));
   }
   if (!m.fc_final.empty()) {
     fmt::print("  Coulomb  estimate {}   truth (mean F_C+/-) {}  [N m]\n",
