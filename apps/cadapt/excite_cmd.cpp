@@ -1,5 +1,6 @@
 // `cadapt excite`: the amplitudes and phases of the configured trajectory's multisine that
-// minimize the condition number of the identification regressor within the joint limits
+// minimize the condition number (or maximize the log determinant) of the identification
+// regressor within the joint and torque limits, then the trackability check
 // (docs/identification.md, "Exciting trajectories").
 
 #include <fmt/format.h>
@@ -22,9 +23,10 @@ struct ExciteArgs {
   std::string config, out;
   std::vector<std::string> sets;
   std::vector<double> max_acceleration;
-  double margin = 0.1, speed_fraction = 0.8, sample_time = 0.01;
+  double margin = 0.1, speed_fraction = 0.8, sample_time = 0.01, torque_fraction = 0.8;
+  std::string criterion = "cond";
   int evaluations = 2000;
-  bool force = false, no_plots = false, quiet = false;
+  bool force = false, no_plots = false, quiet = false, no_check = false;
 };
 
 int cmd_excite(const ExciteArgs& a) {
@@ -33,6 +35,11 @@ int cmd_excite(const ExciteArgs& a) {
     throw UsageError(
         "--sample-time must be > 0, --margin >= 0, --speed-fraction in (0, 1] and --evaluations "
         ">= 1");
+  }
+  if (!(a.torque_fraction >= 0.0 && a.torque_fraction <= 1.0)) {
+    throw UsageError(
+        fmt::format("--torque-fraction {}: expected a number in [0, 1] (0: no torque limit)",
+                    a.torque_fraction));
   }
   const Config cfg = load_config(a.config, a.sets);
   // Ctrl-C ends the optimization (StopRequested: nothing written, exit 3) or, once the files
@@ -50,6 +57,9 @@ int cmd_excite(const ExciteArgs& a) {
   s.speed_fraction = a.speed_fraction;
   s.sample_time = a.sample_time;
   s.max_evaluations = a.evaluations;
+  s.torque_fraction = a.torque_fraction;
+  s.criterion = a.criterion == "logdet" ? ExciteCriterion::kLogDet : ExciteCriterion::kCondition;
+  s.check = !a.no_check;
   s.stop_request = StopOnSignals::flag();
   const Excitation e = excite_configured(cfg, robot, s);
   const ExciteResult& r = e.result;
@@ -59,10 +69,29 @@ int cmd_excite(const ExciteArgs& a) {
   dir.commit();
   if (!a.quiet) {
     fmt::print(
-        "cadapt excite: condition number {:.4g} -> {:.4g} ({} evaluations: {})\n"
-        "  results: {}\n",
-        r.condition_initial, r.condition_optimized, r.evaluations, r.stop_reason,
-        dir.final_path().string());
+        "cadapt excite: optimized {}: condition number {:.4g} -> {:.4g}, log det {:.4g} -> {:.4g} "
+        "({} evaluations: {})\n",
+        to_string(r.criterion), r.condition_initial, r.condition_optimized, r.logdet_initial,
+        r.logdet_optimized, r.evaluations, r.stop_reason);
+    if (r.torque_peaks_optimized.size() > 0) {
+      std::string peaks;
+      for (Eigen::Index i = 0; i < r.torque_peaks_optimized.size(); ++i) {
+        peaks += fmt::format(" {:.4g}/{:.4g}", r.torque_peaks_optimized[i], e.limits.tau_max[i]);
+      }
+      fmt::print("  nominal peak |tau| / limit [N m]:{} (amplitudes x {:.4g} for it)\n", peaks,
+                 r.torque_scale);
+    }
+    if (e.check.run) {
+      const Metrics& m = e.check.metrics;
+      std::string rms, sat;
+      for (std::size_t i = 0; i < m.rms_error_tail.size(); ++i) {
+        rms += fmt::format(" {:.4g}", 1e3 * m.rms_error_tail[i]);
+        sat += fmt::format(" {:.4g}", m.saturation_time[i]);
+      }
+      fmt::print("  check: {}\n    tail RMS [mrad]:{}\n    saturated [s]:{}\n", e.check.verdict,
+                 rms, sat);
+    }
+    fmt::print("  results: {}\n", dir.final_path().string());
   }
   if (!r.initial_within_limits && !a.quiet) {
     // Often so for (51): its multisine-form bounds (Σ_h |A_h| h^j) exceed its own sharper ones.
@@ -71,7 +100,11 @@ int cmd_excite(const ExciteArgs& a) {
         "search started from it scaled into them (report.md)\n");
   }
   if (!f.ok) fmt::print(stderr, "warning: {}\n", f.message);
-  return status_after_writing(dir.final_path());
+  if (e.check.run && !e.check.trackable) fmt::print(stderr, "warning: {}\n", e.check.verdict);
+  const int status = status_after_writing(dir.final_path());
+  // The check's run stopped (supervisor, divergence): exit 3, as `cadapt simulate` would.
+  if (status == 0 && e.check.run && e.check.metrics.status != "completed") return 3;
+  return status;
 }
 
 }  // namespace
@@ -81,8 +114,9 @@ Subcommand add_excite(CLI::App& app) {
   auto* c =
       app.add_subcommand("excite",
                          "Optimize the amplitudes and phases of the trajectory's multisine for "
-                         "identification (lowest condition number within the joint limits); write "
-                         "excitation.yaml, report.md and figures/");
+                         "identification (lowest condition number or largest log det within the "
+                         "joint and torque limits), then simulate the configured controller on it; "
+                         "write excitation.yaml, excitation.json, report.md and figures/");
   c->add_option("config", a->config, "YAML configuration (default: built-in)")
       ->check(CLI::ExistingFile);
   c->add_option("--out,-o", a->out, "Output folder (default: a new out/excite/<date-time>/)");
@@ -96,6 +130,15 @@ Subcommand add_excite(CLI::App& app) {
   c->add_option("--sample-time", a->sample_time,
                 "Spacing of the samples the condition number stacks [s] (default 0.01)");
   c->add_option("--evaluations", a->evaluations, "Budget of the optimizer (default 2000)");
+  c->add_option("--criterion", a->criterion,
+                "cond: minimize the condition number of the column-scaled regressor; logdet: "
+                "maximize the log det of the information matrix (D-optimal) (default cond)")
+      ->check(CLI::IsMember({"cond", "logdet"}));
+  c->add_option("--torque-fraction", a->torque_fraction,
+                "Fraction of robot.torque_limits the nominal inverse dynamics may need at every "
+                "sample; 0: no torque limit (default 0.8)");
+  c->add_flag("--no-check", a->no_check,
+              "Do not simulate the configured controller on the result (the trackability check)");
   c->add_option("--set,-s", a->sets, "Override one configuration key (repeatable)")
       ->allow_extra_args(false);
   c->add_flag("--force", a->force, "Replace the --out folder if it exists and is not empty");

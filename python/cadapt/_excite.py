@@ -12,10 +12,21 @@ class ExcitationResult:
         condition_initial, condition_optimized: the condition number of the column-scaled
             stacked regressor [Y | tanh(k dq_d) | dq_d] of the configured and the optimized
             trajectory.
+        logdet_initial, logdet_optimized: (1/P) log det of the information matrix per sample of
+            the same stack (unscaled columns, P of them); criterion: "cond" or "logdet", the one
+            optimized.
+        torque_peaks, torque_peaks_initial (n,): the nominal inverse dynamics' peak |tau| at the
+            samples [N m] (empty with torque_fraction=0); torque_scale: the common factor the
+            torque limit put on the amplitudes (1: not active); torque_fraction: the one used.
+        check: the trackability check (None with check=False): dict trackable (bool), verdict
+            (str), status ("completed" or "stopped"), stop_reason, stop_time [s] (NaN when
+            completed), rms_error_tail, saturation_time, max_abs_tau (lists per joint; rad, s,
+            N m).
         amplitudes, phases (n, 3): the optimized amplitudes A_ih [rad] and phases [rad]
             (columns h = 1, 3, 5: trajectory.c, c3, c5 and phase1, phase3, phase5);
             amplitudes_initial, phases_initial (n, 3): the configured trajectory's.
-        limits: dict q_min, q_max (n,) [rad], dq_max (n,) [rad/s], ddq_max (n,) [rad/s^2].
+        limits: dict q_min, q_max (n,) [rad], dq_max (n,) [rad/s], ddq_max (n,) [rad/s^2],
+            tau_max (n,) [N m] (empty without a torque limit).
         extremes, extremes_initial: the same keys, what each trajectory reaches at the samples.
         bounds, bounds_initial: the same keys, each trajectory's bounds over all t (what the
             limits are kept by, and what a configuration is validated with).
@@ -31,6 +42,14 @@ class ExcitationResult:
     def __init__(self, raw):
         self.condition_initial = raw["condition_initial"]
         self.condition_optimized = raw["condition_optimized"]
+        self.logdet_initial = raw["logdet_initial"]
+        self.logdet_optimized = raw["logdet_optimized"]
+        self.criterion = raw["criterion"]
+        self.torque_fraction = raw["torque_fraction"]
+        self.torque_scale = raw["torque_scale"]
+        self.torque_peaks = raw["torque_peaks"]
+        self.torque_peaks_initial = raw["torque_peaks_initial"]
+        self.check = raw["check"]
         self.amplitudes = raw["amplitudes"]
         self.phases = raw["phases"]
         self.amplitudes_initial = raw["amplitudes_initial"]
@@ -57,7 +76,8 @@ class ExcitationResult:
 
 
 def excite(config=None, overrides=None, max_evaluations=2000, max_acceleration=None, margin=0.1,
-           speed_fraction=0.8, sample_time=0.01, out=None, plots=False, force=False):
+           speed_fraction=0.8, sample_time=0.01, out=None, plots=False, force=False,
+           torque_fraction=0.8, criterion="cond", check=True):
     """Optimizes the trajectory's multisine for identification, as ``cadapt excite`` does.
 
     The amplitudes and phases of the configured trajectory (trajectory.*, frequencies kept) that
@@ -75,7 +95,13 @@ def excite(config=None, overrides=None, max_evaluations=2000, max_acceleration=N
         speed_fraction: the speed bound's limit as a fraction of safety.velocity_max, in (0, 1].
         sample_time: spacing of the samples the condition number stacks [s]; at most a quarter
             period of the fastest harmonic, pi / (10 max omega) (ValueError otherwise).
-        out: results folder (excitation.yaml, report.md, motion.csv, figures/ with plots=True);
+        torque_fraction: the share of robot.torque_limits the nominal inverse dynamics may need
+            at every sample, in [0, 1]; 0: no torque limit (--torque-fraction).
+        criterion: "cond" (minimize the condition number) or "logdet" (maximize the log det
+            of the information matrix, D-optimal) (--criterion).
+        check: simulate the configured controller on the result (False: --no-check).
+        out: results folder (excitation.yaml, excitation.json, report.md, motion.csv, figures/
+            with plots=True);
             None: nothing is written. plots, force: as identify().
 
     Returns:
@@ -100,8 +126,14 @@ def excite(config=None, overrides=None, max_evaluations=2000, max_acceleration=N
             raise ValueError(f"max_acceleration: expected a finite array of shape (n,), got "
                              f"{max_acceleration!r}")
         accel = a.tolist()
+    if criterion not in ("cond", "logdet"):
+        raise ValueError(f"criterion {criterion!r}: expected 'cond' or 'logdet'")
+    tf = _number(torque_fraction, "torque_fraction", 0.0)
+    if tf > 1.0:
+        raise ValueError(f"torque_fraction {torque_fraction!r}: expected a number in [0, 1]")
     raw = _cadapt._excite(path, sets, accel, _number(margin, "margin", 0.0),
                           _number(speed_fraction, "speed_fraction", positive=True),
                           _number(sample_time, "sample_time", positive=True),
-                          int(max_evaluations), _out(out), bool(force), bool(plots))
+                          int(max_evaluations), _out(out), bool(force), bool(plots), tf,
+                          criterion, bool(check))
     return ExcitationResult(raw)

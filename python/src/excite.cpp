@@ -60,6 +60,28 @@ py::dict excite_impl(const std::string& config_path, const std::vector<std::stri
   py::dict d;
   d["condition_initial"] = r.condition_initial;
   d["condition_optimized"] = r.condition_optimized;
+  d["logdet_initial"] = r.logdet_initial;
+  d["logdet_optimized"] = r.logdet_optimized;
+  d["criterion"] = std::string(to_string(r.criterion));
+  d["torque_fraction"] = e.torque_fraction;
+  d["torque_scale"] = r.torque_scale;
+  d["torque_peaks_initial"] = to_numpy(r.torque_peaks_initial);
+  d["torque_peaks"] = to_numpy(r.torque_peaks_optimized);
+  if (e.check.run) {
+    const Metrics& m = e.check.metrics;
+    py::dict c;
+    c["trackable"] = e.check.trackable;
+    c["verdict"] = e.check.verdict;
+    c["status"] = m.status;
+    c["stop_reason"] = m.stop_reason;
+    c["stop_time"] = m.stop_time;
+    c["rms_error_tail"] = m.rms_error_tail;
+    c["saturation_time"] = m.saturation_time;
+    c["max_abs_tau"] = m.max_abs_tau;
+    d["check"] = c;
+  } else {
+    d["check"] = py::none();
+  }
   d["amplitudes_initial"] = to_numpy(r.initial.harmonic_amplitude);
   d["phases_initial"] = to_numpy(r.initial.harmonic_phase);
   d["amplitudes"] = to_numpy(r.optimized.harmonic_amplitude);
@@ -74,6 +96,7 @@ py::dict excite_impl(const std::string& config_path, const std::vector<std::stri
   limits["q_max"] = to_numpy(e.limits.q_max);
   limits["dq_max"] = to_numpy(e.limits.dq_max);
   limits["ddq_max"] = to_numpy(e.limits.ddq_max);
+  limits["tau_max"] = to_numpy(e.limits.tau_max);
   d["limits"] = limits;
   d["limits_hold"] = e.limits_hold;
   d["evaluations"] = r.evaluations;
@@ -93,13 +116,21 @@ void bind_excite(py::module_& m) {
   m.def("_excite", [](const std::string& config_path, const std::vector<std::string>& sets,
                       const std::vector<double>& max_acceleration, double margin,
                       double speed_fraction, double sample_time, int max_evaluations,
-                      const std::string& out, bool force, bool plots) {
+                      const std::string& out, bool force, bool plots, double torque_fraction,
+                      const std::string& criterion, bool check) {
     ExciteSettings s;
     s.max_acceleration = max_acceleration;
     s.margin = margin;
     s.speed_fraction = speed_fraction;
     s.sample_time = sample_time;
     s.max_evaluations = max_evaluations;
+    s.torque_fraction = torque_fraction;
+    if (criterion != "cond" && criterion != "logdet") {
+      throw std::invalid_argument(
+          fmt::format("criterion '{}': expected 'cond' or 'logdet'", criterion));
+    }
+    s.criterion = criterion == "logdet" ? ExciteCriterion::kLogDet : ExciteCriterion::kCondition;
+    s.check = check;
     return excite_impl(config_path, sets, s, out, force, plots);
   });
   m.def("excite_available", &excite_available, "Whether this build has NLopt (excite() needs it).");

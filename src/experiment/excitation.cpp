@@ -10,6 +10,8 @@
 #include <stdexcept>
 
 #include "cadapt/io/checked_write.hpp"
+#include "cadapt/io/metrics_json.hpp"
+#include "cadapt/stop.hpp"
 
 namespace fs = std::filesystem;
 
@@ -39,6 +41,24 @@ std::string list(const Vec& v) {
   std::string s = "[";
   for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + fmt::format("{}", v[i]);
   return s + "]";
+}
+
+std::string number(double v) { return std::isfinite(v) ? fmt::format("{}", v) : "null"; }
+
+std::string json_list(const Vec& v) {
+  std::string s = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + number(v[i]);
+  return s + "]";
+}
+
+std::string json_list(const std::vector<double>& v) {
+  return json_list(Eigen::Map<const Vec>(v.data(), static_cast<Eigen::Index>(v.size())));
+}
+
+double max_of(const std::vector<double>& v) {
+  double m = 0.0;
+  for (double x : v) m = std::max(m, x);
+  return m;
 }
 
 // t, q_i, dq_i, ddq_i of the configured (0) and optimized (1) trajectory.
@@ -115,11 +135,12 @@ SmoothMultisineParameters configured_multisine(const Config& cfg) {
 Excitation excite_configured(const Config& cfg, const Robot& robot, const ExciteSettings& s) {
   if (!(s.sample_time > 0.0) || !std::isfinite(s.sample_time) || !(s.margin >= 0.0) ||
       !std::isfinite(s.margin) || s.max_evaluations < 1 ||
-      !(s.speed_fraction > 0.0 && s.speed_fraction <= 1.0)) {
-    throw std::invalid_argument(
-        fmt::format("excite: sample time {} must be > 0, margin {} >= 0, speed fraction {} in "
-                    "(0, 1] and evaluations {} >= 1",
-                    s.sample_time, s.margin, s.speed_fraction, s.max_evaluations));
+      !(s.speed_fraction > 0.0 && s.speed_fraction <= 1.0) ||
+      !(s.torque_fraction >= 0.0 && s.torque_fraction <= 1.0)) {
+    throw std::invalid_argument(fmt::format(
+        "excite: sample time {} must be > 0, margin {} >= 0, speed fraction {} in "
+        "(0, 1], torque fraction {} in [0, 1] and evaluations {} >= 1",
+        s.sample_time, s.margin, s.speed_fraction, s.torque_fraction, s.max_evaluations));
   }
   resolves_the_motion(cfg, s.sample_time);
   Excitation e;
@@ -128,56 +149,166 @@ Excitation excite_configured(const Config& cfg, const Robot& robot, const Excite
   e.options.tanh_slope = cfg.controller.tanh_slope;
   e.options.max_evaluations = s.max_evaluations;
   e.options.stop_request = s.stop_request;
+  e.options.criterion = s.criterion;
   const SmoothMultisineParameters start = configured_multisine(cfg);
   e.limits = limits_of(cfg, s, trajectory_bounds(start));
+  e.torque_fraction = s.torque_fraction;
+  if (s.torque_fraction > 0.0) {
+    // The nominal arm: the truth's rigid body (the URDF's inertias, the twin's θ*) and the
+    // friction truth's equivalent Coulomb and viscous coefficients at t = 0.
+    const Scenario sc = build_scenario(cfg);
+    const auto n = cfg.trajectory.b.size();
+    e.options.nominal.model = robot.truth;
+    e.options.nominal.fc = Vec::Zero(n);
+    e.options.nominal.fv = Vec::Zero(n);
+    sc.friction->equivalent_coefficients(0.0, e.options.nominal.fc, e.options.nominal.fv);
+    e.limits.tau_max = s.torque_fraction * cfg.robot.torque_limits;
+  }
   e.result = excite(*robot.controller, start, e.limits, e.options);
   e.limits_hold = within(e.result.bounds_optimized, e.limits);
+  if (s.check) {
+    e.check = check_trackability(with_excitation(cfg, e.result.optimized), s.stop_request);
+  }
   return e;
+}
+
+Config with_excitation(Config cfg, const SmoothMultisineParameters& p) {
+  Config::Trajectory& t = cfg.trajectory;
+  t.type = Config::Trajectory::Type::kMultisine;
+  t.c = p.harmonic_amplitude.col(0);
+  t.c3 = p.harmonic_amplitude.col(1);
+  t.c5 = p.harmonic_amplitude.col(2);
+  t.phase1 = p.harmonic_phase.col(0);
+  t.phase3 = p.harmonic_phase.col(1);
+  t.phase5 = p.harmonic_phase.col(2);
+  return cfg;
+}
+
+TrackabilityCheck check_trackability(const Config& cfg, const std::atomic<bool>* stop_request) {
+  TrackabilityCheck c;
+  c.run = true;
+  c.metrics = simulate(cfg, nullptr, {}, stop_request);
+  throw_if_stop_requested(stop_request, "the trackability check");
+  const Metrics& m = c.metrics;
+  const double saturated = max_of(m.saturation_time);
+  c.trackable = m.status == "completed" && saturated == 0.0;
+  if (m.status != "completed") {
+    c.verdict = fmt::format(
+        "NOT trackable by the configured controller: the run stopped at {:.4g} s ({}){}",
+        m.stop_time, m.stop_reason,
+        saturated > 0.0 ? fmt::format(", a joint saturated for {:.4g} s", saturated) : "");
+  } else if (saturated > 0.0) {
+    c.verdict = fmt::format(
+        "NOT trackable within the torque limits: the run completed, but a joint spent {:.4g} s at "
+        "its limit",
+        saturated);
+  } else {
+    c.verdict = fmt::format(
+        "trackable: the configured controller completed {:g} s without saturating (tail RMS up to "
+        "{:.4g} mrad)",
+        m.duration, 1e3 * max_of(m.rms_error_tail));
+  }
+  return c;
 }
 
 std::string excitation_yaml(const ExciteResult& r) {
   const Mat& A = r.optimized.harmonic_amplitude;
   const Mat& F = r.optimized.harmonic_phase;
   return fmt::format(
-      "# cadapt excite: condition number {:.6g} (the configured trajectory: {:.6g}).\n"
+      "# cadapt excite: condition number {:.6g} (the configured trajectory: {:.6g}), log det "
+      "{:.6g} ({:.6g}).\n"
       "# Use: cadapt simulate CONFIG excitation.yaml\n"
       "trajectory:\n  type: multisine\n  c: {}\n  c3: {}\n  c5: {}\n  phase1: {}\n"
       "  phase3: {}\n  phase5: {}\n",
-      r.condition_optimized, r.condition_initial, list(A.col(0)), list(A.col(1)), list(A.col(2)),
-      list(F.col(0)), list(F.col(1)), list(F.col(2)));
+      r.condition_optimized, r.condition_initial, r.logdet_optimized, r.logdet_initial,
+      list(A.col(0)), list(A.col(1)), list(A.col(2)), list(F.col(0)), list(F.col(1)),
+      list(F.col(2)));
 }
 
 std::string excitation_markdown(const Excitation& x) {
   const ExciteResult& r = x.result;
   const ExcitationLimits& l = x.limits;
+  const bool torque = l.tau_max.size() > 0;
   std::string s = fmt::format(
-      "# Exciting trajectory\n\nCondition number of the column-scaled stacked regressor "
-      "[Y(q_d, dq_d, ddq_d) | tanh(k dq_d) | dq_d] (samples every {:g} s): **{:.6g}** for the "
-      "configured trajectory, **{:.6g}** optimized ({} evaluations, NLopt subplex: {}).\n\n"
+      "# Exciting trajectory\n\nOptimized: **{}** ({} evaluations, NLopt subplex: {}). Of the "
+      "stacked regressor [Y(q_d, dq_d, ddq_d) | tanh(k dq_d) | dq_d] (samples every {:g} s):\n\n"
+      "| criterion | configured | optimized |\n|---|---|---|\n"
+      "| condition number (column-scaled) | {:.6g} | {:.6g} |\n"
+      "| log det (1/P log det of the information matrix per sample) | {:.6g} | {:.6g} |\n\n"
       "{}The optimized trajectory's bounds over all t (the ones `cadapt simulate` validates) "
-      "are kept within the limits; the extremes at the samples are shown beside them.\n\n"
+      "are kept within the limits{}; the extremes at the samples are shown beside them.\n\n"
       "| joint | q range [rad] | bound | limits | max abs dq [rad/s] | bound | limit | "
-      "max abs ddq [rad/s²] | bound | limit |\n|---|---|---|---|---|---|---|---|---|---|\n",
-      x.options.sample_time, r.condition_initial, r.condition_optimized, r.evaluations,
-      r.stop_reason,
+      "max abs ddq [rad/s²] | bound | limit |{}\n|---|---|---|---|---|---|---|---|---|---|{}\n",
+      to_string(r.criterion), r.evaluations, r.stop_reason, x.options.sample_time,
+      r.condition_initial, r.condition_optimized, r.logdet_initial, r.logdet_optimized,
       r.initial_within_limits ? ""
-                              : "The configured trajectory's bounds in the multisine form "
-                                "(sum over the harmonics of |A_h| h^j) leave these limits: the "
-                                "search started from it scaled into them.\n\n");
+                              : "The configured trajectory leaves these limits (its bounds in the "
+                                "multisine form, sum over the harmonics of |A_h| h^j, or its "
+                                "nominal torque): the search started from it scaled into them.\n\n",
+      torque ? fmt::format(", and so is the nominal torque at every sample ({:g} x "
+                           "robot.torque_limits; the amplitudes scaled by {:.4g} for it)",
+                           x.torque_fraction, r.torque_scale)
+             : "",
+      torque ? " max abs tau [N m] | limit |" : "", torque ? "---|---|" : "");
   const TrajectoryExtremes& e = r.extremes_optimized;
   const TrajectoryBounds& b = r.bounds_optimized;
   for (Eigen::Index i = 0; i < e.q_min.size(); ++i) {
     s += fmt::format(
         "| {} | [{:.4g}, {:.4g}] | [{:.4g}, {:.4g}] | [{:.4g}, {:.4g}] | {:.4g} | {:.4g} | "
-        "{:.4g} | {:.4g} | {:.4g} | {:.4g} |\n",
+        "{:.4g} | {:.4g} | {:.4g} | {:.4g} |{}\n",
         i + 1, e.q_min[i], e.q_max[i], b.q_min[i], b.q_max[i], l.q_min[i], l.q_max[i], e.dq_max[i],
-        b.dq_max[i], l.dq_max[i], e.ddq_max[i], b.ddq_max[i], l.ddq_max[i]);
+        b.dq_max[i], l.dq_max[i], e.ddq_max[i], b.ddq_max[i], l.ddq_max[i],
+        torque ? fmt::format(" {:.4g} | {:.4g} |", r.torque_peaks_optimized[i], l.tau_max[i]) : "");
   }
-  return s + "\nFiles: excitation.yaml (trajectory.*), motion.csv, figures/.\n";
+  const TrackabilityCheck& c = x.check;
+  if (c.run) {
+    const Metrics& m = c.metrics;
+    s += fmt::format(
+        "\n## Trackability check\n\nThe configured controller on this trajectory "
+        "(`cadapt simulate CONFIG excitation.yaml`): **{}**.\n\nStatus {}{}; per joint:\n\n"
+        "| joint | tail RMS [mrad] | max abs tau [N m] | saturated [s] |\n|---|---|---|---|\n",
+        c.verdict, m.status,
+        m.status == "completed" ? "" : fmt::format(" at {:.4g} s: {}", m.stop_time, m.stop_reason));
+    for (std::size_t i = 0; i < m.rms_error_tail.size(); ++i) {
+      s += fmt::format("| {} | {:.4g} | {:.4g} | {:.4g} |\n", i + 1, 1e3 * m.rms_error_tail[i],
+                       m.max_abs_tau[i], m.saturation_time[i]);
+    }
+  } else {
+    s += "\nTrackability check: not run (--no-check).\n";
+  }
+  return s + "\nFiles: excitation.yaml (trajectory.*), excitation.json, motion.csv, figures/.\n";
+}
+
+std::string excitation_json(const Excitation& x) {
+  const ExciteResult& r = x.result;
+  const ExcitationLimits& l = x.limits;
+  std::string s = fmt::format(
+      "{{\n  \"criterion\": \"{}\",\n  \"condition_initial\": {},\n  "
+      "\"condition_optimized\": {},\n  \"logdet_initial\": {},\n  \"logdet_optimized\": {},\n"
+      "  \"evaluations\": {},\n  \"initial_within_limits\": {},\n  \"limits_hold\": {},\n"
+      "  \"torque_fraction\": {},\n  \"torque_scale\": {},\n  \"tau_max\": {},\n"
+      "  \"torque_peaks_initial\": {},\n  \"torque_peaks\": {},\n  \"ddq_max\": {},\n",
+      to_string(r.criterion), number(r.condition_initial), number(r.condition_optimized),
+      number(r.logdet_initial), number(r.logdet_optimized), r.evaluations, r.initial_within_limits,
+      x.limits_hold, number(x.torque_fraction), number(r.torque_scale), json_list(l.tau_max),
+      json_list(r.torque_peaks_initial), json_list(r.torque_peaks_optimized), json_list(l.ddq_max));
+  const TrackabilityCheck& c = x.check;
+  if (!c.run) return s + "  \"check\": null\n}\n";
+  const Metrics& m = c.metrics;
+  std::string verdict;
+  for (char ch : c.verdict) verdict += (ch == '"' || ch == '\\') ? ' ' : ch;
+  return s + fmt::format(
+                 "  \"check\": {{\n    \"trackable\": {},\n    \"verdict\": \"{}\",\n"
+                 "    \"status\": \"{}\",\n    \"stop_time\": {},\n    \"rms_error_tail\": {},\n"
+                 "    \"saturation_time\": {},\n    \"max_abs_tau\": {},\n    \"metrics\": {}\n"
+                 "  }}\n}}\n",
+                 c.trackable, verdict, m.status, number(m.stop_time), json_list(m.rms_error_tail),
+                 json_list(m.saturation_time), json_list(m.max_abs_tau), to_json(m));
 }
 
 FiguresResult write_excitation(const fs::path& dir, const Excitation& e, bool figures) {
   write_text_file(dir / "excitation.yaml", excitation_yaml(e.result));
+  write_text_file(dir / "excitation.json", excitation_json(e));
   write_text_file(dir / "report.md", excitation_markdown(e));
   write_text_file(dir / "motion.csv", motion_csv(e.result, e.options.duration, 0.02));
   return figures

@@ -1,6 +1,6 @@
 // excite(): the multisine's amplitudes and phases by NLopt's subplex (derivative-free, bounds),
-// each point scaled into the joint limits before it is scored, or a clear error when cadapt was
-// built without NLopt.
+// each point scaled into the joint limits (closed form) and the torque limit (bisection) before
+// it is scored, or a clear error when cadapt was built without NLopt.
 
 #include <fmt/format.h>
 
@@ -93,10 +93,17 @@ struct Problem {
     p.harmonic_phase = Eigen::Map<const Mat>(x + 3 * n, n, 3);
     return p;
   }
-  // at(x) with each joint's amplitudes scaled into the limits.
-  SmoothMultisineParameters feasible_at(const double* x) const {
+  // at(x) with each joint's amplitudes scaled into the limits, then all of them into the torque
+  // limit (scaling down keeps the other bounds: they grow with the amplitudes).
+  SmoothMultisineParameters feasible_at(const double* x, double* torque_scale = nullptr) const {
     SmoothMultisineParameters p = at(x);
     p.harmonic_amplitude = largest_amplitude_scales(p, limits).asDiagonal() * p.harmonic_amplitude;
+    double s = 1.0;
+    if (limits.tau_max.size() > 0) {
+      s = largest_torque_scale(p, limits.tau_max, options);
+      p.harmonic_amplitude *= s;
+    }
+    if (torque_scale) *torque_scale = s;
     return p;
   }
 };
@@ -108,9 +115,13 @@ double objective(unsigned, const double* x, double*, void* data) {
     return 1e3;
   }
   ++pr.evaluations;
-  const double c = excitation_condition_number(
-      pr.model, SmoothMultisineTrajectory(pr.feasible_at(x)), pr.options);
-  return std::isfinite(c) ? std::log(c) : 1e3;
+  const ExcitationScores e =
+      excitation_scores(pr.model, SmoothMultisineTrajectory(pr.feasible_at(x)), pr.options);
+  // Minimized: log cond ≥ 0, or −logdet; 1e3 (worse than any finite value met) when singular.
+  if (pr.options.criterion == ExciteCriterion::kLogDet) {
+    return std::isfinite(e.logdet) ? -e.logdet : 1e3;
+  }
+  return std::isfinite(e.condition) ? std::log(e.condition) : 1e3;
 }
 
 const char* reason(nlopt_result r) {
@@ -149,14 +160,27 @@ ExciteResult excite(const RobotModel& model, const SmoothMultisineParameters& in
                     n, model.num_joints(), model.name()));
   }
   check_limits(limits, n);
+  r.criterion = options.criterion;
+  const bool torque_limited = limits.tau_max.size() > 0;
   const SmoothMultisineTrajectory start(r.initial);
-  r.condition_initial = excitation_condition_number(model, start, options);
+  const ExcitationScores s0 = excitation_scores(model, start, options);
+  r.condition_initial = s0.condition;
+  r.logdet_initial = s0.logdet;
   r.extremes_initial = trajectory_extremes(start, options);
   r.bounds_initial = trajectory_bounds(r.initial);
   r.initial_within_limits = within(r.bounds_initial, limits);
   // Throws here, not inside the optimizer's callbacks, when no amplitude fits (the offset, the
   // start and the smooth start, which every candidate shares, cross a limit).
   static_cast<void>(largest_amplitude_scales(r.initial, limits));
+  if (torque_limited) {
+    r.torque_peaks_initial = excitation_torque_peaks(options.nominal, start, options);
+    r.initial_within_limits =
+        r.initial_within_limits && (r.torque_peaks_initial.array() <= limits.tau_max.array()).all();
+    SmoothMultisineParameters still = r.initial;
+    still.harmonic_amplitude.setZero();
+    static_cast<void>(
+        largest_torque_scale(still, limits.tau_max, options));  // throws if s = 0 fails
+  }
 #ifndef CADAPT_HAS_NLOPT
   throw std::runtime_error(
       "cadapt excite needs NLopt, and this cadapt was built without it: install libnlopt-dev "
@@ -199,23 +223,37 @@ ExciteResult excite(const RobotModel& model, const SmoothMultisineParameters& in
   throw_if_stop_requested(options.stop_request, "the excitation's optimization");
   r.evaluations = pr.evaluations;
   r.stop_reason = reason(res);
-  r.optimized = pr.feasible_at(x.data());
+  r.optimized = pr.feasible_at(x.data(), &r.torque_scale);
   // Phases in (−π, π] (the same trajectory, up to rounding).
   r.optimized.harmonic_phase =
       r.optimized.harmonic_phase.unaryExpr([](double p) { return std::remainder(p, 2.0 * M_PI); });
   const SmoothMultisineTrajectory best(r.optimized);
-  r.condition_optimized = excitation_condition_number(model, best, options);
+  const ExcitationScores s1 = excitation_scores(model, best, options);
+  r.condition_optimized = s1.condition;
+  r.logdet_optimized = s1.logdet;
   r.extremes_optimized = trajectory_extremes(best, options);
   r.bounds_optimized = trajectory_bounds(r.optimized);
-  if (!within(r.bounds_optimized, limits)) {  // not expected: the scales are exact
+  if (torque_limited) {
+    r.torque_peaks_optimized = excitation_torque_peaks(options.nominal, best, options);
+  }
+  if (!within(r.bounds_optimized, limits) ||
+      (torque_limited &&
+       !(r.torque_peaks_optimized.array() <= limits.tau_max.array() * (1.0 + 1e-9)).all())) {
+    // not expected: the scales are exact, the torque scale is one that was checked
     throw std::runtime_error("excite: the optimized trajectory leaves the limits (internal error)");
   }
-  if (r.initial_within_limits && !(r.condition_optimized < r.condition_initial)) {
+  const bool better = options.criterion == ExciteCriterion::kLogDet
+                          ? r.logdet_optimized > r.logdet_initial
+                          : r.condition_optimized < r.condition_initial;
+  if (r.initial_within_limits && !better) {
     r.stop_reason += "; not better than the configured trajectory: it is kept";
     r.optimized = r.initial;
     r.condition_optimized = r.condition_initial;
+    r.logdet_optimized = r.logdet_initial;
     r.extremes_optimized = r.extremes_initial;
     r.bounds_optimized = r.bounds_initial;
+    r.torque_peaks_optimized = r.torque_peaks_initial;
+    r.torque_scale = 1.0;
   }
   if (!std::isfinite(r.condition_optimized)) {
     // Every trajectory tried leaves a combination of the unknowns unseen: no result to write.

@@ -3,3 +3,4 @@
 cadapt_test(run_folder_test)
 cadapt_test(compare_test)
 cadapt_test(urdf_run_test)
+cadapt_test(excitation_test)

@@ -1,5 +1,7 @@
-// Exciting trajectories: the multisine form reproduces (51), the condition number against an SVD
-// of the explicitly stacked matrix, and excite() lowering it within every limit.
+// Exciting trajectories: the multisine form reproduces (51), the condition number and the log
+// determinant against an SVD of the explicitly stacked matrix, the nominal torque against the
+// regressor times the truth's parameters, and excite() improving either criterion within every
+// limit, the torque limit included.
 
 #include "cadapt/ident/excite.hpp"
 
@@ -57,6 +59,137 @@ TEST(Excite, ConditionNumberIsThatOfTheColumnScaledStack) {
   EXPECT_NEAR(excitation_condition_number(*model, traj, o), expected, 1e-8 * expected);
 }
 
+// log det of the information matrix per sample, (1/P) log det(AᵀA / K), from the singular values
+// of the explicitly stacked, unscaled matrix A (2K × 8).
+TEST(Excite, LogDetIsThatOfTheInformationMatrixPerSample) {
+  ExciteOptions o;
+  o.duration = 10.0;
+  o.sample_time = 0.05;
+  const auto model = twin();
+  const SmoothMultisineTrajectory traj(paper_trajectory_parameters());
+  const long K = 201;
+  Mat A = Mat::Zero(2 * K, 8);
+  auto data = model->make_data();
+  TrajectoryPoint x(2);
+  Mat Y(2, 4);
+  for (long k = 0; k < K; ++k) {
+    traj.evaluate(0.05 * static_cast<double>(k), x);
+    model->regressor(*data, x.q, x.dq, x.dq, x.ddq, Y);
+    A.block(2 * k, 0, 2, 4) = Y;
+    for (int i = 0; i < 2; ++i) {
+      A(2 * k + i, 4 + i) = std::tanh(100.0 * x.dq[i]);
+      A(2 * k + i, 6 + i) = x.dq[i];
+    }
+  }
+  const Vec s = Eigen::JacobiSVD<Mat>(A).singularValues();
+  const double expected = 2.0 * s.array().log().sum() / 8.0 - std::log(static_cast<double>(K));
+  const ExcitationScores e = excitation_scores(*model, traj, o);
+  EXPECT_NEAR(e.logdet, expected, 1e-9 * (1.0 + std::abs(expected)));
+  EXPECT_EQ(e.condition, excitation_condition_number(*model, traj, o));
+  // Scaling a column (a parameter's unit) shifts it by a constant: twice the viscous column of
+  // joint 1 adds log(4)/8 (checked on the explicit matrix, the invariance the criterion relies on).
+  A.col(6) *= 2.0;
+  const Vec s2 = Eigen::JacobiSVD<Mat>(A).singularValues();
+  EXPECT_NEAR(2.0 * s2.array().log().sum() / 8.0 - std::log(static_cast<double>(K)),
+              expected + std::log(4.0) / 8.0, 1e-9);
+}
+
+// The twin's nominal dynamics: θ* and the friction truth's equivalent coefficients.
+NominalDynamics twin_nominal() {
+  const Robot r = make_robot(Config{});
+  return {r.truth, Vec::Constant(2, 0.3), Vec::Constant(2, 0.05)};
+}
+
+// Halfway between the peak torques of `p` without its harmonics and with them: a limit the
+// amplitudes must be scaled down for, and one the offset and the smooth start alone keep.
+Vec binding_torque_limit(const SmoothMultisineParameters& p, const ExciteOptions& o) {
+  SmoothMultisineParameters still = as_multisine(p);
+  still.harmonic_amplitude.setZero();
+  const Vec full =
+      excitation_torque_peaks(o.nominal, SmoothMultisineTrajectory(as_multisine(p)), o);
+  const Vec rest = excitation_torque_peaks(o.nominal, SmoothMultisineTrajectory(still), o);
+  return 0.5 * (full + rest);
+}
+
+// |Y(q, q̇, q̇, q̈) θ* + fc tanh(k q̇) + fv q̇| per joint at every sample: the torque through the
+// regressor (an independent formulation of M q̈ + C q̇ + g).
+Mat regressor_torques(const NominalDynamics& nd, const Trajectory& t, const ExciteOptions& o) {
+  const int n = t.num_joints();
+  auto data = nd.model->make_data();
+  TrajectoryPoint x(n);
+  Mat Y(n, nd.model->num_parameters());
+  const long K = excite_sample_count(o);
+  Mat tau(n, K);
+  for (long k = 0; k < K; ++k) {
+    t.evaluate(static_cast<double>(k) * o.sample_time, x);
+    nd.model->regressor(*data, x.q, x.dq, x.dq, x.ddq, Y);
+    tau.col(k) = Y * nd.model->parameters();
+    for (int i = 0; i < n; ++i) {
+      tau(i, k) += nd.fc[i] * std::tanh(o.tanh_slope * x.dq[i]) + nd.fv[i] * x.dq[i];
+    }
+  }
+  return tau.cwiseAbs();
+}
+
+TEST(Excite, TorquePeaksAreTheRegressorsTorque) {
+  ExciteOptions o;
+  o.duration = 10.0;
+  o.sample_time = 0.01;
+  o.nominal = twin_nominal();
+  const SmoothMultisineTrajectory traj(paper_trajectory_parameters());
+  const Vec expected = regressor_torques(o.nominal, traj, o).rowwise().maxCoeff();
+  const Vec peaks = excitation_torque_peaks(o.nominal, traj, o);
+  EXPECT_LT((peaks - expected).cwiseAbs().maxCoeff(), 1e-9 * expected.maxCoeff())
+      << peaks.transpose() << " vs " << expected.transpose();
+}
+
+// The same on the Panda: the chain's M, C, g against its base-parameter regressor.
+TEST(Excite, PandaTorquePeaksAreTheRegressorsTorque) {
+  const Config cfg = load_config(std::string(CADAPT_SOURCE_DIR) + "/configs/panda.yaml", {});
+  const Robot panda = make_robot(cfg);
+  ExciteOptions o;
+  o.duration = 2.0;
+  o.sample_time = 0.01;
+  o.nominal = {panda.truth, Vec::Constant(7, 0.5), Vec::Constant(7, 0.1)};
+  const SmoothMultisineTrajectory traj(
+      as_multisine(trajectory_parameters(cfg.trajectory, cfg.plant.initial_q)));
+  const Vec expected = regressor_torques(o.nominal, traj, o).rowwise().maxCoeff();
+  const Vec peaks = excitation_torque_peaks(o.nominal, traj, o);
+  EXPECT_LT((peaks - expected).cwiseAbs().maxCoeff(), 1e-8 * expected.maxCoeff())
+      << peaks.transpose() << " vs " << expected.transpose();
+}
+
+// The torque scale keeps the limit at every sample and is the bisection's boundary: 2^-12 more
+// crosses it (checked through the regressor).
+TEST(Excite, TorqueScaleKeepsTheLimitAtTheBoundary) {
+  ExciteOptions o;
+  o.duration = 10.0;
+  o.sample_time = 0.01;
+  o.nominal = twin_nominal();
+  const SmoothMultisineParameters p = as_multisine(paper_trajectory_parameters());
+  const Vec full = excitation_torque_peaks(o.nominal, SmoothMultisineTrajectory(p), o);
+  const Vec limit = binding_torque_limit(p, o);
+  const double s = largest_torque_scale(p, limit, o);
+  ASSERT_GT(s, 0.0);
+  ASSERT_LT(s, 1.0);
+  auto peaks_at = [&](double f) {
+    SmoothMultisineParameters q = p;
+    q.harmonic_amplitude *= f;
+    return Vec(regressor_torques(o.nominal, SmoothMultisineTrajectory(q), o).rowwise().maxCoeff());
+  };
+  EXPECT_TRUE((peaks_at(s).array() <= limit.array() * (1.0 + 1e-12)).all());
+  EXPECT_FALSE((peaks_at(s + std::ldexp(1.0, -12)).array() <= limit.array()).all());
+  EXPECT_EQ(largest_torque_scale(p, 2.0 * full, o), 1.0);
+  // A limit below what the offset and the smooth start alone need: the joint named.
+  try {
+    largest_torque_scale(p, Vec::Constant(2, 1e-3), o);
+    ADD_FAILURE() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("torque limit"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("joint "), std::string::npos) << e.what();
+  }
+}
+
 // Samples every 20 ms over `duration` [s], a budget of `evaluations`.
 ExciteOptions optimizing(double duration, int evaluations) {
   ExciteOptions o;
@@ -99,6 +232,45 @@ TEST(Excite, LowersTheConditionNumberWithinEveryLimit) {
   // b, d and ω are kept.
   EXPECT_EQ(r.optimized.b, start.b);
   EXPECT_EQ(r.optimized.omega, start.omega);
+}
+
+// A torque limit that binds: every sample of the result within it (through the regressor), the
+// peaks reported are the result's, and the criterion still improves.
+TEST(Excite, KeepsTheTorqueLimitAtEverySample) {
+  if (!excite_available()) GTEST_SKIP() << "built without NLopt";
+  ExciteOptions o = optimizing(20.0, 200);
+  o.nominal = twin_nominal();
+  const auto model = twin();
+  const SmoothMultisineParameters start = paper_trajectory_parameters();
+  ExcitationLimits l = roomy_limits(start);
+  l.tau_max = binding_torque_limit(start, o);
+  for (ExciteCriterion c : {ExciteCriterion::kCondition, ExciteCriterion::kLogDet}) {
+    o.criterion = c;
+    const ExciteResult r = excite(*model, start, l, o);
+    EXPECT_FALSE(r.initial_within_limits);
+    EXPECT_EQ(r.criterion, c);
+    const SmoothMultisineTrajectory best(r.optimized);
+    const Mat tau = regressor_torques(o.nominal, best, o);
+    for (Eigen::Index i = 0; i < 2; ++i) {
+      EXPECT_LE(tau.row(i).maxCoeff(), l.tau_max[i] * (1.0 + 1e-9)) << "joint " << i + 1;
+      EXPECT_NEAR(r.torque_peaks_optimized[i], tau.row(i).maxCoeff(), 1e-9 * l.tau_max[i]);
+    }
+    EXPECT_TRUE(within(r.bounds_optimized, l));
+    const ExcitationScores e = excitation_scores(*model, best, o);
+    EXPECT_EQ(e.logdet, r.logdet_optimized);
+    EXPECT_EQ(e.condition, r.condition_optimized);
+    // The start scaled into the limits is where the search begins: the result is no worse.
+    SmoothMultisineParameters scaled = as_multisine(start);
+    scaled.harmonic_amplitude =
+        largest_amplitude_scales(scaled, l).asDiagonal() * scaled.harmonic_amplitude;
+    scaled.harmonic_amplitude *= largest_torque_scale(scaled, l.tau_max, o);
+    const ExcitationScores s0 = excitation_scores(*model, SmoothMultisineTrajectory(scaled), o);
+    if (c == ExciteCriterion::kLogDet) {
+      EXPECT_GT(r.logdet_optimized, s0.logdet) << r.stop_reason;
+    } else {
+      EXPECT_LT(r.condition_optimized, s0.condition) << r.stop_reason;
+    }
+  }
 }
 
 TEST(Excite, AStartBeyondTheLimitsIsScaledIntoThem) {

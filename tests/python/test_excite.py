@@ -48,6 +48,36 @@ def test_excite_equals_the_command_line(tmp_path, monkeypatch):
     assert run.status == "completed"
 
 
+def test_criterion_torque_limit_and_check(tmp_path, monkeypatch):
+    if not cadapt.excite_available():
+        return
+    monkeypatch.chdir(tmp_path)
+    sets = {"simulation.duration": 5.0}
+    cli = tmp_path / "cli"
+    run_cli("excite", "--out", str(cli), "--no-plots", "--quiet", "--evaluations", "40",
+            "--criterion", "logdet", "--torque-fraction", "0.5", "--set", "simulation.duration=5")
+    e = cadapt.excite(overrides=sets, max_evaluations=40, criterion="logdet", torque_fraction=0.5,
+                      out=tmp_path / "py")
+    for name in files(cli):
+        assert read(tmp_path / "py" / name) == read(cli / name), name
+    assert e.criterion == "logdet" and e.torque_fraction == 0.5
+    assert e.logdet_optimized > e.logdet_initial
+    assert np.isfinite(e.condition_optimized)
+    tau_max = 0.5 * np.array(cadapt.load_config(overrides=sets)["robot"]["torque_limits"])
+    assert np.allclose(e.limits["tau_max"], tau_max)
+    assert e.torque_peaks.shape == (2,) and np.all(e.torque_peaks <= tau_max * (1 + 1e-9))
+    # The check: the configured controller on the result, as simulate() runs the fragment.
+    assert e.check["trackable"] and e.check["status"] == "completed", e.check
+    run = cadapt.simulate(overrides={**e.fragment, **sets})
+    assert np.allclose(e.check["rms_error_tail"], run.metrics["rms_error_tail"], rtol=0, atol=0)
+    skipped = cadapt.excite(overrides=sets, max_evaluations=5, check=False, torque_fraction=0)
+    assert skipped.check is None and skipped.torque_peaks.shape == (0,)
+    for kwargs, what in [(dict(criterion="d-opt"), "criterion 'd-opt': expected 'cond' or"),
+                         (dict(torque_fraction=2.0), "torque_fraction 2.0: expected a number in")]:
+        with pytest.raises(ValueError, match=what):
+            cadapt.excite(overrides=sets, **kwargs)
+
+
 def test_bad_arguments_raise_value_error(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     for kwargs, what in [(dict(max_acceleration=[1.0, 2.0, 3.0]),

@@ -2,11 +2,13 @@
 /// @file excite.hpp
 /// Exciting trajectories (docs/identification.md, "Exciting trajectories"): the amplitudes and
 /// phases of the multisine q_di = σ_i (b_i + Σ_h A_ih sin(h ω_i t + φ_ih)), h = 1, 3, 5, chosen to
-/// minimize the condition number of the stacked regressor of identification, under joint
-/// position, velocity and acceleration limits. Solved with NLopt (subplex) when cadapt was built
-/// with it (`excite_available()`).
+/// minimize the condition number (or maximize the log determinant of the information matrix) of
+/// the stacked regressor of identification, under joint position, velocity, acceleration and
+/// torque limits. Solved with NLopt (subplex) when cadapt was built with it
+/// (`excite_available()`).
 
 #include <atomic>
+#include <memory>
 #include <string>
 
 #include "cadapt/control/trajectory.hpp"
@@ -21,6 +23,26 @@ struct ExcitationLimits {
   Vec q_min, q_max;  ///< Positions [rad].
   Vec dq_max;        ///< |q̇| [rad/s].
   Vec ddq_max;       ///< |q̈| [rad/s²].
+  /// |τ| of the nominal inverse dynamics (ExciteOptions::nominal) at every sample [N·m]; empty:
+  /// no torque limit.
+  Vec tau_max;
+};
+
+/// What excite() scores a trajectory by.
+enum class ExciteCriterion {
+  kCondition,  ///< Minimize the condition number of the column-scaled stacked regressor.
+  kLogDet,     ///< Maximize (1/P) log det of the information matrix per sample (D-optimal).
+};
+
+/// "cond" | "logdet".
+const char* to_string(ExciteCriterion c);
+
+/// The arm a motion is expected to need the torque of: τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + fc ∘
+/// tanh(k q̇) + fv ∘ q̇, with k = ExciteOptions::tanh_slope.
+struct NominalDynamics {
+  std::shared_ptr<const RobotModel> model;  ///< Rigid body with its parameters (the URDF's).
+  Vec fc;                                   ///< Coulomb levels (n) [N·m].
+  Vec fv;                                   ///< Viscous coefficients (n) [N·m·s/rad].
 };
 
 /// How a trajectory is scored and optimized.
@@ -29,6 +51,10 @@ struct ExciteOptions {
   double sample_time = 0.01;   ///< Spacing of the samples stacked [s].
   double tanh_slope = 100.0;   ///< k of the Coulomb column tanh(k q̇) [s/rad].
   int max_evaluations = 2000;  ///< Of the objective.
+  ExciteCriterion criterion = ExciteCriterion::kCondition;  ///< What is optimized.
+  /// The model the torque limit (ExcitationLimits::tau_max) is checked with; needed when
+  /// tau_max is set.
+  NominalDynamics nominal;
   /// Set (e.g. from a SIGINT handler): excite() throws StopRequested at the next evaluation.
   /// nullptr: never.
   const std::atomic<bool>* stop_request = nullptr;
@@ -48,6 +74,29 @@ long excite_sample_count(const ExciteOptions& options);
 double excitation_condition_number(const RobotModel& model, const Trajectory& trajectory,
                                    const ExciteOptions& options);
 
+/// Both criteria of one trajectory: the condition number above and the log determinant,
+/// (1/P) log det(Σ_k A_kᵀ A_k / K) with A_k the unscaled rows of sample k (P columns, K samples),
+/// the mean log eigenvalue of the information matrix per sample (−inf when singular). Changing
+/// the units of a parameter shifts it by a constant: its maximizer does not depend on them.
+struct ExcitationScores {
+  double condition = 0.0;  ///< Condition number (column-scaled); +inf when rank deficient.
+  double logdet = 0.0;     ///< (1/P) log det of the information matrix per sample.
+};
+ExcitationScores excitation_scores(const RobotModel& model, const Trajectory& trajectory,
+                                   const ExciteOptions& options);
+
+/// Per joint, max over the samples of |τ_i| for the nominal dynamics (n) [N·m].
+Vec excitation_torque_peaks(const NominalDynamics& nominal, const Trajectory& trajectory,
+                            const ExciteOptions& options);
+
+/// The largest common factor s ∈ [0, 1] of all harmonic amplitudes of `p` for which the nominal
+/// torque keeps `tau_max` at every sample, by bisection (12 halvings after s = 1 fails: s within
+/// 2.5e-4 below the boundary found; torque is not monotone in s in general, the s returned is
+/// always one that keeps the limit). Throws std::invalid_argument naming the joint when s = 0
+/// (the offset, start and smooth start alone) needs more.
+double largest_torque_scale(const SmoothMultisineParameters& p, const Vec& tau_max,
+                            const ExciteOptions& options);
+
 /// The extremes of `trajectory` at the samples of `options`.
 TrajectoryExtremes trajectory_extremes(const Trajectory& trajectory, const ExciteOptions& options);
 
@@ -65,6 +114,12 @@ Vec largest_amplitude_scales(const SmoothMultisineParameters& p, const Excitatio
 struct ExciteResult {
   SmoothMultisineParameters initial, optimized;  ///< Both in the multisine form.
   double condition_initial = 0.0, condition_optimized = 0.0;
+  double logdet_initial = 0.0, logdet_optimized = 0.0;      ///< excitation_scores().logdet.
+  ExciteCriterion criterion = ExciteCriterion::kCondition;  ///< The one optimized.
+  /// Peak nominal |τ| per joint at the samples (n each; empty without a torque limit) [N·m].
+  Vec torque_peaks_initial, torque_peaks_optimized;
+  /// The common amplitude factor the torque limit imposed on the result (1: not active).
+  double torque_scale = 1.0;
   /// The extremes at the samples, and the bounds over all t, of both trajectories.
   TrajectoryExtremes extremes_initial, extremes_optimized;
   TrajectoryBounds bounds_initial, bounds_optimized;
@@ -81,9 +136,10 @@ bool excite_available();
 /// from c and the phases of (51), or (c, 0, 0) and zero phases for the single sine.
 SmoothMultisineParameters as_multisine(SmoothMultisineParameters initial);
 
-/// Minimizes the condition number over the n × 3 amplitudes and phases of `initial` (b, d, ω
+/// Optimizes options.criterion over the n × 3 amplitudes and phases of `initial` (b, d, ω
 /// kept) subject to `limits`: every candidate has each joint's amplitudes scaled by
-/// largest_amplitude_scales() before it is scored, so the result's bounds keep the limits.
+/// largest_amplitude_scales(), then all by largest_torque_scale() when limits.tau_max is set,
+/// before it is scored, so the result's bounds and sampled torques keep the limits.
 /// It is never worse than a start within the limits (that start is returned if nothing better
 /// was found). Throws std::invalid_argument for limits of the wrong size or an empty range, and
 /// when a joint's motion without its multisine (offset and smooth start) already leaves a limit.
