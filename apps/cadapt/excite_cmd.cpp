@@ -23,7 +23,8 @@ struct ExciteArgs {
   std::string config, out;
   std::vector<std::string> sets;
   std::vector<double> max_acceleration;
-  double margin = 0.1, speed_fraction = 0.8, sample_time = 0.01, torque_fraction = 0.8;
+  double margin = 0.1, speed_fraction = 0.8, sample_time = 0.01, torque_fraction = 0.8,
+         damping_fraction = 0.5;
   std::string criterion = "cond";
   int evaluations = 2000;
   bool force = false, no_plots = false, quiet = false, no_check = false;
@@ -35,6 +36,11 @@ int cmd_excite(const ExciteArgs& a) {
     throw UsageError(
         "--sample-time must be > 0, --margin >= 0, --speed-fraction in (0, 1] and --evaluations "
         ">= 1");
+  }
+  if (!(a.damping_fraction >= 0.0 && std::isfinite(a.damping_fraction))) {
+    throw UsageError(
+        fmt::format("--damping-fraction {}: expected a finite number >= 0 (0: no damping limit)",
+                    a.damping_fraction));
   }
   if (!(a.torque_fraction >= 0.0 && a.torque_fraction <= 1.0)) {
     throw UsageError(
@@ -58,8 +64,11 @@ int cmd_excite(const ExciteArgs& a) {
   s.sample_time = a.sample_time;
   s.max_evaluations = a.evaluations;
   s.torque_fraction = a.torque_fraction;
+  s.damping_fraction = a.damping_fraction;
   s.criterion = a.criterion == "logdet" ? ExciteCriterion::kLogDet : ExciteCriterion::kCondition;
   s.check = !a.no_check;
+  if (!a.config.empty()) s.config_paths = {a.config};
+  s.overrides = a.sets;
   s.stop_request = StopOnSignals::flag();
   const Excitation e = excite_configured(cfg, robot, s);
   const ExciteResult& r = e.result;
@@ -78,8 +87,16 @@ int cmd_excite(const ExciteArgs& a) {
       for (Eigen::Index i = 0; i < r.torque_peaks_optimized.size(); ++i) {
         peaks += fmt::format(" {:.4g}/{:.4g}", r.torque_peaks_optimized[i], e.limits.tau_max[i]);
       }
-      fmt::print("  nominal peak |tau| / limit [N m]:{} (amplitudes x {:.4g} for it)\n", peaks,
-                 r.torque_scale);
+      fmt::print("  nominal peak |tau| / limit [N m]:{}\n", peaks);
+    }
+    if (e.limits.damping.size() > 0) {
+      fmt::print(
+          "  slowest damping rate of M^-1 K_D: {:.4g}/s (configured trajectory {:.4g}/s, kept >= "
+          "{:.4g}/s)\n",
+          r.damping_rate_optimized, r.damping_rate_initial, e.limits.min_damping_rate);
+    }
+    if (r.torque_scale < 1.0) {
+      fmt::print("  amplitudes x {:.4g} for the torque and damping limits\n", r.torque_scale);
     }
     if (e.check.run) {
       const Metrics& m = e.check.metrics;
@@ -137,6 +154,9 @@ Subcommand add_excite(CLI::App& app) {
   c->add_option("--torque-fraction", a->torque_fraction,
                 "Fraction of robot.torque_limits the nominal inverse dynamics may need at every "
                 "sample; 0: no torque limit (default 0.8)");
+  c->add_option("--damping-fraction", a->damping_fraction,
+                "Slowest damping rate lambda_min(M(q)^-1 K_D) the motion may reach, as a fraction "
+                "of the configured trajectory's; 0: no damping limit (default 0.5)");
   c->add_flag("--no-check", a->no_check,
               "Do not simulate the configured controller on the result (the trackability check)");
   c->add_option("--set,-s", a->sets, "Override one configuration key (repeatable)")

@@ -17,7 +17,11 @@ class ExcitationResult:
             optimized.
         torque_peaks, torque_peaks_initial (n,): the nominal inverse dynamics' peak |tau| at the
             samples [N m] (empty with torque_fraction=0); torque_scale: the common factor the
-            torque limit put on the amplitudes (1: not active); torque_fraction: the one used.
+            torque and damping limits put on the amplitudes (1: not active); torque_fraction:
+            the one used.
+        damping_rate, damping_rate_initial: the slowest lambda_min(M(q_d)^-1 K_D) at the
+            samples [1/s] (NaN without a damping limit); min_damping_rate: the limit;
+            damping_fraction: the one used (0: none).
         check: the trackability check (None with check=False): dict trackable (bool), verdict
             (str), status ("completed" or "stopped"), stop_reason, stop_time [s] (NaN when
             completed), rms_error_tail, saturation_time, max_abs_tau (lists per joint; rad, s,
@@ -47,6 +51,10 @@ class ExcitationResult:
         self.criterion = raw["criterion"]
         self.torque_fraction = raw["torque_fraction"]
         self.torque_scale = raw["torque_scale"]
+        self.damping_fraction = raw["damping_fraction"]
+        self.damping_rate = raw["damping_rate"]
+        self.damping_rate_initial = raw["damping_rate_initial"]
+        self.min_damping_rate = raw["min_damping_rate"]
         self.torque_peaks = raw["torque_peaks"]
         self.torque_peaks_initial = raw["torque_peaks_initial"]
         self.check = raw["check"]
@@ -77,7 +85,7 @@ class ExcitationResult:
 
 def excite(config=None, overrides=None, max_evaluations=2000, max_acceleration=None, margin=0.1,
            speed_fraction=0.8, sample_time=0.01, out=None, plots=False, force=False,
-           torque_fraction=0.8, criterion="cond", check=True):
+           torque_fraction=0.8, criterion="cond", check=True, damping_fraction=0.5):
     """Optimizes the trajectory's multisine for identification, as ``cadapt excite`` does.
 
     The amplitudes and phases of the configured trajectory (trajectory.*, frequencies kept) that
@@ -100,6 +108,9 @@ def excite(config=None, overrides=None, max_evaluations=2000, max_acceleration=N
         criterion: "cond" (minimize the condition number) or "logdet" (maximize the log det
             of the information matrix, D-optimal) (--criterion).
         check: simulate the configured controller on the result (False: --no-check).
+        damping_fraction: the slowest damping rate lambda_min(M(q_d)^-1 K_D) the motion may
+            reach, as a fraction of the configured trajectory's, >= 0; 0: no damping limit
+            (--damping-fraction).
         out: results folder (excitation.yaml, excitation.json, report.md, motion.csv, figures/
             with plots=True);
             None: nothing is written. plots, force: as identify().
@@ -135,5 +146,6 @@ def excite(config=None, overrides=None, max_evaluations=2000, max_acceleration=N
                           _number(speed_fraction, "speed_fraction", positive=True),
                           _number(sample_time, "sample_time", positive=True),
                           int(max_evaluations), _out(out), bool(force), bool(plots), tf,
-                          criterion, bool(check))
+                          criterion, bool(check),
+                          _number(damping_fraction, "damping_fraction", 0.0))
     return ExcitationResult(raw)

@@ -7,6 +7,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <atomic>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,8 @@ py::dict excite_impl(const std::string& config_path, const std::vector<std::stri
                                               cfg.trajectory.b.size()));
     }
     ExciteSettings s = settings;
+    if (!config_path.empty()) s.config_paths = {config_path};
+    s.overrides = sets;
     s.stop_request = stop;  // Ctrl-C: nothing written, KeyboardInterrupt (figures: results kept)
     e = excite_configured(cfg, robot, s);
     if (!out.empty()) {
@@ -65,6 +68,11 @@ py::dict excite_impl(const std::string& config_path, const std::vector<std::stri
   d["criterion"] = std::string(to_string(r.criterion));
   d["torque_fraction"] = e.torque_fraction;
   d["torque_scale"] = r.torque_scale;
+  d["damping_fraction"] = e.damping_fraction;
+  d["damping_rate_initial"] = r.damping_rate_initial;
+  d["damping_rate"] = r.damping_rate_optimized;
+  d["min_damping_rate"] = e.limits.damping.size() > 0 ? e.limits.min_damping_rate
+                                                      : std::numeric_limits<double>::quiet_NaN();
   d["torque_peaks_initial"] = to_numpy(r.torque_peaks_initial);
   d["torque_peaks"] = to_numpy(r.torque_peaks_optimized);
   if (e.check.run) {
@@ -117,7 +125,7 @@ void bind_excite(py::module_& m) {
                       const std::vector<double>& max_acceleration, double margin,
                       double speed_fraction, double sample_time, int max_evaluations,
                       const std::string& out, bool force, bool plots, double torque_fraction,
-                      const std::string& criterion, bool check) {
+                      const std::string& criterion, bool check, double damping_fraction) {
     ExciteSettings s;
     s.max_acceleration = max_acceleration;
     s.margin = margin;
@@ -131,6 +139,7 @@ void bind_excite(py::module_& m) {
     }
     s.criterion = criterion == "logdet" ? ExciteCriterion::kLogDet : ExciteCriterion::kCondition;
     s.check = check;
+    s.damping_fraction = damping_fraction;
     return excite_impl(config_path, sets, s, out, force, plots);
   });
   m.def("excite_available", &excite_available, "Whether this build has NLopt (excite() needs it).");

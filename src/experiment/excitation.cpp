@@ -136,7 +136,8 @@ Excitation excite_configured(const Config& cfg, const Robot& robot, const Excite
   if (!(s.sample_time > 0.0) || !std::isfinite(s.sample_time) || !(s.margin >= 0.0) ||
       !std::isfinite(s.margin) || s.max_evaluations < 1 ||
       !(s.speed_fraction > 0.0 && s.speed_fraction <= 1.0) ||
-      !(s.torque_fraction >= 0.0 && s.torque_fraction <= 1.0)) {
+      !(s.torque_fraction >= 0.0 && s.torque_fraction <= 1.0) ||
+      !(s.damping_fraction >= 0.0 && std::isfinite(s.damping_fraction))) {
     throw std::invalid_argument(fmt::format(
         "excite: sample time {} must be > 0, margin {} >= 0, speed fraction {} in "
         "(0, 1], torque fraction {} in [0, 1] and evaluations {} >= 1",
@@ -153,7 +154,12 @@ Excitation excite_configured(const Config& cfg, const Robot& robot, const Excite
   const SmoothMultisineParameters start = configured_multisine(cfg);
   e.limits = limits_of(cfg, s, trajectory_bounds(start));
   e.torque_fraction = s.torque_fraction;
-  if (s.torque_fraction > 0.0) {
+  using Type = Config::Controller::Type;
+  const Type type = cfg.controller.type;
+  const Mat& damping =
+      type == Type::kPdGravity ? cfg.controller.gains.Kv : cfg.controller.gains.K_D;
+  const bool damped = s.damping_fraction > 0.0 && type != Type::kComputedTorque;
+  if (s.torque_fraction > 0.0 || damped) {
     // The nominal arm: the truth's rigid body (the URDF's inertias, the twin's θ*) and the
     // friction truth's equivalent Coulomb and viscous coefficients at t = 0.
     const Scenario sc = build_scenario(cfg);
@@ -162,26 +168,36 @@ Excitation excite_configured(const Config& cfg, const Robot& robot, const Excite
     e.options.nominal.fc = Vec::Zero(n);
     e.options.nominal.fv = Vec::Zero(n);
     sc.friction->equivalent_coefficients(0.0, e.options.nominal.fc, e.options.nominal.fv);
+  }
+  if (s.torque_fraction > 0.0) {
     e.limits.tau_max = s.torque_fraction * cfg.robot.torque_limits;
+  }
+  if (damped) {
+    // The gains were tuned on the configured trajectory: the excited motion keeps a share of the
+    // slowest damping rate it has there.
+    e.damping_fraction = s.damping_fraction;
+    e.limits.damping = damping;
+    e.limits.min_damping_rate =
+        s.damping_fraction * excitation_damping_rate(e.options.nominal, damping,
+                                                     SmoothMultisineTrajectory(start), e.options);
   }
   e.result = excite(*robot.controller, start, e.limits, e.options);
   e.limits_hold = within(e.result.bounds_optimized, e.limits);
   if (s.check) {
-    e.check = check_trackability(with_excitation(cfg, e.result.optimized), s.stop_request);
+    std::vector<std::string> sets = s.overrides;
+    for (std::string& o : excitation_overrides(e.result.optimized)) sets.push_back(std::move(o));
+    e.check = check_trackability(load_config(s.config_paths, sets), s.stop_request);
   }
   return e;
 }
 
-Config with_excitation(Config cfg, const SmoothMultisineParameters& p) {
-  Config::Trajectory& t = cfg.trajectory;
-  t.type = Config::Trajectory::Type::kMultisine;
-  t.c = p.harmonic_amplitude.col(0);
-  t.c3 = p.harmonic_amplitude.col(1);
-  t.c5 = p.harmonic_amplitude.col(2);
-  t.phase1 = p.harmonic_phase.col(0);
-  t.phase3 = p.harmonic_phase.col(1);
-  t.phase5 = p.harmonic_phase.col(2);
-  return cfg;
+std::vector<std::string> excitation_overrides(const SmoothMultisineParameters& p) {
+  const Mat& A = p.harmonic_amplitude;
+  const Mat& F = p.harmonic_phase;
+  return {"trajectory.type=multisine",           "trajectory.c=" + list(A.col(0)),
+          "trajectory.c3=" + list(A.col(1)),     "trajectory.c5=" + list(A.col(2)),
+          "trajectory.phase1=" + list(F.col(0)), "trajectory.phase3=" + list(F.col(1)),
+          "trajectory.phase5=" + list(F.col(2))};
 }
 
 TrackabilityCheck check_trackability(const Config& cfg, const std::atomic<bool>* stop_request) {
@@ -252,6 +268,16 @@ std::string excitation_markdown(const Excitation& x) {
       torque ? " max abs tau [N m] | limit |" : "", torque ? "---|---|" : "");
   const TrajectoryExtremes& e = r.extremes_optimized;
   const TrajectoryBounds& b = r.bounds_optimized;
+  if (l.damping.size() > 0) {
+    s = s.substr(0, s.rfind("| joint |")) +
+        fmt::format(
+            "Damping: the slowest rate lambda_min(M(q_d)^-1 K_D) at the samples is {:.4g}/s "
+            "(configured trajectory: {:.4g}/s), kept at least {:.4g}/s ({:g} x the configured "
+            "trajectory's).\n\n",
+            r.damping_rate_optimized, r.damping_rate_initial, l.min_damping_rate,
+            x.damping_fraction) +
+        s.substr(s.rfind("| joint |"));
+  }
   for (Eigen::Index i = 0; i < e.q_min.size(); ++i) {
     s += fmt::format(
         "| {} | [{:.4g}, {:.4g}] | [{:.4g}, {:.4g}] | [{:.4g}, {:.4g}] | {:.4g} | {:.4g} | "
@@ -287,11 +313,15 @@ std::string excitation_json(const Excitation& x) {
       "\"condition_optimized\": {},\n  \"logdet_initial\": {},\n  \"logdet_optimized\": {},\n"
       "  \"evaluations\": {},\n  \"initial_within_limits\": {},\n  \"limits_hold\": {},\n"
       "  \"torque_fraction\": {},\n  \"torque_scale\": {},\n  \"tau_max\": {},\n"
-      "  \"torque_peaks_initial\": {},\n  \"torque_peaks\": {},\n  \"ddq_max\": {},\n",
+      "  \"torque_peaks_initial\": {},\n  \"torque_peaks\": {},\n  \"ddq_max\": {},\n"
+      "  \"damping_fraction\": {},\n  \"min_damping_rate\": {},\n  \"damping_rate_initial\": {},\n"
+      "  \"damping_rate\": {},\n",
       to_string(r.criterion), number(r.condition_initial), number(r.condition_optimized),
       number(r.logdet_initial), number(r.logdet_optimized), r.evaluations, r.initial_within_limits,
       x.limits_hold, number(x.torque_fraction), number(r.torque_scale), json_list(l.tau_max),
-      json_list(r.torque_peaks_initial), json_list(r.torque_peaks_optimized), json_list(l.ddq_max));
+      json_list(r.torque_peaks_initial), json_list(r.torque_peaks_optimized), json_list(l.ddq_max),
+      number(x.damping_fraction), number(l.damping.size() > 0 ? l.min_damping_rate : NAN),
+      number(r.damping_rate_initial), number(r.damping_rate_optimized));
   const TrackabilityCheck& c = x.check;
   if (!c.run) return s + "  \"check\": null\n}\n";
   const Metrics& m = c.metrics;

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <limits>
@@ -73,31 +74,55 @@ double excitation_condition_number(const RobotModel& model, const Trajectory& tr
 
 namespace {
 
-// Scans the samples for the nominal torque: the peaks per joint, or (with `limit`) false at the
-// first sample where |τ_i| > limit_i.
-bool scan_torque(const NominalDynamics& nd, const Trajectory& trajectory, const ExciteOptions& o,
-                 const Vec* limit, Vec* peaks) {
+// What one pass over the samples checks: the nominal torque against `tau_max` (if set) and the
+// slowest damping rate λ_min(M(q)⁻¹ K_D) against `min_rate` (if K_D is set).
+struct MotionCheck {
+  const Vec* tau_max = nullptr;
+  const Mat* damping = nullptr;
+  double min_rate = 0.0;
+};
+
+// Scans the samples: the torque peaks per joint and the slowest damping rate (when asked for),
+// or false at the first sample where a check of `c` fails.
+bool scan_motion(const NominalDynamics& nd, const Trajectory& trajectory, const ExciteOptions& o,
+                 const MotionCheck& c, Vec* peaks, double* slowest) {
   const RobotModel& m = *nd.model;
   const int n = m.num_joints();
   auto data = m.make_data();
   TrajectoryPoint x(n);
-  Mat M(n, n), C(n, n);
+  Mat M(n, n), C(n, n), X(n, n);
   Vec g(n), tau(n);
+  Eigen::LLT<Mat> llt(n);
+  Eigen::SelfAdjointEigenSolver<Mat> eig(n);
+  const bool torque = c.tau_max || peaks, rate = c.damping != nullptr;
   if (peaks) *peaks = Vec::Zero(n);
+  if (slowest) *slowest = std::numeric_limits<double>::infinity();
   const long K = excite_sample_count(o);
   for (long k = 0; k < K; ++k) {
     trajectory.evaluate(static_cast<double>(k) * o.sample_time, x);
     m.mass_matrix(*data, x.q, M);
-    m.coriolis_matrix(*data, x.q, x.dq, C);
-    m.gravity(*data, x.q, g);
-    tau.noalias() = M * x.ddq;
-    tau.noalias() += C * x.dq;
-    tau += g;
-    for (int i = 0; i < n; ++i) {
-      tau[i] += nd.fc[i] * std::tanh(o.tanh_slope * x.dq[i]) + nd.fv[i] * x.dq[i];
+    if (torque) {
+      m.coriolis_matrix(*data, x.q, x.dq, C);
+      m.gravity(*data, x.q, g);
+      tau.noalias() = M * x.ddq;
+      tau.noalias() += C * x.dq;
+      tau += g;
+      for (int i = 0; i < n; ++i) {
+        tau[i] += nd.fc[i] * std::tanh(o.tanh_slope * x.dq[i]) + nd.fv[i] * x.dq[i];
+      }
+      if (peaks) *peaks = peaks->cwiseMax(tau.cwiseAbs());
+      if (c.tau_max && !(tau.cwiseAbs().array() <= c.tau_max->array()).all()) return false;
     }
-    if (peaks) *peaks = peaks->cwiseMax(tau.cwiseAbs());
-    if (limit && !(tau.cwiseAbs().array() <= limit->array()).all()) return false;
+    if (rate) {
+      // The eigenvalues of M⁻¹K_D are those of L⁻¹ K_D L⁻ᵀ, M = L Lᵀ (symmetric).
+      llt.compute(M);
+      X = llt.matrixL().solve(*c.damping);
+      X = llt.matrixL().solve(X.transpose()).eval();
+      eig.compute(0.5 * (X + X.transpose()), Eigen::EigenvaluesOnly);
+      const double r = eig.eigenvalues().minCoeff();
+      if (slowest) *slowest = std::min(*slowest, r);
+      if (!(r >= c.min_rate)) return false;
+    }
   }
   return true;
 }
@@ -105,7 +130,9 @@ bool scan_torque(const NominalDynamics& nd, const Trajectory& trajectory, const 
 void check_nominal(const NominalDynamics& nd, Eigen::Index n) {
   if (!nd.model || nd.model->num_joints() != n || nd.fc.size() != n || nd.fv.size() != n) {
     throw std::invalid_argument(fmt::format(
-        "excite: a torque limit needs the nominal model of the {} joints and their friction", n));
+        "excite: a torque or damping limit needs the nominal model of the {} joints and their "
+        "friction",
+        n));
   }
 }
 
@@ -115,42 +142,87 @@ Vec excitation_torque_peaks(const NominalDynamics& nd, const Trajectory& traject
                             const ExciteOptions& o) {
   check_nominal(nd, trajectory.num_joints());
   Vec peaks;
-  scan_torque(nd, trajectory, o, nullptr, &peaks);
+  scan_motion(nd, trajectory, o, {}, &peaks, nullptr);
   return peaks;
 }
 
-double largest_torque_scale(const SmoothMultisineParameters& p, const Vec& tau_max,
-                            const ExciteOptions& o) {
+double excitation_damping_rate(const NominalDynamics& nd, const Mat& damping,
+                               const Trajectory& trajectory, const ExciteOptions& o) {
+  check_nominal(nd, trajectory.num_joints());
+  double slowest = 0.0;
+  MotionCheck c;
+  c.damping = &damping;
+  c.min_rate = -std::numeric_limits<double>::infinity();
+  scan_motion(nd, trajectory, o, c, nullptr, &slowest);
+  return slowest;
+}
+
+double largest_dynamics_scale(const SmoothMultisineParameters& p, const ExcitationLimits& l,
+                              const ExciteOptions& o) {
   const auto n = p.b.size();
+  const bool torque = l.tau_max.size() > 0, rate = l.damping.size() > 0;
+  if (!torque && !rate) return 1.0;
   check_nominal(o.nominal, n);
-  if (tau_max.size() != n || !(tau_max.array() > 0.0).all()) {
+  if (torque && (l.tau_max.size() != n || !(l.tau_max.array() > 0.0).all())) {
     throw std::invalid_argument(
         fmt::format("excite: the torque limit needs {} values > 0 (one per joint)", n));
+  }
+  if (rate && (l.damping.rows() != n || l.damping.cols() != n || !l.damping.allFinite() ||
+               !std::isfinite(l.min_damping_rate))) {
+    throw std::invalid_argument(
+        fmt::format("excite: the damping limit needs a finite {0} x {0} K_D and rate", n));
+  }
+  MotionCheck c;
+  if (torque) c.tau_max = &l.tau_max;
+  if (rate) {
+    c.damping = &l.damping;
+    c.min_rate = l.min_damping_rate;
   }
   auto fits = [&](double s) {
     SmoothMultisineParameters q = p;
     q.harmonic_amplitude *= s;
-    return scan_torque(o.nominal, SmoothMultisineTrajectory(q), o, &tau_max, nullptr);
+    return scan_motion(o.nominal, SmoothMultisineTrajectory(q), o, c, nullptr, nullptr);
   };
   if (fits(1.0)) return 1.0;
   if (!fits(0.0)) {
     SmoothMultisineParameters still = p;
     still.harmonic_amplitude.setZero();
-    const Vec peaks = excitation_torque_peaks(o.nominal, SmoothMultisineTrajectory(still), o);
-    Eigen::Index i = 0;
-    (peaks.array() / tau_max.array()).maxCoeff(&i);
+    const SmoothMultisineTrajectory rest(still);
+    if (torque) {
+      const Vec peaks = excitation_torque_peaks(o.nominal, rest, o);
+      Eigen::Index i = 0;
+      if ((peaks.array() / l.tau_max.array()).maxCoeff(&i) > 1.0) {
+        throw std::invalid_argument(fmt::format(
+            "excite: joint {}: the trajectory's offset b, start q0 and smooth start d alone need "
+            "{:.4g} N m, beyond its torque limit {:.4g} N m, whatever the amplitudes",
+            i + 1, peaks[i], l.tau_max[i]));
+      }
+    }
     throw std::invalid_argument(fmt::format(
-        "excite: joint {}: the trajectory's offset b, start q0 and smooth start d alone need "
-        "{:.4g} N m, beyond its torque limit {:.4g} N m, whatever the amplitudes",
-        i + 1, peaks[i], tau_max[i]));
+        "excite: the trajectory's offset b, start q0 and smooth start d alone reach "
+        "configurations where the slowest damping rate of M(q)^-1 K_D is {:.4g}/s, below the "
+        "{:.4g}/s required, whatever the amplitudes",
+        excitation_damping_rate(o.nominal, l.damping, rest, o), l.min_damping_rate));
   }
-  // Invariant: lo keeps the limit, hi does not.
+  // Invariant: lo keeps the limits, hi does not.
   double lo = 0.0, hi = 1.0;
   for (int it = 0; it < 12; ++it) {
     const double mid = 0.5 * (lo + hi);
     (fits(mid) ? lo : hi) = mid;
   }
   return lo;
+}
+
+double largest_torque_scale(const SmoothMultisineParameters& p, const Vec& tau_max,
+                            const ExciteOptions& o) {
+  const auto n = p.b.size();
+  if (tau_max.size() != n) {
+    throw std::invalid_argument(
+        fmt::format("excite: the torque limit needs {} values > 0 (one per joint)", n));
+  }
+  ExcitationLimits l;
+  l.tau_max = tau_max;
+  return largest_dynamics_scale(p, l, o);
 }
 
 TrajectoryExtremes trajectory_extremes(const Trajectory& trajectory, const ExciteOptions& o) {

@@ -98,11 +98,8 @@ struct Problem {
   SmoothMultisineParameters feasible_at(const double* x, double* torque_scale = nullptr) const {
     SmoothMultisineParameters p = at(x);
     p.harmonic_amplitude = largest_amplitude_scales(p, limits).asDiagonal() * p.harmonic_amplitude;
-    double s = 1.0;
-    if (limits.tau_max.size() > 0) {
-      s = largest_torque_scale(p, limits.tau_max, options);
-      p.harmonic_amplitude *= s;
-    }
+    const double s = largest_dynamics_scale(p, limits, options);
+    p.harmonic_amplitude *= s;
     if (torque_scale) *torque_scale = s;
     return p;
   }
@@ -176,10 +173,18 @@ ExciteResult excite(const RobotModel& model, const SmoothMultisineParameters& in
     r.torque_peaks_initial = excitation_torque_peaks(options.nominal, start, options);
     r.initial_within_limits =
         r.initial_within_limits && (r.torque_peaks_initial.array() <= limits.tau_max.array()).all();
+  }
+  const bool damping_limited = limits.damping.size() > 0;
+  if (damping_limited) {
+    r.damping_rate_initial =
+        excitation_damping_rate(options.nominal, limits.damping, start, options);
+    r.initial_within_limits =
+        r.initial_within_limits && r.damping_rate_initial >= limits.min_damping_rate;
+  }
+  if (torque_limited || damping_limited) {
     SmoothMultisineParameters still = r.initial;
     still.harmonic_amplitude.setZero();
-    static_cast<void>(
-        largest_torque_scale(still, limits.tau_max, options));  // throws if s = 0 fails
+    static_cast<void>(largest_dynamics_scale(still, limits, options));  // throws if s = 0 fails
   }
 #ifndef CADAPT_HAS_NLOPT
   throw std::runtime_error(
@@ -236,9 +241,15 @@ ExciteResult excite(const RobotModel& model, const SmoothMultisineParameters& in
   if (torque_limited) {
     r.torque_peaks_optimized = excitation_torque_peaks(options.nominal, best, options);
   }
+  if (damping_limited) {
+    r.damping_rate_optimized =
+        excitation_damping_rate(options.nominal, limits.damping, best, options);
+  }
   if (!within(r.bounds_optimized, limits) ||
       (torque_limited &&
-       !(r.torque_peaks_optimized.array() <= limits.tau_max.array() * (1.0 + 1e-9)).all())) {
+       !(r.torque_peaks_optimized.array() <= limits.tau_max.array() * (1.0 + 1e-9)).all()) ||
+      (damping_limited && !(r.damping_rate_optimized >=
+                            limits.min_damping_rate - 1e-9 * std::abs(limits.min_damping_rate)))) {
     // not expected: the scales are exact, the torque scale is one that was checked
     throw std::runtime_error("excite: the optimized trajectory leaves the limits (internal error)");
   }
@@ -253,6 +264,7 @@ ExciteResult excite(const RobotModel& model, const SmoothMultisineParameters& in
     r.extremes_optimized = r.extremes_initial;
     r.bounds_optimized = r.bounds_initial;
     r.torque_peaks_optimized = r.torque_peaks_initial;
+    r.damping_rate_optimized = r.damping_rate_initial;
     r.torque_scale = 1.0;
   }
   if (!std::isfinite(r.condition_optimized)) {

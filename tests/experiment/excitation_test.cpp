@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -17,24 +18,37 @@ namespace {
 
 namespace fs = std::filesystem;
 
-ExciteSettings quick() {
+ExciteSettings quick(const std::vector<std::string>& sets, const std::string& path = "") {
   ExciteSettings s;
   s.max_evaluations = 30;
   s.sample_time = 0.02;
+  if (!path.empty()) s.config_paths = {path};
+  s.overrides = sets;
   return s;
+}
+
+// The metrics of `cadapt simulate [CONFIG] excitation.yaml --set ...` for the fragment excite
+// wrote, read back from a file.
+Metrics simulate_fragment(const Excitation& e, const std::string& path,
+                          const std::vector<std::string>& sets) {
+  const fs::path yaml = fs::temp_directory_path() / "cadapt_excitation_test.yaml";
+  std::ofstream(yaml) << excitation_yaml(e.result);
+  std::vector<std::string> paths;
+  if (!path.empty()) paths.push_back(path);
+  paths.push_back(yaml.string());
+  const Metrics m = simulate(load_config(paths, sets));
+  fs::remove(yaml);
+  return m;
 }
 
 TEST(Excitation, TheCheckIsTheRunOfTheWrittenTrajectory) {
   if (!excite_available()) GTEST_SKIP() << "built without NLopt";
   const std::vector<std::string> sets = {"simulation.duration=5"};
   const Config cfg = load_config("", sets);
-  const Excitation e = excite_configured(cfg, make_robot(cfg), quick());
+  const Excitation e = excite_configured(cfg, make_robot(cfg), quick(sets));
   ASSERT_TRUE(e.check.run);
   // The fragment excite writes, read back as `cadapt simulate CONFIG excitation.yaml` reads it.
-  const fs::path yaml = fs::temp_directory_path() / "cadapt_excitation_test.yaml";
-  std::ofstream(yaml) << excitation_yaml(e.result);
-  const Metrics m = simulate(load_config(std::vector<std::string>{yaml.string()}, sets));
-  fs::remove(yaml);
+  const Metrics m = simulate_fragment(e, "", sets);
   const Metrics& c = e.check.metrics;
   EXPECT_EQ(c.status, m.status);
   EXPECT_EQ(c.steps, m.steps);
@@ -55,12 +69,35 @@ TEST(Excitation, TheCheckIsTheRunOfTheWrittenTrajectory) {
   EXPECT_NE(json.find("\"logdet_optimized\": "), std::string::npos) << json;
 }
 
+// On a URDF arm the gains derived along the trajectory (Γ1, κ) are derived along the excited one
+// in the check too: the same run as `cadapt simulate panda.yaml excitation.yaml`.
+TEST(Excitation, ThePandasCheckDerivesItsGainsAlongTheNewTrajectory) {
+  if (!excite_available()) GTEST_SKIP() << "built without NLopt";
+  const std::string panda = std::string(CADAPT_SOURCE_DIR) + "/configs/panda.yaml";
+  const std::vector<std::string> sets = {"simulation.duration=1"};
+  const Config cfg = load_config(panda, sets);
+  ExciteSettings s = quick(sets, panda);
+  s.max_evaluations = 8;
+  const Excitation e = excite_configured(cfg, make_robot(cfg), s);
+  ASSERT_TRUE(e.check.run);
+  const Metrics m = simulate_fragment(e, panda, sets);
+  EXPECT_EQ(e.check.metrics.steps, m.steps);
+  EXPECT_EQ(e.check.metrics.rms_error_tail, m.rms_error_tail);
+  EXPECT_EQ(e.check.metrics.theta_final, m.theta_final);
+  // The damping limit: the result keeps it, and it is a share of the configured trajectory's.
+  ASSERT_EQ(e.limits.damping.rows(), 7);
+  EXPECT_GE(e.result.damping_rate_optimized, e.limits.min_damping_rate * (1.0 - 1e-9));
+  EXPECT_NEAR(e.limits.min_damping_rate, 0.5 * e.result.damping_rate_initial,
+              1e-12 * e.limits.min_damping_rate);
+}
+
 TEST(Excitation, AMotionTheControllerCannotFollowIsSaidToBeSo) {
   if (!excite_available()) GTEST_SKIP() << "built without NLopt";
   // A tracking-error bound no start from zero estimates keeps: the supervisor stops the check.
-  const Config cfg =
-      load_config("", {"simulation.duration=5", "safety.max_tracking_error=[1e-4, 1e-4]"});
-  const Excitation e = excite_configured(cfg, make_robot(cfg), quick());
+  const std::vector<std::string> sets = {"simulation.duration=5",
+                                         "safety.max_tracking_error=[1e-4, 1e-4]"};
+  const Config cfg = load_config("", sets);
+  const Excitation e = excite_configured(cfg, make_robot(cfg), quick(sets));
   ASSERT_TRUE(e.check.run);
   EXPECT_EQ(e.check.metrics.status, "stopped");
   EXPECT_FALSE(e.check.trackable);
@@ -72,13 +109,16 @@ TEST(Excitation, AMotionTheControllerCannotFollowIsSaidToBeSo) {
 TEST(Excitation, TheCheckCanBeSkippedAndTheTorqueLimitTurnedOff) {
   if (!excite_available()) GTEST_SKIP() << "built without NLopt";
   const Config cfg = load_config("", {"simulation.duration=5"});
-  ExciteSettings s = quick();
+  ExciteSettings s = quick({"simulation.duration=5"});
   s.check = false;
   s.torque_fraction = 0.0;
+  s.damping_fraction = 0.0;
   const Excitation e = excite_configured(cfg, make_robot(cfg), s);
   EXPECT_FALSE(e.check.run);
   EXPECT_EQ(e.limits.tau_max.size(), 0);
   EXPECT_EQ(e.result.torque_peaks_optimized.size(), 0);
+  EXPECT_EQ(e.limits.damping.size(), 0);
+  EXPECT_TRUE(std::isnan(e.result.damping_rate_optimized));
   EXPECT_NE(excitation_json(e).find("\"check\": null"), std::string::npos);
   s.torque_fraction = 1.5;
   EXPECT_THROW(excite_configured(cfg, make_robot(cfg), s), std::invalid_argument);

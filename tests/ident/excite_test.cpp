@@ -7,8 +7,10 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <cmath>
+#include <limits>
 
 #include "cadapt/config/config.hpp"
 #include "cadapt/config/factory.hpp"
@@ -157,6 +159,49 @@ TEST(Excite, PandaTorquePeaksAreTheRegressorsTorque) {
   const Vec peaks = excitation_torque_peaks(o.nominal, traj, o);
   EXPECT_LT((peaks - expected).cwiseAbs().maxCoeff(), 1e-8 * expected.maxCoeff())
       << peaks.transpose() << " vs " << expected.transpose();
+}
+
+// The slowest damping rate, against the generalized eigenproblem K_D v = μ M(q) v solved
+// directly at every sample; the damping limit's scale is its bisection boundary.
+TEST(Excite, DampingRateIsTheSlowestGeneralizedEigenvalue) {
+  const Config cfg = load_config(std::string(CADAPT_SOURCE_DIR) + "/configs/panda.yaml", {});
+  const Robot panda = make_robot(cfg);
+  ExciteOptions o;
+  o.duration = 6.0;
+  o.sample_time = 0.02;
+  o.nominal = {panda.truth, Vec::Zero(7), Vec::Zero(7)};
+  const Mat& K = cfg.controller.gains.K_D;
+  SmoothMultisineParameters p =
+      as_multisine(trajectory_parameters(cfg.trajectory, cfg.plant.initial_q));
+  p.harmonic_amplitude.row(1) *= 3.0;  // joint 2 away from home: joints 1 and 3 no longer coaxial
+  auto slowest = [&](double f) {
+    SmoothMultisineParameters q = p;
+    q.harmonic_amplitude *= f;
+    const SmoothMultisineTrajectory t(q);
+    auto data = panda.truth->make_data();
+    TrajectoryPoint x(7);
+    Mat M(7, 7);
+    double r = std::numeric_limits<double>::infinity();
+    for (long k = 0; k < excite_sample_count(o); ++k) {
+      t.evaluate(static_cast<double>(k) * o.sample_time, x);
+      panda.truth->mass_matrix(*data, x.q, M);
+      const Eigen::GeneralizedSelfAdjointEigenSolver<Mat> g(K, M, Eigen::EigenvaluesOnly);
+      r = std::min(r, g.eigenvalues().minCoeff());
+    }
+    return r;
+  };
+  const double full = slowest(1.0);
+  EXPECT_NEAR(excitation_damping_rate(o.nominal, K, SmoothMultisineTrajectory(p), o), full,
+              1e-9 * full);
+  ExcitationLimits l;
+  l.damping = K;
+  l.min_damping_rate = 0.5 * (full + slowest(0.0));
+  ASSERT_GT(l.min_damping_rate, full) << "the limit must bind";
+  const double s = largest_dynamics_scale(p, l, o);
+  ASSERT_GT(s, 0.0);
+  ASSERT_LT(s, 1.0);
+  EXPECT_GE(slowest(s), l.min_damping_rate * (1.0 - 1e-12));
+  EXPECT_LT(slowest(s + std::ldexp(1.0, -12)), l.min_damping_rate);
 }
 
 // The torque scale keeps the limit at every sample and is the bisection's boundary: 2^-12 more

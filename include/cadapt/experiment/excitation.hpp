@@ -29,9 +29,18 @@ struct ExciteSettings {
   /// The nominal torque's limit as a fraction of robot.torque_limits, in (0, 1]; 0: no torque
   /// limit.
   double torque_fraction = 0.8;
+  /// The slowest damping rate λ_min(M(q_d)⁻¹ K_D) the motion may reach, as a fraction of the
+  /// slowest one along the configured trajectory, ≥ 0; 0: no damping limit. K_D is
+  /// controller.gains.K_D (pd_gravity: Kv; computed_torque: no limit).
+  double damping_fraction = 0.5;
   ExciteCriterion criterion = ExciteCriterion::kCondition;  ///< What is optimized.
   /// Simulate the configured controller on the result (the trackability check).
   bool check = true;
+  /// The sources the configuration was loaded from (load_config(config_paths, overrides)): the
+  /// check loads them again with the optimized trajectory.* as the last overrides, so that the
+  /// keys derived along the trajectory (a URDF arm's Γ1, κ, …) are derived along the new one, as
+  /// `cadapt simulate CONFIG excitation.yaml` derives them.
+  std::vector<std::string> config_paths, overrides;
   /// Set (e.g. from a SIGINT handler): the optimization ends with StopRequested.
   const std::atomic<bool>* stop_request = nullptr;
 };
@@ -52,8 +61,9 @@ struct Excitation {
   ExciteOptions options;
   ExcitationLimits limits;
   ExciteResult result;
-  bool limits_hold = false;      ///< The optimized trajectory's bounds within `limits` (within()).
-  double torque_fraction = 0.0;  ///< ExciteSettings::torque_fraction used.
+  bool limits_hold = false;       ///< The optimized trajectory's bounds within `limits` (within()).
+  double torque_fraction = 0.0;   ///< ExciteSettings::torque_fraction used.
+  double damping_fraction = 0.0;  ///< ExciteSettings::damping_fraction used (0: not limited).
   TrackabilityCheck check;
 };
 
@@ -61,11 +71,12 @@ struct Excitation {
 /// the multisine form.
 SmoothMultisineParameters configured_multisine(const Config& cfg);
 
-/// `cfg` with its trajectory.* replaced by the multisine `p` (type multisine, c, c3, c5,
-/// phase1, phase3, phase5): what `cadapt simulate CONFIG excitation.yaml` runs.
-Config with_excitation(Config cfg, const SmoothMultisineParameters& p);
+/// The multisine `p` as overrides of trajectory.* ("trajectory.type=multisine", c, c3, c5,
+/// phase1, phase3, phase5; numbers in shortest round-trip form): excitation.yaml's keys.
+std::vector<std::string> excitation_overrides(const SmoothMultisineParameters& p);
 
-/// Runs the configured controller on `cfg` (with_excitation() applied) and judges it.
+/// Runs `cfg` (`cadapt simulate`'s pipeline: build_scenario, simulate) and judges whether the
+/// controller tracked its trajectory.
 TrackabilityCheck check_trackability(const Config& cfg,
                                      const std::atomic<bool>* stop_request = nullptr);
 

@@ -8,6 +8,7 @@
 /// (`excite_available()`).
 
 #include <atomic>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -26,6 +27,10 @@ struct ExcitationLimits {
   /// |τ| of the nominal inverse dynamics (ExciteOptions::nominal) at every sample [N·m]; empty:
   /// no torque limit.
   Vec tau_max;
+  /// The controller's damping K_D (n × n) [N·m·s/rad]; empty: no damping limit. With it, every
+  /// sample keeps λ_min(M(q_d)⁻¹ K_D) ≥ min_damping_rate (M of ExciteOptions::nominal).
+  Mat damping;
+  double min_damping_rate = 0.0;  ///< [1/s].
 };
 
 /// What excite() scores a trajectory by.
@@ -89,11 +94,20 @@ ExcitationScores excitation_scores(const RobotModel& model, const Trajectory& tr
 Vec excitation_torque_peaks(const NominalDynamics& nominal, const Trajectory& trajectory,
                             const ExciteOptions& options);
 
+/// The slowest damping rate of the closed loop's velocity error along `trajectory`: the minimum
+/// over the samples of λ_min(M(q_d)⁻¹ K_D) [1/s] (M of `nominal`; K_D = `damping`, n × n).
+double excitation_damping_rate(const NominalDynamics& nominal, const Mat& damping,
+                               const Trajectory& trajectory, const ExciteOptions& options);
+
 /// The largest common factor s ∈ [0, 1] of all harmonic amplitudes of `p` for which the nominal
-/// torque keeps `tau_max` at every sample, by bisection (12 halvings after s = 1 fails: s within
-/// 2.5e-4 below the boundary found; torque is not monotone in s in general, the s returned is
-/// always one that keeps the limit). Throws std::invalid_argument naming the joint when s = 0
-/// (the offset, start and smooth start alone) needs more.
+/// torque keeps `limits.tau_max` and λ_min(M⁻¹K_D) keeps `limits.min_damping_rate` at every
+/// sample (each check only when set; 1 when neither is), by bisection (12 halvings after s = 1
+/// fails: s within 2.5e-4 below the boundary found; neither is monotone in s in general, the s
+/// returned always keeps the limits). Throws std::invalid_argument (naming the joint for the
+/// torque) when s = 0 — the offset, start and smooth start alone — already breaks one.
+double largest_dynamics_scale(const SmoothMultisineParameters& p, const ExcitationLimits& limits,
+                              const ExciteOptions& options);
+/// largest_dynamics_scale() with the torque limit `tau_max` alone.
 double largest_torque_scale(const SmoothMultisineParameters& p, const Vec& tau_max,
                             const ExciteOptions& options);
 
@@ -118,8 +132,12 @@ struct ExciteResult {
   ExciteCriterion criterion = ExciteCriterion::kCondition;  ///< The one optimized.
   /// Peak nominal |τ| per joint at the samples (n each; empty without a torque limit) [N·m].
   Vec torque_peaks_initial, torque_peaks_optimized;
-  /// The common amplitude factor the torque limit imposed on the result (1: not active).
+  /// The common amplitude factor the torque and damping limits imposed on the result (1: not
+  /// active).
   double torque_scale = 1.0;
+  /// excitation_damping_rate() of both (NaN without a damping limit) [1/s].
+  double damping_rate_initial = std::numeric_limits<double>::quiet_NaN();
+  double damping_rate_optimized = std::numeric_limits<double>::quiet_NaN();
   /// The extremes at the samples, and the bounds over all t, of both trajectories.
   TrajectoryExtremes extremes_initial, extremes_optimized;
   TrajectoryBounds bounds_initial, bounds_optimized;
