@@ -16,6 +16,8 @@ namespace cadapt {
 namespace {
 
 constexpr double kHalfPi = 1.5707963267948966;
+// Bisection steps of largest_dynamics_scale(): the scale within 2^-8 (0.4 %) of a boundary.
+constexpr int kHalvings = 8;
 
 }  // namespace
 
@@ -113,15 +115,19 @@ bool scan_motion(const NominalDynamics& nd, const Trajectory& trajectory, const 
       if (peaks) *peaks = peaks->cwiseMax(tau.cwiseAbs());
       if (c.tau_max && !(tau.cwiseAbs().array() <= c.tau_max->array()).all()) return false;
     }
-    if (rate) {
+    if (rate && slowest) {
       // The eigenvalues of M⁻¹K_D are those of L⁻¹ K_D L⁻ᵀ, M = L Lᵀ (symmetric).
       llt.compute(M);
       X = llt.matrixL().solve(*c.damping);
       X = llt.matrixL().solve(X.transpose()).eval();
       eig.compute(0.5 * (X + X.transpose()), Eigen::EigenvaluesOnly);
-      const double r = eig.eigenvalues().minCoeff();
-      if (slowest) *slowest = std::min(*slowest, r);
-      if (!(r >= c.min_rate)) return false;
+      *slowest = std::min(*slowest, eig.eigenvalues().minCoeff());
+    } else if (rate) {
+      // λ_min(M⁻¹K_D) ≥ r ⇔ K_D − r M ⪰ 0: one Cholesky factorization instead of eigenvalues
+      // (a semidefinite K_D − r M, on the boundary, counts as outside).
+      X = *c.damping - c.min_rate * M;
+      llt.compute(X);
+      if (llt.info() != Eigen::Success) return false;
     }
   }
   return true;
@@ -206,7 +212,7 @@ double largest_dynamics_scale(const SmoothMultisineParameters& p, const Excitati
   }
   // Invariant: lo keeps the limits, hi does not.
   double lo = 0.0, hi = 1.0;
-  for (int it = 0; it < 12; ++it) {
+  for (int it = 0; it < kHalvings; ++it) {
     const double mid = 0.5 * (lo + hi);
     (fits(mid) ? lo : hi) = mid;
   }

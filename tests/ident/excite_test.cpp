@@ -201,10 +201,10 @@ TEST(Excite, DampingRateIsTheSlowestGeneralizedEigenvalue) {
   ASSERT_GT(s, 0.0);
   ASSERT_LT(s, 1.0);
   EXPECT_GE(slowest(s), l.min_damping_rate * (1.0 - 1e-12));
-  EXPECT_LT(slowest(s + std::ldexp(1.0, -12)), l.min_damping_rate);
+  EXPECT_LT(slowest(s + std::ldexp(1.0, -8)), l.min_damping_rate);
 }
 
-// The torque scale keeps the limit at every sample and is the bisection's boundary: 2^-12 more
+// The torque scale keeps the limit at every sample and is the bisection's boundary: 2^-8 more
 // crosses it (checked through the regressor).
 TEST(Excite, TorqueScaleKeepsTheLimitAtTheBoundary) {
   ExciteOptions o;
@@ -223,7 +223,7 @@ TEST(Excite, TorqueScaleKeepsTheLimitAtTheBoundary) {
     return Vec(regressor_torques(o.nominal, SmoothMultisineTrajectory(q), o).rowwise().maxCoeff());
   };
   EXPECT_TRUE((peaks_at(s).array() <= limit.array() * (1.0 + 1e-12)).all());
-  EXPECT_FALSE((peaks_at(s + std::ldexp(1.0, -12)).array() <= limit.array()).all());
+  EXPECT_FALSE((peaks_at(s + std::ldexp(1.0, -8)).array() <= limit.array()).all());
   EXPECT_EQ(largest_torque_scale(p, 2.0 * full, o), 1.0);
   // A limit below what the offset and the smooth start alone need: the joint named.
   try {

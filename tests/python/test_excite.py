@@ -70,10 +70,17 @@ def test_criterion_torque_limit_and_check(tmp_path, monkeypatch):
     assert e.check["trackable"] and e.check["status"] == "completed", e.check
     run = cadapt.simulate(overrides={**e.fragment, **sets})
     assert np.allclose(e.check["rms_error_tail"], run.metrics["rms_error_tail"], rtol=0, atol=0)
-    skipped = cadapt.excite(overrides=sets, max_evaluations=5, check=False, torque_fraction=0)
+    # The damping limit: a share of the configured trajectory's slowest rate, kept.
+    assert e.damping_fraction == 0.5
+    assert e.min_damping_rate == pytest.approx(0.5 * e.damping_rate_initial, rel=1e-12)
+    assert e.damping_rate >= e.min_damping_rate * (1 - 1e-9)
+    skipped = cadapt.excite(overrides=sets, max_evaluations=5, check=False, torque_fraction=0,
+                            damping_fraction=0)
     assert skipped.check is None and skipped.torque_peaks.shape == (0,)
+    assert np.isnan(skipped.damping_rate) and np.isnan(skipped.min_damping_rate)
     for kwargs, what in [(dict(criterion="d-opt"), "criterion 'd-opt': expected 'cond' or"),
-                         (dict(torque_fraction=2.0), "torque_fraction 2.0: expected a number in")]:
+                         (dict(torque_fraction=2.0), "torque_fraction 2.0: expected a number in"),
+                         (dict(damping_fraction=-1), "damping_fraction -1: expected a finite")]:
         with pytest.raises(ValueError, match=what):
             cadapt.excite(overrides=sets, **kwargs)
 

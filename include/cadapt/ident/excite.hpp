@@ -101,8 +101,8 @@ double excitation_damping_rate(const NominalDynamics& nominal, const Mat& dampin
 
 /// The largest common factor s ∈ [0, 1] of all harmonic amplitudes of `p` for which the nominal
 /// torque keeps `limits.tau_max` and λ_min(M⁻¹K_D) keeps `limits.min_damping_rate` at every
-/// sample (each check only when set; 1 when neither is), by bisection (12 halvings after s = 1
-/// fails: s within 2.5e-4 below the boundary found; neither is monotone in s in general, the s
+/// sample (each check only when set; 1 when neither is), by bisection (8 halvings after s = 1
+/// fails: s within 2^-8 below the boundary found; neither is monotone in s in general, the s
 /// returned always keeps the limits). Throws std::invalid_argument (naming the joint for the
 /// torque) when s = 0 — the offset, start and smooth start alone — already breaks one.
 double largest_dynamics_scale(const SmoothMultisineParameters& p, const ExcitationLimits& limits,
