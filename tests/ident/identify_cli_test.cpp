@@ -222,6 +222,39 @@ TEST_F(IdentifyCli, ExciteWritesABetterConditionedTrajectoryARunAccepts) {
   EXPECT_FALSE(fs::exists(dir_ / "ex2"));
 }
 
+// The trackability check: a run the supervisor stops is exit status 3 with the files written and
+// said NOT trackable; --no-check skips it (status 0, "check": null); bad options are status 2.
+TEST_F(IdentifyCli, ExciteSaysWhenTheControllerCannotTrackTheMotion) {
+  const std::vector<std::string> common = {
+      "excite",        "--no-plots",
+      "--evaluations", "20",
+      "--set",         "simulation.duration=5",
+      "--set",         "safety.max_tracking_error=[1e-4, 1e-4]"};
+  auto with = [&](std::vector<std::string> more) {
+    std::vector<std::string> a = common;
+    a.insert(a.end(), more.begin(), more.end());
+    return a;
+  };
+  const auto r = run(with({"--out", "ex"}));
+  EXPECT_EQ(r.status, 3) << r.err;
+  EXPECT_TRUE(has(r.err, "NOT trackable by the configured controller")) << r.err;
+  EXPECT_TRUE(has(r.out, "check: NOT trackable")) << r.out;
+  const std::string json = read_text(dir_ / "ex" / "excitation.json");
+  EXPECT_TRUE(has(json, "\"trackable\": false") && has(json, "\"status\": \"stopped\"")) << json;
+  EXPECT_TRUE(has(read_text(dir_ / "ex" / "report.md"), "## Trackability check"));
+  const auto skipped = run(with({"--out", "ex2", "--no-check", "--criterion", "logdet"}));
+  EXPECT_EQ(skipped.status, 0) << skipped.err;
+  const std::string json2 = read_text(dir_ / "ex2" / "excitation.json");
+  EXPECT_TRUE(has(json2, "\"check\": null") && has(json2, "\"criterion\": \"logdet\"")) << json2;
+  for (const auto& bad : std::vector<std::vector<std::string>>{
+           {"--criterion", "aopt"}, {"--damping-fraction", "-1"}, {"--torque-fraction", "1.5"}}) {
+    const auto b = run(with({"--out", "ex3", bad[0], bad[1]}));
+    EXPECT_EQ(b.status, 2) << bad[0] << ": " << b.err;
+    EXPECT_TRUE(has(b.err, bad[0])) << b.err;
+    EXPECT_FALSE(fs::exists(dir_ / "ex3"));
+  }
+}
+
 // On a 7-joint arm the trajectory excite writes is one that configuration validation (the
 // bounds over all t against the URDF's limits) accepts.
 TEST_F(IdentifyCli, ExciteOnThePandaWritesATrajectoryItsRunAccepts) {
