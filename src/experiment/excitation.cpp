@@ -257,12 +257,14 @@ std::string excitation_markdown(const Excitation& x) {
       "max abs ddq [rad/s²] | bound | limit |{}\n|---|---|---|---|---|---|---|---|---|---|{}\n",
       to_string(r.criterion), r.evaluations, r.stop_reason, x.options.sample_time,
       r.condition_initial, r.condition_optimized, r.logdet_initial, r.logdet_optimized,
-      r.initial_within_limits ? ""
-                              : "The configured trajectory leaves these limits (its bounds in the "
-                                "multisine form, sum over the harmonics of |A_h| h^j, or its "
-                                "nominal torque): the search started from it scaled into them.\n\n",
+      r.initial_within_limits
+          ? ""
+          : "The configured trajectory leaves these limits (its bounds in the "
+            "multisine form, sum over the harmonics of |A_h| h^j, or its "
+            "nominal torque or damping rate): the search started from it scaled into them.\n\n",
       torque ? fmt::format(", and so is the nominal torque at every sample ({:g} x "
-                           "robot.torque_limits; the amplitudes scaled by {:.4g} for it)",
+                           "robot.torque_limits; all amplitudes scaled by {:.4g} for the torque "
+                           "and damping limits)",
                            x.torque_fraction, r.torque_scale)
              : "",
       torque ? " max abs tau [N m] | limit |" : "", torque ? "---|---|" : "");
