@@ -1,6 +1,6 @@
 // `cadapt excite`: the amplitudes and phases of the configured trajectory's multisine that
 // minimize the condition number (or maximize the log determinant) of the identification
-// regressor within the joint and torque limits, then the trackability check
+// regressor within the joint, torque and damping limits, then the trackability check
 // (docs/identification.md, "Exciting trajectories").
 
 #include <fmt/format.h>
@@ -128,12 +128,12 @@ int cmd_excite(const ExciteArgs& a) {
 
 Subcommand add_excite(CLI::App& app) {
   auto a = std::make_shared<ExciteArgs>();
-  auto* c =
-      app.add_subcommand("excite",
-                         "Optimize the amplitudes and phases of the trajectory's multisine for "
-                         "identification (lowest condition number or largest log det within the "
-                         "joint and torque limits), then simulate the configured controller on it; "
-                         "write excitation.yaml, excitation.json, report.md and figures/");
+  auto* c = app.add_subcommand(
+      "excite",
+      "Optimize the amplitudes and phases of the trajectory's multisine for "
+      "identification (lowest condition number or largest log det within the "
+      "joint, torque and damping limits), then simulate the configured controller on it; "
+      "write excitation.yaml, excitation.json, report.md and figures/");
   c->add_option("config", a->config, "YAML configuration (default: built-in)")
       ->check(CLI::ExistingFile);
   c->add_option("--out,-o", a->out, "Output folder (default: a new out/excite/<date-time>/)");
