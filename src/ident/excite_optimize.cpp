@@ -1,6 +1,6 @@
 // excite(): the multisine's amplitudes and phases by NLopt's subplex (derivative-free, bounds),
-// each point scaled into the joint limits (closed form) and the torque limit (bisection) before
-// it is scored, or a clear error when cadapt was built without NLopt.
+// each point scaled into the joint limits (closed form) and the torque and damping limits
+// (bisection) before it is scored, or a clear error when cadapt was built without NLopt.
 
 #include <fmt/format.h>
 
@@ -94,7 +94,9 @@ struct Problem {
     return p;
   }
   // at(x) with each joint's amplitudes scaled into the limits, then all of them into the torque
-  // limit (scaling down keeps the other bounds: they grow with the amplitudes).
+  // and damping limits (scaling down keeps the other bounds: they grow with the amplitudes). No
+  // exception here, inside NLopt's C code: the one case that throws, the motion at s = 0, is the
+  // same for every candidate and was checked before the search.
   SmoothMultisineParameters feasible_at(const double* x, double* torque_scale = nullptr) const {
     SmoothMultisineParameters p = at(x);
     p.harmonic_amplitude = largest_amplitude_scales(p, limits).asDiagonal() * p.harmonic_amplitude;
@@ -250,7 +252,7 @@ ExciteResult excite(const RobotModel& model, const SmoothMultisineParameters& in
        !(r.torque_peaks_optimized.array() <= limits.tau_max.array() * (1.0 + 1e-9)).all()) ||
       (damping_limited && !(r.damping_rate_optimized >=
                             limits.min_damping_rate - 1e-9 * std::abs(limits.min_damping_rate)))) {
-    // not expected: the scales are exact, the torque scale is one that was checked
+    // not expected: the scales are exact, the common scale is one that was checked
     throw std::runtime_error("excite: the optimized trajectory leaves the limits (internal error)");
   }
   const bool better = options.criterion == ExciteCriterion::kLogDet
