@@ -69,7 +69,7 @@ TEST(Excitation, TheCheckIsTheRunOfTheWrittenTrajectory) {
   EXPECT_NE(json.find("\"logdet_optimized\": "), std::string::npos) << json;
 }
 
-// On a URDF arm the gains derived along the trajectory (Γ1, κ) are derived along the excited one
+// On a URDF arm the gains derived along the trajectory (Γ1) are derived along the excited one
 // in the check too: the same run as `cadapt simulate panda.yaml excitation.yaml`.
 TEST(Excitation, ThePandasCheckDerivesItsGainsAlongTheNewTrajectory) {
   if (!excite_available()) GTEST_SKIP() << "built without NLopt";

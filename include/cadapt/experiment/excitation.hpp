@@ -38,7 +38,7 @@ struct ExciteSettings {
   bool check = true;
   /// The sources the configuration was loaded from (load_config(config_paths, overrides)): the
   /// check loads them again with the optimized trajectory.* as the last overrides, so that the
-  /// keys derived along the trajectory (a URDF arm's Γ1, κ, …) are derived along the new one, as
+  /// keys derived along the trajectory (a URDF arm's Γ1) are derived along the new one, as
   /// `cadapt simulate CONFIG excitation.yaml` derives them.
   std::vector<std::string> config_paths, overrides;
   /// Set (e.g. from a SIGINT handler): the optimization ends with StopRequested.
