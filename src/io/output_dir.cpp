@@ -118,10 +118,10 @@ std::optional<bool> lock_is_free(const fs::path& dir) {
 // files of simulate and run, compare, identify and excite.
 bool holds_only_results(const fs::path& dir) {
   static const std::set<std::string> ours{
-      "config.yaml",     "log.csv",         "metrics.json",    "timing.json",
-      "figures",         "summary.csv",     "summary.md",      "runs",
-      "identified.json", "identified.yaml", "report.md",       "fit.csv",
-      "estimates.csv",   "validation.csv",  "excitation.yaml", "motion.csv"};
+      "config.yaml",     "log.csv",    "metrics.json",  "timing.json",     "figures",
+      "summary.csv",     "summary.md", "runs",          "identified.json", "identified.yaml",
+      "report.md",       "fit.csv",    "estimates.csv", "validation.csv",  "excitation.yaml",
+      "excitation.json", "motion.csv"};
   std::error_code ec;
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
     if (!ours.count(it->path().filename().string())) return false;

@@ -246,7 +246,7 @@ TEST_F(OutputDirTest, TheDebrisOfKilledIdentifyAndExciteRunsIsRemoved) {
       {"identify",
        {"identified.json", "identified.yaml", "report.md", "fit.csv", "estimates.csv",
         "validation.csv", "figures"}},
-      {"excite", {"excitation.yaml", "report.md", "motion.csv", "figures"}}};
+      {"excite", {"excitation.yaml", "excitation.json", "report.md", "motion.csv", "figures"}}};
   for (const auto& [command, files] : commands) {
     const fs::path debris = fs::path("out") / command / staging_folder_name("", test::dead_pid());
     fs::create_directories(debris / "figures");
