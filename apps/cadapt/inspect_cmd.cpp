@@ -112,7 +112,8 @@ int cmd_config(const ConfigArgs& args) {
     }
     return kExitOk;
   }
-  fmt::print("{}", to_yaml(load_config(args.config_path, args.sets)));
+  const Config c = load_config(args.config_path, args.sets);
+  fmt::print("{}", to_yaml(c, derivations(c)));
   return kExitOk;
 }
 

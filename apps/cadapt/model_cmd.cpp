@@ -7,7 +7,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
+#include "cadapt/config/factory.hpp"
 #include "cadapt/io/checked_write.hpp"
 #include "cadapt/model/base_parameters.hpp"
 #include "cadapt/model/urdf.hpp"
@@ -127,6 +129,30 @@ std::string state_json(const ChainModel& model, const BaseParameters& base, cons
 
 std::string limit_text(bool has, double value) { return has ? fmt::format("{:g}", value) : "-"; }
 
+// The defaults `robot.model: urdf` derives for this arm, each key's rule and numbers (what
+// `cadapt config` writes above the key), with every other key at its default.
+std::string derived_text(const UrdfModelOptions& o) {
+  Config c;
+  c.robot.model = Config::Robot::Model::kUrdf;
+  c.robot.urdf = std::filesystem::absolute(o.urdf).string();
+  c.robot.base_link = o.base_link;
+  c.robot.tip_link = o.tip_link;
+  c.robot.inertia_check = o.inertia_check == "strict" ? Config::Robot::InertiaCheck::kStrict
+                                                      : Config::Robot::InertiaCheck::kRepair;
+  std::string s = fmt::format(
+      "\nderived defaults (robot.model: urdf with only this file; {:g} s at {:g} Hz; the rule "
+      "and its numbers, as cadapt config writes them):\n",
+      c.simulation.duration, 1.0 / c.simulation.sample_time);
+  try {
+    for (const auto& [key, note] : make_robot(c).derivations) {
+      s += fmt::format("  {}: {}\n", key, note);
+    }
+  } catch (const std::exception& e) {
+    s += fmt::format("  none: {}\n", e.what());
+  }
+  return s;
+}
+
 std::string summary_text(const UrdfModelOptions& o, const ChainModel& model,
                          const BaseParameters& base) {
   const ChainSpec& spec = model.spec();
@@ -172,6 +198,7 @@ std::string summary_text(const UrdfModelOptions& o, const ChainModel& model,
     s += fmt::format("{:>3}  {:>13.6g}  {}\n", k + 1, beta[k],
                      base.names[static_cast<std::size_t>(k)]);
   }
+  s += derived_text(o);
   return s;
 }
 

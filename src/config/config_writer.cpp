@@ -54,6 +54,7 @@ struct Writer {
   std::ostringstream out;
   std::vector<std::string> open;  // currently open section path segments
   std::set<std::string> done;     // sections already closed
+  const std::map<std::string, std::string>* notes = nullptr;  // "# derived:" lines, by path
 
   static std::string num(double v) { return fmt::format("{}", v); }
   static std::string vec(const Vec& v) {
@@ -97,6 +98,11 @@ struct Writer {
         throw std::logic_error("config writer: section reopened: " + section);
       out << std::string(2 * i, ' ') << segs[i] << ":\n";
       open.push_back(segs[i]);
+    }
+    if (notes) {
+      if (const auto it = notes->find(path); it != notes->end()) {
+        out << std::string(2 * (segs.size() - 1), ' ') << "# derived: " << it->second << "\n";
+      }
     }
     out << std::string(2 * (segs.size() - 1), ' ') << segs.back() << ": " << value;
     out << "  # " << doc;
@@ -148,9 +154,12 @@ std::vector<ConfigKey> config_keys() {
   return lister.keys;
 }
 
-std::string to_yaml(const Config& config) {
+std::string to_yaml(const Config& config) { return to_yaml(config, {}); }
+
+std::string to_yaml(const Config& config, const std::map<std::string, std::string>& notes) {
   Config c = config;
   Writer w;
+  w.notes = &notes;
   w.out << "# cadapt configuration (every key; see docs/configuration.md)\n";
   detail::visit(c, w);
   return w.out.str();

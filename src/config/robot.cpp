@@ -229,7 +229,7 @@ Robot make_robot(const Config& config) {
       r.truth = arm;
       r.mjcf = mjcf_chain(arm->chain());
       for (int i = 0; i < arm->num_joints(); ++i) r.limits.push_back(arm->chain().joint(i).limits);
-      r.defaults = detail::urdf_defaults(*arm, config);
+      r.defaults = detail::urdf_defaults(*arm, config, &r.derivations);
       r.warnings = arm->chain().spec().warnings;
       break;
     }
@@ -276,6 +276,24 @@ void resolve(Config& config, const Robot& robot) {
       *k.mat = *d.mat;
     }
   }
+}
+
+std::map<std::string, std::string> derivations(const Config& config) {
+  const Robot robot = make_robot(config);
+  Config c = config;
+  resolve(c, robot);
+  const auto keys = detail::sized_keys(c);
+  const auto defaults = detail::sized_keys(robot.defaults);
+  std::map<std::string, std::string> out;
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const auto it = robot.derivations.find(keys[i].path);
+    if (it == robot.derivations.end()) continue;
+    const auto& k = keys[i];
+    const auto& d = defaults[i];
+    const bool same = k.vec ? *k.vec == *d.vec : *k.mat == *d.mat;
+    if (same) out.insert(*it);
+  }
+  return out;
 }
 
 Config resolved(Config config) {

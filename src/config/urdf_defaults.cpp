@@ -3,6 +3,9 @@
 
 #include "config/urdf_defaults.hpp"
 
+#include <fmt/format.h>
+
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -17,6 +20,9 @@ namespace {
 using std::numbers::pi;
 
 constexpr double kMargin = 0.8;  // the defaults use 80 % of every URDF limit
+// The trajectory's peak speed: at most 60 % of each velocity limit (80 % stopped 21 of 200
+// random arms on the velocity limit, 60 % 12, 50 % 13; docs/arms.md).
+constexpr double kSpeedShare = 0.6;
 // ω_D: K_D = ω_D M(home), ω_D = 0.2 / T_s [1/s] (200/s at 1 kHz; on the Panda 400/s tracks
 // better still, 800/s diverges) -- raised, up to 0.4 / T_s, where the start-up needs it: with
 // θ̂(0) = 0 the arm first falls under gravity until the damping holds it, at about
@@ -27,9 +33,21 @@ double damping_rate(double sample_time, const Mat& m_home, const Vec& g_home, co
   const double needed = 2.0 * (fall.array() / velocity.array()).maxCoeff();
   return std::clamp(needed, 0.2 / sample_time, 0.4 / sample_time);
 }
+// Λ = kLambdaShare · 0.2 / T_s (20/s at 1 kHz): the position loop's corner a tenth of the
+// damping's, so that a disturbance d leaves e ≈ d / (ω_D Λ M) (docs/theory.md §10.9).
+constexpr double kLambdaShare = 0.1;
+// The fastest mode K_D may give along the trajectory, 0.8 / T_s (a cap of 0.4 / T_s, the
+// Panda's rate at home, scaled K_D down so far that the start-up fall of 6 more random arms
+// passed their velocity limits; docs/theory.md §10.9).
+constexpr double kRateCap = 0.8;
+// The safety damping's largest T_s eig(D^½ M(q)⁻¹ D^½) over the poses: half the validator's 1.
+constexpr double kDampingStep = 0.5;
+constexpr double kHomeLoad = 0.8;       // = kMargin: the trajectory needs at most 80 % of an effort
+constexpr double kFallMargin = 1.5;     // safety.velocity_max ≥ 1.5 × the start-up fall
 constexpr double kCoulombShare = 0.03;  // friction truth: F_C = 3 % of the effort limit
 constexpr double kViscousShare = 0.01;  // F_v = 1 % of it per rad/s [s/rad]
 constexpr int kSamples = 2000;          // trajectory samples for the effort check and Γ1
+constexpr int kPathSamples = 200;       // trajectory samples for K_D's modes and the damping
 
 // What the defaults need of one joint.
 struct JointInfo {
@@ -41,7 +59,13 @@ struct JointInfo {
   bool rotational = true;  // revolute or continuous
 };
 
-std::vector<JointInfo> joint_info(const ChainArm& arm) {
+// What moving home did: gravity's largest share of an effort limit at the middle of the ranges
+// and at the home chosen.
+struct HomeLoad {
+  double middle = 0.0, chosen = 0.0;
+};
+
+std::vector<JointInfo> joint_info(const ChainArm& arm, std::vector<Vec>& poses, HomeLoad& load) {
   const ChainModel& chain = arm.chain();
   const int n = chain.num_joints();
   std::vector<JointInfo> out(static_cast<std::size_t>(n));
@@ -80,15 +104,43 @@ std::vector<JointInfo> joint_info(const ChainArm& arm) {
       q[i] = o.lower + (o.upper - o.lower) * uniform();
     }
     gmax = gmax.cwiseMax(gravity(arm, q).cwiseAbs());
+    poses.push_back(q);
   }
   for (int i = 0; i < n; ++i) {
     auto& o = out[static_cast<std::size_t>(i)];
     if (o.effort <= 0.0) o.effort = std::max(1.0, 2.0 * gmax[i] + 10.0 * M(i, i));
   }
+  // Home where gravity leaves the effort limits room: the middle of the ranges, unless holding
+  // the arm there takes more than kHomeLoad of some joint's effort; then, of 64 seeded poses
+  // within the middle half of the ranges (a quarter of each range stays on either side for the
+  // trajectory), the one whose largest |g_i| / effort_i is the least.
+  Vec effort(n);
+  for (int i = 0; i < n; ++i) effort[i] = out[static_cast<std::size_t>(i)].effort;
+  const auto share = [&](const Vec& q) {
+    return (gravity(arm, q).cwiseAbs().array() / effort.array()).maxCoeff();
+  };
+  load.middle = load.chosen = share(home);
+  if (load.middle > kHomeLoad) {
+    Vec best = home;
+    for (int k = 0; k < 64; ++k) {
+      Vec q(n);
+      for (int i = 0; i < n; ++i) {
+        const auto& o = out[static_cast<std::size_t>(i)];
+        q[i] = o.home + 0.5 * (o.upper - o.lower) * (uniform() - 0.5);
+      }
+      const double l = share(q);
+      if (l < load.chosen) {
+        load.chosen = l;
+        best = q;
+      }
+    }
+    for (int i = 0; i < n; ++i) out[static_cast<std::size_t>(i)].home = best[i];
+  }
   return out;
 }
 
-// The multisine within kMargin of the position and speed limits (b = q0 = home): amplitudes c_i
+// The multisine within kMargin of the position range and kSpeedShare of the speed limits
+// (b = q0 = home): amplitudes c_i
 // from the range and the speed, base frequencies 1.5 · 1.5^(−i/(n−1)) rad/s (distinct, their
 // ratios below 5/3 so that no harmonic ω, 3ω, 5ω of one joint meets another's).
 SmoothMultisineParameters default_trajectory(const std::vector<JointInfo>& info, bool sine) {
@@ -108,7 +160,8 @@ SmoothMultisineParameters default_trajectory(const std::vector<JointInfo>& info,
   for (Eigen::Index i = 0; i < n; ++i) {
     const auto& o = info[static_cast<std::size_t>(i)];
     const double room = std::min(o.upper - o.home, o.home - o.lower);
-    t.c[i] = kMargin * std::min(room / (unit.q_max[i] - t.b[i]), o.velocity / unit.dq_max[i]);
+    t.c[i] = std::min(kMargin * room / (unit.q_max[i] - t.b[i]),
+                      kSpeedShare * o.velocity / unit.dq_max[i]);
   }
   return t;
 }
@@ -180,15 +233,15 @@ bool is_panda(const ChainModel& chain) {
 // coaxial there); the integral actions of the estimators (Γ1 Yᵀ s, Γ2 Y_Cᵀ s, Γ3 Y_vᵀ s) stay below
 // ω_D²/16 per unit of inertia, a quarter of the critical value.
 void gain_defaults(Config& d, const Vec& effort, const Mat& m_home, const Vec& energy,
-                   double damping) {
+                   double damping, double kd_scale) {
   auto& g = d.controller.gains;
   const auto n = effort.size();
   // The adaptation keeps the base rate 0.2 / T_s when the damping is raised for the start-up
   // (raising both stopped 10 of 200 random arms that had completed, docs/arms.md).
   const double rate = 0.2 / d.simulation.sample_time;
   const double integral = rate * rate / 16.0;  // [1/s²]
-  g.Lambda = Vec::Constant(n, 3.0).asDiagonal();
-  g.K_D = damping * m_home;
+  g.Lambda = Vec::Constant(n, kLambdaShare * rate).asDiagonal();
+  g.K_D = (kd_scale * damping) * m_home;
   // Γ1 = 1 / (T_a E_k), E_k the mean over the trajectory of Σ_i Y_ik² / M_ii(home) (floored at
   // 10⁻⁶ of the largest), T_a = r / (n ω_D²/16): the mean of Σ_k Γ_kk Y_ik² / M_ii over the joints
   // is then ω_D²/16.
@@ -209,8 +262,15 @@ void gain_defaults(Config& d, const Vec& effort, const Mat& m_home, const Vec& e
   g.Lambda_ct = Vec::Constant(n, 20.0).asDiagonal();
 }
 
-void safety_defaults(Config& d, const std::vector<JointInfo>& info, const Mat& m_home,
-                     double sample_time, double rate) {
+// The start-up (θ̂(0) = 0, no gravity model yet): the arm falls under g(q_home) until the damping
+// holds it, at about |(M⁻¹ g)_i| / ω_D [rad/s], and settles e_i ≈ that / Λ_i away from q_d.
+struct StartUp {
+  Vec fall;   // peak speed [rad/s]
+  Vec error;  // peak tracking error [rad]
+};
+
+void safety_defaults(Config& d, const std::vector<JointInfo>& info, const StartUp& start,
+                     double sample_time) {
   const auto n = static_cast<Eigen::Index>(info.size());
   auto& sf = d.safety;
   sf.position_min = sf.position_max = sf.velocity_max = Vec(n);
@@ -219,29 +279,175 @@ void safety_defaults(Config& d, const std::vector<JointInfo>& info, const Mat& m
     const auto& o = info[static_cast<std::size_t>(i)];
     sf.position_min[i] = o.lower;
     sf.position_max[i] = o.upper;
-    sf.velocity_max[i] = o.velocity;
-    sf.max_tracking_error[i] = std::min(0.5, 0.25 * (o.upper - o.lower));
+    // The URDF's limit, or 1.5 times the start-up fall where the damping cannot hold that
+    // within the limit (ω_D at its cap): the supervisor must not trip on the transient that
+    // the default controller itself causes before it has learnt gravity.
+    sf.velocity_max[i] = std::max(o.velocity, kFallMargin * start.fall[i]);
+    // min(0.5, a quarter of the range), but at least twice the start-up error (and at most
+    // the range): a limit the start-up transient crosses would stop every run.
+    sf.max_tracking_error[i] =
+        std::min(o.upper - o.lower,
+                 std::max(std::min(0.5, 0.25 * (o.upper - o.lower)), 2.0 * start.error[i]));
   }
   sf.max_position_step = 5.0 * sample_time * sf.velocity_max;  // the twin: 5 · 10 rad/s · 1 ms
-  // The damping action −D q̇ (diagonal): D_ii = 0.2 ω_D / (M⁻¹)_ii, the inertia joint i moves
-  // when the others are free, so that the eigenvalues of M⁻¹D stay below 0.2 ω_D n (their sum)
-  // however the joints are coupled (the twin's D is K_D / 5).
-  sf.damping = 0.2 * rate * m_home.inverse().diagonal().cwiseInverse();
+}
+
+// The damping action −D q̇ (diagonal): D_ii = 0.2 ω_D / (M⁻¹)_ii(q_home), the inertia joint i
+// moves when the others are free (the twin's D is K_D / 5), then scaled down until
+// T_s eig(D^½ M(q)⁻¹ D^½) ≤ kDampingStep at every pose of `poses`: the held action must decay
+// every mode within a period wherever the supervisor lets the arm be (config validation checks
+// the same at its own poses, at most 1). Returns the scale.
+double damping_defaults(Config& d, const ChainArm& arm, const Mat& m_home,
+                        const std::vector<Vec>& poses, double sample_time, double rate) {
+  const Vec D = 0.2 * rate * m_home.inverse().diagonal().cwiseInverse();
+  const Vec root = D.cwiseSqrt();
+  double top = 0.0;
+  for (const Vec& q : poses) {
+    const Eigen::LLT<Mat> llt(mass_matrix(arm, q));
+    if (llt.info() != Eigen::Success) continue;
+    const Mat Minv = llt.solve(Mat::Identity(q.size(), q.size()));
+    const Mat S = sample_time * root.asDiagonal() * Minv * root.asDiagonal();
+    top = std::max(
+        top,
+        Eigen::SelfAdjointEigenSolver<Mat>(S, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff());
+  }
+  const double scale = top > kDampingStep ? kDampingStep / top : 1.0;
+  d.safety.damping = scale * D;
+  return scale;
+}
+
+// The largest rate of K_D = ω M(q_home) at the poses, max eig(M(q)⁻¹ K_D) / ω: 1 at home.
+double spread_along(const ChainArm& arm, const Mat& m_home, const std::vector<Vec>& poses) {
+  double top = 1.0;
+  for (const Vec& q : poses) {
+    const Eigen::GeneralizedSelfAdjointEigenSolver<Mat> es(m_home, mass_matrix(arm, q),
+                                                           Eigen::EigenvaluesOnly);
+    top = std::max(top, es.eigenvalues().maxCoeff());
+  }
+  return top;
+}
+
+// A few numbers of a vector, for the notes.
+std::string list(const Vec& v) {
+  std::string s = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) s += fmt::format("{}{:.3g}", i ? ", " : "", v[i]);
+  return s + "]";
+}
+
+// What the rules came to, for the notes.
+struct Derived {
+  double rate;      // ω_D [1/s]
+  double kd_scale;  // K_D's scale for its fastest mode along the trajectory
+  double spread;    // max eig(M(q)⁻¹ M(q_home)) along the trajectory
+  double d_scale;   // safety.damping's scale for the poses
+  int shrunk;       // times the amplitudes were scaled by 0.8 for the effort limits
+  double Ts;
+  HomeLoad load;
+};
+
+// Robot::derivations: per derived key, the rule (docs/theory.md §10.9) and its numbers.
+void explain(std::map<std::string, std::string>& why, const Config& d,
+             const std::vector<JointInfo>& info, const StartUp& start, const Derived& r) {
+  const double base = 0.2 / r.Ts;
+  const auto n = static_cast<Eigen::Index>(info.size());
+  std::string raised;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto& o = info[static_cast<std::size_t>(i)];
+    if (d.safety.velocity_max[i] > o.velocity) {
+      raised += fmt::format("{}{} (fall {:.3g} rad/s, limit {:.3g})", raised.empty() ? "" : ", ",
+                            i + 1, start.fall[i], o.velocity);
+    }
+  }
+  why["controller.gains.K_D"] = fmt::format(
+      "omega_D M(q_home), omega_D = {:.4g}/s: 0.2/T_s = {:.4g}/s, raised (up to 0.4/T_s) until "
+      "the start-up fall |M^-1 g(q_home)|/omega_D is within half of every velocity limit{}; its "
+      "fastest mode along the trajectory, max eig(M(q)^-1 K_D), is {:.4g}/s{}",
+      r.kd_scale * r.rate, base, r.rate > base ? fmt::format(" (needs {:.4g}/s)", r.rate) : "",
+      r.spread * r.kd_scale * r.rate,
+      r.kd_scale < 1.0 ? fmt::format(" (K_D scaled by {:.3g} to keep it at 0.8/T_s)", r.kd_scale)
+                       : " (at most 0.8/T_s)");
+  why["controller.gains.Lambda"] = fmt::format(
+      "{:.4g}/s on every joint: a tenth of 0.2/T_s, the position loop's corner (tail error ~ "
+      "disturbance / (omega_D Lambda M))",
+      d.controller.gains.Lambda(0, 0));
+  why["controller.gains.Gamma1"] =
+      "1/(T_a E_k), E_k = the trajectory's mean of sum_i Y_ik^2/M_ii(q_home), T_a = 16 r/(n "
+      "(0.2/T_s)^2): every base parameter adapts at a quarter of the critical integral action";
+  why["controller.gains.Gamma2"] = "min(0.25 effort, (0.2/T_s)^2 M_ii(q_home)/16) per joint";
+  why["controller.gains.Gamma3"] = "min(0.2 effort, (0.2/T_s)^2 M_ii(q_home)/16) per joint";
+  why["controller.gains.kappa"] = fmt::format(
+      "k/M_ii(q_home), k = 0.8/(T_s (0.2/T_s)^2) = {:.4g}: the prediction-error rate 0.05/T_s",
+      0.8 / (r.Ts * base * base));
+  why["controller.gains.Kp"] = "400 M(q_home) (pd_gravity: 20/s at home)";
+  why["controller.gains.Kv"] = "K_D";
+  why["controller.gains.Lambda_ct"] = "20 on every joint (the twin's)";
+  const std::string home =
+      r.load.chosen < r.load.middle
+          ? fmt::format(
+                "q_home: holding the arm at the middle of the URDF ranges takes {:.3g} of an "
+                "effort limit (> 0.8): of 64 poses within the middle half of the ranges, the "
+                "one that takes the least, {:.3g}",
+                r.load.middle, r.load.chosen)
+          : fmt::format(
+                "q_home: the middle of each joint's URDF range (0 without one); holding the arm "
+                "there takes {:.3g} of an effort limit at most",
+                r.load.middle);
+  why["plant.initial_q"] = home;
+  why["trajectory.b"] = home;
+  const std::string amp = fmt::format(
+      "the largest amplitude within 80 % of the range and 60 % of the velocity limit{}",
+      r.shrunk ? fmt::format(", then x 0.8^{} for the torque to stay within 80 % of the efforts",
+                             r.shrunk)
+               : " (the torque it needs is within 80 % of the efforts)");
+  why["trajectory.c"] = why["trajectory.c3"] = why["trajectory.c5"] = amp;
+  why["trajectory.omega"] = "1.5 * 1.5^(-(i-1)/(n-1)) rad/s: distinct, ratios below 5/3";
+  why["trajectory.d"] = "0.3 (the twin's smooth start)";
+  why["robot.torque_limits"] = "the URDF's efforts (without one: 2 max|g| + 10 M_ii, >= 1 N m)";
+  why["safety.position_min"] = why["safety.position_max"] =
+      "the URDF's limits (continuous: +-2 pi around 0)";
+  why["safety.velocity_max"] =
+      raised.empty() ? std::string("the URDF's velocity limits")
+                     : "the URDF's velocity limits, raised to 1.5 x the start-up fall on joint " +
+                           raised + ": omega_D at its cap cannot hold that fall within the limit";
+  why["safety.max_tracking_error"] = fmt::format(
+      "min(0.5, range/4), at least twice the start-up error |M^-1 g|/(omega_D Lambda) = {} rad",
+      list(start.error));
+  why["safety.max_position_step"] = "5 T_s velocity_max";
+  why["safety.damping"] = fmt::format(
+      "0.2 omega_D/(M^-1)_ii(q_home){}: T_s eig(D^1/2 M(q)^-1 D^1/2) <= 0.5 at 64 poses and "
+      "along the trajectory",
+      r.d_scale < 1.0 ? fmt::format(" x {:.3g}", r.d_scale) : "");
+  const std::string box = "+-max(1e3, 10 |beta_k|): base parameters have either sign";
+  why["controller.projection.theta_min"] = why["controller.projection.theta_max"] = box;
+  why["safety.theta_min"] = why["safety.theta_max"] = box;
+  why["plant.friction.coulomb_pos"] = "1.08 x 3 % of the effort (the twin's F_C+/F_C-)";
+  why["plant.friction.coulomb_neg"] = "0.92 x 3 % of the effort";
+  why["plant.friction.viscous"] = "1 % of the effort per rad/s";
+  why["plant.friction.static_level"] = "1.4 F_C";
+  why["plant.friction.lugre_sigma0"] = "F_S / 1 mrad";
+  why["plant.friction.lugre_sigma1"] = "sqrt(sigma0 M_ii(q_home)): bristle damping ratio 0.5";
+  why["sensors.encoder_counts"] = why["hardware.comedi.counts_per_rev"] = "2^20 per revolution";
+  why["hardware.comedi.volts_per_nm"] = "10 V at the effort limit";
 }
 
 }  // namespace
 
-Config urdf_defaults(const ChainArm& arm, const Config& config) {
+Config urdf_defaults(const ChainArm& arm, const Config& config,
+                     std::map<std::string, std::string>* why) {
   const int n = arm.num_joints();
   const int p = arm.num_parameters();
+  const double Ts = config.simulation.sample_time;
   Config d;
-  d.simulation.sample_time = config.simulation.sample_time;  // read by gain_defaults
+  d.simulation.sample_time = Ts;  // read by gain_defaults
   size_only_defaults(d, n, p);
-  const std::vector<JointInfo> info = joint_info(arm);
-  Vec effort(n), home(n);
+  std::vector<Vec> poses;  // seeded poses within the limits (the workspace)
+  HomeLoad load;
+  const std::vector<JointInfo> info = joint_info(arm, poses, load);
+  Vec effort(n), home(n), velocity(n);
   for (int i = 0; i < n; ++i) {
     effort[i] = info[static_cast<std::size_t>(i)].effort;
     home[i] = info[static_cast<std::size_t>(i)].home;
+    velocity[i] = info[static_cast<std::size_t>(i)].velocity;
   }
   const Mat M_home = mass_matrix(arm, home);
   const Vec m_home = M_home.diagonal();
@@ -262,7 +468,8 @@ Config urdf_defaults(const ChainArm& arm, const Config& config) {
       default_trajectory(info, config.trajectory.type == Config::Trajectory::Type::kSine);
   const Vec fc = kCoulombShare * effort, fv = kViscousShare * effort;
   Along a = along(arm, traj, config.simulation.duration, fc, fv, m_home);
-  for (int k = 0; k < 10 && (a.tau_max.array() > kMargin * effort.array()).any(); ++k) {
+  int shrunk = 0;
+  for (; shrunk < 10 && (a.tau_max.array() > kMargin * effort.array()).any(); ++shrunk) {
     traj.c *= 0.8;
     a = along(arm, traj, config.simulation.duration, fc, fv, m_home);
   }
@@ -276,12 +483,29 @@ Config urdf_defaults(const ChainArm& arm, const Config& config) {
   // The gains along the trajectory that will run (the keys the configuration sets included).
   take_set_keys(config, traj);
   a = along(arm, traj, config.simulation.duration, fc, fv, m_home);
-  Vec velocity(n);
-  for (int i = 0; i < n; ++i) velocity[i] = info[static_cast<std::size_t>(i)].velocity;
-  const double rate =
-      damping_rate(config.simulation.sample_time, M_home, gravity(arm, home), velocity);
-  gain_defaults(d, effort, M_home, a.column_energy, rate);
-  safety_defaults(d, info, M_home, config.simulation.sample_time, rate);
+  const Vec g_home = gravity(arm, home);
+  const double rate = damping_rate(Ts, M_home, g_home, velocity);
+  // K_D's modes along the trajectory: at most kRateCap / T_s where M(q) is lighter than at home.
+  std::vector<Vec> path;
+  {
+    const SmoothMultisineTrajectory trajectory(traj);
+    TrajectoryPoint pt(n);
+    const double span = std::min(config.simulation.duration, 60.0);
+    for (int k = 0; k < kPathSamples; ++k) {
+      trajectory.evaluate(span * (k + 0.5) / kPathSamples, pt);
+      path.push_back(pt.q);
+    }
+  }
+  const double spread = spread_along(arm, M_home, path);
+  const double kd_scale = std::min(1.0, kRateCap / (Ts * rate * spread));
+  gain_defaults(d, effort, M_home, a.column_energy, rate, kd_scale);
+  StartUp start;
+  start.fall = M_home.ldlt().solve(g_home).cwiseAbs() / (kd_scale * rate);
+  start.error = start.fall / (kLambdaShare * 0.2 / Ts);
+  safety_defaults(d, info, start, Ts);
+  poses.push_back(home);
+  poses.insert(poses.end(), path.begin(), path.end());
+  const double d_scale = damping_defaults(d, arm, M_home, poses, Ts, rate);
 
   // Base parameters have either sign: boxes symmetric about 0, wide enough for the truth.
   const Vec beta = arm.parameters().cwiseAbs();
@@ -293,6 +517,7 @@ Config urdf_defaults(const ChainArm& arm, const Config& config) {
   auto& cm = d.hardware.comedi;
   cm.volts_per_nm = 10.0 * effort.cwiseInverse();  // ±10 V at the effort limit
   cm.counts_per_rev = d.sensors.encoder_counts;
+  if (why) explain(*why, d, info, start, {rate, kd_scale, spread, d_scale, shrunk, Ts, load});
   return d;
 }
 

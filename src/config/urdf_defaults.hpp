@@ -3,6 +3,9 @@
 // from a URDF arm (urdf_defaults.cpp; docs/theory.md §10.9, docs/configuration.md "Derived from
 // the robot").
 
+#include <map>
+#include <string>
+
 #include "cadapt/config/config.hpp"
 #include "cadapt/model/chain_arm.hpp"
 
@@ -26,6 +29,8 @@ Vec nominal_estimate(const Vec& truth, double error, int seed);
 /// simulation.sample_time and duration, trajectory.type, the trajectory keys it sets (the gains
 /// are scaled along the trajectory that will run), plant.initial_q if set, and the
 /// controller.initial.* choice of the initial estimate.
-Config urdf_defaults(const ChainArm& arm, const Config& config);
+/// `why` (if given) receives, per derived key path, the rule and its numbers (Robot::derivations).
+Config urdf_defaults(const ChainArm& arm, const Config& config,
+                     std::map<std::string, std::string>* why = nullptr);
 
 }  // namespace cadapt::detail

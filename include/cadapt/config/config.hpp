@@ -6,6 +6,7 @@
 /// and the key list in the docs cannot drift apart.
 
 #include <cstddef>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -477,5 +478,10 @@ void validate(const Config& config);
 /// reads back as empty); parse_config(to_yaml(c)) reproduces resolved(c) exactly (numbers are
 /// written in shortest round-trip form).
 std::string to_yaml(const Config& config);
+
+/// As to_yaml, each key of `notes` (a dotted key path) preceded by a comment line
+/// `# derived: <note>` (`cadapt config` passes derivations(config): why a derived default is what
+/// it is). Comments only: the YAML reads back the same.
+std::string to_yaml(const Config& config, const std::map<std::string, std::string>& notes);
 
 }  // namespace cadapt

@@ -3,6 +3,7 @@
 /// Building a run from a configuration: the robot, the controller, the supervisor's limits, every
 /// object of the closed loop, and the loop itself.
 
+#include <map>
 #include <memory>
 #include <string>
 
@@ -29,6 +30,9 @@ struct Robot {
   /// What loading the arm changed, one message each (urdf: the inertias repaired under
   /// robot.inertia_check: repair, naming the link and the change).
   std::vector<std::string> warnings;
+  /// Why each derived default is what it is: key path (e.g. "controller.gains.K_D") → the rule
+  /// and its numbers, one line (urdf: docs/theory.md §10.9; two_link: none, the paper's values).
+  std::map<std::string, std::string> derivations;
 };
 
 /// Builds the arm of `config.robot` (robot.* checked first: throws ConfigError naming the key)
@@ -43,6 +47,11 @@ std::vector<std::string> robot_warnings(const Config& config);
 /// value; keys already set are kept (their sizes are validate's to check). Throws
 /// std::logic_error if `robot.defaults` lacks a key or sizes it wrongly (a bug of the factory).
 void resolve(Config& config, const Robot& robot);
+
+/// Robot::derivations for the keys of `config` that hold their robot's derived value (a key the
+/// configuration sets to another value is left out): what `cadapt config` writes as a comment
+/// above each such key. Empty for the twin.
+std::map<std::string, std::string> derivations(const Config& config);
 
 // The functions below read a configuration's per-joint keys; given a raw Config (keys left
 // empty), they resolve a copy first.
