@@ -35,7 +35,8 @@ Config urdf_config(const std::string& file, std::vector<std::string> more = {}) 
 
 using test::expect_config_error;
 
-// The defaults keep to the URDF's limits with the 80 % margin they state, and follow their rules.
+// The defaults keep to the URDF's limits with the margins they state (80 % of the range, 60 % of
+// the speed), and follow their rules.
 void check_defaults(const std::string& file) {
   SCOPED_TRACE(file);
   const Config c = urdf_config(file);
@@ -63,7 +64,7 @@ void check_defaults(const std::string& file) {
     EXPECT_DOUBLE_EQ(c.trajectory.b[i], mid);
     EXPECT_LE(b.q_max[i] - mid, 0.8 * half * (1 + 1e-12)) << "joint " << i + 1;
     EXPECT_LE(mid - b.q_min[i], 0.8 * half * (1 + 1e-12)) << "joint " << i + 1;
-    EXPECT_LE(b.dq_max[i], 0.8 * l.velocity * (1 + 1e-12)) << "joint " << i + 1;
+    EXPECT_LE(b.dq_max[i], 0.6 * l.velocity * (1 + 1e-12)) << "joint " << i + 1;
     EXPECT_GT(c.trajectory.c[i], 0.0);
     for (int j = 0; j < i; ++j) {  // distinct frequencies, no harmonic of one on another's
       const double ratio = c.trajectory.omega[j] / c.trajectory.omega[i];
@@ -71,9 +72,11 @@ void check_defaults(const std::string& file) {
       EXPECT_LT(ratio, 5.0 / 3.0);
     }
   }
-  // K_D = (0.2 / T_s) M(home); the gains symmetric positive definite (validation checks it).
+  // K_D = (0.2 / T_s) M(home) (neither arm needs the start-up raise nor the scale along the
+  // trajectory); Λ = (0.02 / T_s) I; the gains symmetric positive definite (validation checks).
   const Mat M = mass_matrix(arm, c.plant.initial_q);
   EXPECT_LE((c.controller.gains.K_D - 200.0 * M).cwiseAbs().maxCoeff(), 1e-9 * M.norm());
+  EXPECT_LE((c.controller.gains.Lambda - 20.0 * Mat::Identity(n, n)).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_DOUBLE_EQ(c.hardware.comedi.volts_per_nm[0] * c.robot.torque_limits[0], 10.0);
   EXPECT_EQ(c.sensors.encoder_counts[0], 1048576.0);
 }
@@ -247,6 +250,31 @@ TEST(UrdfConfig, NominalInitialEstimate) {
 }
 
 // The written configuration reads back as itself (every derived key given).
+// Every derived key says why it is what it is (Robot::derivations): cadapt config writes the
+// note above the key as a comment, which changes nothing the YAML reads back; a key the
+// configuration sets has no note, and the twin (the paper's values) has none.
+TEST(UrdfConfig, DerivedKeysCarryTheirRuleAndNumbers) {
+  const Config c = urdf_config(kUr5, {"controller.gains.Lambda=[5, 5, 5, 5, 5, 5]"});
+  const auto notes = derivations(c);
+  for (const char* key : {"controller.gains.K_D", "controller.gains.Gamma1", "trajectory.c",
+                          "plant.initial_q", "safety.velocity_max", "safety.max_tracking_error",
+                          "safety.damping", "robot.torque_limits"}) {
+    EXPECT_EQ(notes.count(key), 1u) << key;
+  }
+  EXPECT_EQ(notes.count("controller.gains.Lambda"), 0u);  // set, not derived
+  EXPECT_NE(notes.at("controller.gains.K_D").find("omega_D = 200/s"), std::string::npos)
+      << notes.at("controller.gains.K_D");
+  const std::string yaml = to_yaml(c, notes);
+  std::size_t comments = 0;
+  for (std::size_t at = 0; (at = yaml.find("# derived: ", at)) != std::string::npos; ++at) {
+    ++comments;
+  }
+  EXPECT_EQ(comments, notes.size());
+  EXPECT_EQ(to_yaml(parse_config(yaml)), to_yaml(c));
+  EXPECT_TRUE(derivations(parse_config("")).empty());
+  EXPECT_EQ(to_yaml(parse_config(""), derivations(parse_config(""))), to_yaml(parse_config("")));
+}
+
 TEST(UrdfConfig, WrittenConfigurationReadsBack) {
   const Config c = urdf_config(
       kPanda, {"plant.friction.model=sigmoid", "controller.initial.theta_from=nominal"});

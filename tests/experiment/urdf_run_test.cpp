@@ -92,8 +92,8 @@ void expect_tracks(const Metrics& m, double band) {
   EXPECT_TRUE(std::isfinite(m.V_final));
 }
 
-// The Panda scenario (configs/panda.yaml: sigmoid friction, 60 s): measured tail RMS 0.57–1.56
-// mrad per joint; the band is 3 mrad.
+// The Panda scenario (configs/panda.yaml: sigmoid friction, 60 s): measured tail RMS 0.17–0.49
+// mrad per joint (0.57–1.55 before Λ = 0.02 / T_s, docs/arms.md); the band is 3 mrad.
 TEST(UrdfRun, PandaTracksWithItsDerivedDefaults) {
   const Config c = load_config(std::string(CADAPT_SOURCE_DIR) + "/configs/panda.yaml");
   const Metrics m = simulate(c);
@@ -101,7 +101,8 @@ TEST(UrdfRun, PandaTracksWithItsDerivedDefaults) {
   expect_tracks(m, 3e-3);
 }
 
-// The UR5 scenario, shortened to 30 s (measured tail RMS 0.79–0.97 mrad at 60 s); band 3 mrad.
+// The UR5 scenario, shortened to 30 s (measured tail RMS 0.22–0.29 mrad at 60 s, 0.79–0.97
+// before Λ = 0.02 / T_s); band 3 mrad.
 TEST(UrdfRun, Ur5TracksWithItsDerivedDefaults) {
   const Config c =
       load_config(std::string(CADAPT_SOURCE_DIR) + "/configs/ur5.yaml", {"simulation.duration=30"});
