@@ -406,9 +406,11 @@ void explain(std::map<std::string, std::string>& why, const Config& d,
   why["safety.position_min"] = why["safety.position_max"] =
       "the URDF's limits (continuous: +-2 pi around 0)";
   why["safety.velocity_max"] =
-      raised.empty() ? std::string("the URDF's velocity limits")
-                     : "the URDF's velocity limits, raised to 1.5 x the start-up fall on joint " +
-                           raised + ": omega_D at its cap cannot hold that fall within the limit";
+      raised.empty()
+          ? std::string("the URDF's velocity limits")
+          : "the URDF's velocity limits, raised to 1.5 x the start-up fall on joint " + raised +
+                ": the damping (omega_D at its cap, or K_D scaled down along the trajectory) "
+                "cannot hold that fall within the limit";
   why["safety.max_tracking_error"] = fmt::format(
       "min(0.5, range/4), at least twice the start-up error |M^-1 g|/(omega_D Lambda) = {} rad",
       list(start.error));
