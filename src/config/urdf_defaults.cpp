@@ -179,9 +179,10 @@ void take_set_keys(const Config& config, SmoothMultisineParameters& t) {
   take(config.plant.initial_q, t.start);
 }
 
-// Along `traj` (kSamples points over the first min(duration, 60 s)): the largest |τ_i| of the
-// rigid body plus the friction levels `fc`, `fv`, and the mean over the samples of
-// Σ_i Y_ik² / M_ii(home) for every column k of the regressor Y_SL(q_d, q̇_d, q̇_d, q̈_d).
+// Along `traj` (kSamples points over the first clamp(duration, 20 s, 60 s): a shorter run has the
+// gains of a 20 s one, whose trajectory has left its smooth start): the largest |τ_i| of the rigid
+// body plus the friction levels `fc`, `fv`, and the mean over the samples of Σ_i Y_ik² / M_ii(home)
+// for every column k of the regressor Y_SL(q_d, q̇_d, q̇_d, q̈_d).
 struct Along {
   Vec tau_max;
   Vec column_energy;
@@ -193,7 +194,7 @@ Along along(const ChainArm& arm, const SmoothMultisineParameters& traj, double d
   TrajectoryPoint pt(n);
   const Vec beta = arm.parameters();
   Along a{Vec::Zero(n), Vec::Zero(arm.num_parameters())};
-  const double span = std::min(duration, 60.0);
+  const double span = std::clamp(duration, 20.0, 60.0);  // a short run keeps a 20 s run's gains
   for (int k = 0; k < kSamples; ++k) {
     trajectory.evaluate(span * (k + 0.5) / kSamples, pt);
     const Mat Y = regressor(arm, pt.q, pt.dq, pt.dq, pt.ddq);
@@ -492,7 +493,7 @@ Config urdf_defaults(const ChainArm& arm, const Config& config,
   {
     const SmoothMultisineTrajectory trajectory(traj);
     TrajectoryPoint pt(n);
-    const double span = std::min(config.simulation.duration, 60.0);
+    const double span = std::clamp(config.simulation.duration, 20.0, 60.0);
     for (int k = 0; k < kPathSamples; ++k) {
       trajectory.evaluate(span * (k + 0.5) / kPathSamples, pt);
       path.push_back(pt.q);
