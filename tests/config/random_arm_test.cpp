@@ -72,15 +72,18 @@ TEST(RandomArm, TheDefaultsDeriveFromTheUrdfAlone) {
 
 TEST(RandomArm, TheDampingHoldsTheStartUpFallWithinHalfTheSpeedLimits) {
   // With theta(0) = 0 the arm falls under gravity until K_D s holds it, at |K_D^-1 g(home)|:
-  // K_D = w_D M(home) with w_D from 0.2 / T_s up to 0.4 / T_s as that needs (docs/theory.md
-  // §10.9). Seed 1 stopped on its wrist's speed limit at 9 ms with 200/s (docs/arms.md).
+  // K_D = w_D M(home) with w_D from 0.2 / T_s up to 0.4 / T_s as that needs, scaled down where its
+  // fastest mode along the trajectory would pass 0.8 / T_s (docs/theory.md §10.9). Seed 1 stopped
+  // on its wrist's speed limit at 9 ms with 200/s (docs/arms.md). Where the damping cannot hold
+  // the fall within half the URDF's limit, safety.velocity_max is at least 1.5 times the fall.
   const fs::path file = fs::temp_directory_path() / "cadapt_random_arm_fall_test.urdf";
   int raised = 0;
   for (std::uint64_t seed = 1; seed <= 12; ++seed) {
     SCOPED_TRACE(seed);
+    const tools::RandomArm drawn = tools::random_arm(seed);
     {
       std::ofstream f(file);
-      f << tools::random_arm(seed).urdf;
+      f << drawn.urdf;
     }
     const Config c = parse_config("", {"robot.model=urdf", "robot.urdf=" + file.string()});
     const ChainArm arm(std::make_shared<const ChainModel>(load_urdf_file(file.string())));
@@ -88,12 +91,15 @@ TEST(RandomArm, TheDampingHoldsTheStartUpFallWithinHalfTheSpeedLimits) {
     const Mat M = mass_matrix(arm, home);
     const double rate = c.controller.gains.K_D(0, 0) / M(0, 0);
     EXPECT_LE((c.controller.gains.K_D - rate * M).cwiseAbs().maxCoeff(), 1e-9 * M.norm());
-    EXPECT_GE(rate, 200.0 * (1 - 1e-12));
+    EXPECT_GT(rate, 0.0);
     EXPECT_LE(rate, 400.0 * (1 + 1e-12));
     const Vec fall = c.controller.gains.K_D.ldlt().solve(gravity(arm, home)).cwiseAbs();
-    if (rate < 400.0 * (1 - 1e-12)) {
-      for (int i = 0; i < arm.num_joints(); ++i) {
-        EXPECT_LE(fall[i], 0.5 * c.safety.velocity_max[i] * (1 + 1e-9)) << "joint " << i + 1;
+    for (int i = 0; i < arm.num_joints(); ++i) {
+      const double limit = drawn.velocity[static_cast<std::size_t>(i)];
+      EXPECT_GE(c.safety.velocity_max[i], limit);
+      EXPECT_LE(1.5 * fall[i], c.safety.velocity_max[i] * (1 + 1e-9)) << "joint " << i + 1;
+      if (rate >= 200.0 * (1 - 1e-12) && rate < 400.0 * (1 - 1e-12)) {  // raised, not capped
+        EXPECT_LE(fall[i], 0.5 * limit * (1 + 1e-9)) << "joint " << i + 1;
       }
     }
     raised += rate > 200.0 * (1 + 1e-12);
