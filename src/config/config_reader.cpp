@@ -160,18 +160,23 @@ class DocumentStarts : public YAML::EventHandler {
 
 // The one YAML document of `text` (null if it has none). yaml-cpp's Load reads the first
 // document and drops the others without a word: a second one (after a `---` line) is refused
-// instead, `refuse` called with the line (1-based) it starts on. Throws yaml-cpp's exceptions.
+// instead, `refuse(line, after_marker)` called with the line (1-based) it starts on and whether
+// a `---` starts it (false: text after the end of the first document that yaml-cpp reads as
+// further documents, such as ` [a, b], b]`). The documents are counted with the event parser,
+// at most two: yaml-cpp's LoadAll never ends on such text (it finds one empty document after
+// another without consuming any input). Throws yaml-cpp's exceptions.
 template <class Refuse>
 YAML::Node load_one_document(const std::string& text, Refuse&& refuse) {
-  const std::vector<YAML::Node> documents = YAML::LoadAll(text);
-  if (documents.size() <= 1) return documents.empty() ? YAML::Node() : documents.front();
   std::istringstream in(text);
   YAML::Parser parser(in);
   DocumentStarts starts;
   while (starts.count < 2 && parser.HandleNextDocument(starts)) {
   }
-  refuse(starts.second.line + 1);
-  return {};  // not reached: refuse throws
+  if (starts.count >= 2) {
+    const auto pos = static_cast<std::size_t>(std::max(starts.second.pos, 0));
+    refuse(starts.second.line + 1, text.compare(pos, 3, "---") == 0);
+  }
+  return YAML::Load(text);
 }
 
 // All the configuration input of one reading (every file and every --set value together) is
@@ -428,7 +433,12 @@ void add_override(const std::string& o, const KnownPaths& known, Reader& reader,
   detail::check_text_size(value, "--set " + key);
   YAML::Node v;
   try {
-    v = load_one_document(value, [&](int line) {
+    v = load_one_document(value, [&](int line, bool after_marker) {
+      if (!after_marker) {
+        throw ConfigError(key, fmt::format("--set {}: malformed YAML: text after the end of the "
+                                           "value (line {})",
+                                           key, line));
+      }
       throw ConfigError(key, fmt::format("--set {}: the value has a second YAML document (line "
                                          "{}, after '---'); a value is one YAML document",
                                          key, line));
@@ -502,7 +512,12 @@ Layer parse_layer(const std::string& yaml_text, const std::string& origin,
   detail::check_text_size(yaml_text, origin);
   YAML::Node root;
   try {
-    root = load_one_document(yaml_text, [&](int line) {
+    root = load_one_document(yaml_text, [&](int line, bool after_marker) {
+      if (!after_marker) {
+        throw ConfigError("", fmt::format("{}:{}: malformed YAML: text after the end of the "
+                                          "document",
+                                          origin, line));
+      }
       throw ConfigError("", fmt::format("{}:{}: a second YAML document (after '---'); a "
                                         "configuration file is one document (merge them, or "
                                         "give each as a file of its own)",

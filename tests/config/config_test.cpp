@@ -776,6 +776,11 @@ TEST(configErrors, ASecondYamlDocumentIsRefused) {
                     {"test.yaml:3: a second"});
   expect_set_error("scenario.name=a\n---\nb", "scenario.name",
                    {"--set scenario.name: the value has a second YAML document (line 2"});
+  // Text after the end of the first document that yaml-cpp reads as endless empty documents
+  // (its LoadAll never returned on it: found by the fuzzer) is malformed YAML, not a hang.
+  expect_yaml_error(" [a, b], b]\n", "", {"test.yaml:1: malformed YAML: text after the end"});
+  expect_set_error("scenario.name=[a], b]", "scenario.name",
+                   {"--set scenario.name: malformed YAML: text after the end of the value"});
   // One document, with or without its markers, reads as before.
   EXPECT_EQ(parse_config("---\nscenario:\n  name: a\n...\n").scenario.name, "a");
   EXPECT_EQ(parse_config("scenario:\n  name: a\n...\n# the end\n").scenario.name, "a");
