@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "cadapt/io/checked_write.hpp"
+#include "cadapt/io/json.hpp"
 #include "cadapt/io/metrics_json.hpp"
 #include "cadapt/stop.hpp"
 
@@ -41,18 +42,6 @@ std::string list(const Vec& v) {
   std::string s = "[";
   for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + fmt::format("{}", v[i]);
   return s + "]";
-}
-
-std::string number(double v) { return std::isfinite(v) ? fmt::format("{}", v) : "null"; }
-
-std::string json_list(const Vec& v) {
-  std::string s = "[";
-  for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + number(v[i]);
-  return s + "]";
-}
-
-std::string json_list(const std::vector<double>& v) {
-  return json_list(Eigen::Map<const Vec>(v.data(), static_cast<Eigen::Index>(v.size())));
 }
 
 double max_of(const std::vector<double>& v) {
@@ -318,12 +307,13 @@ std::string excitation_json(const Excitation& x) {
       "  \"torque_peaks_initial\": {},\n  \"torque_peaks\": {},\n  \"ddq_max\": {},\n"
       "  \"damping_fraction\": {},\n  \"min_damping_rate\": {},\n  \"damping_rate_initial\": {},\n"
       "  \"damping_rate\": {},\n",
-      to_string(r.criterion), number(r.condition_initial), number(r.condition_optimized),
-      number(r.logdet_initial), number(r.logdet_optimized), r.evaluations, r.initial_within_limits,
-      x.limits_hold, number(x.torque_fraction), number(r.torque_scale), json_list(l.tau_max),
-      json_list(r.torque_peaks_initial), json_list(r.torque_peaks_optimized), json_list(l.ddq_max),
-      number(x.damping_fraction), number(l.damping.size() > 0 ? l.min_damping_rate : NAN),
-      number(r.damping_rate_initial), number(r.damping_rate_optimized));
+      to_string(r.criterion), json_number(r.condition_initial), json_number(r.condition_optimized),
+      json_number(r.logdet_initial), json_number(r.logdet_optimized), r.evaluations,
+      r.initial_within_limits, x.limits_hold, json_number(x.torque_fraction),
+      json_number(r.torque_scale), json_array(l.tau_max), json_array(r.torque_peaks_initial),
+      json_array(r.torque_peaks_optimized), json_array(l.ddq_max), json_number(x.damping_fraction),
+      json_number(l.damping.size() > 0 ? l.min_damping_rate : NAN),
+      json_number(r.damping_rate_initial), json_number(r.damping_rate_optimized));
   const TrackabilityCheck& c = x.check;
   if (!c.run) return s + "  \"check\": null\n}\n";
   const Metrics& m = c.metrics;
@@ -334,8 +324,9 @@ std::string excitation_json(const Excitation& x) {
                  "    \"status\": \"{}\",\n    \"stop_time\": {},\n    \"rms_error_tail\": {},\n"
                  "    \"saturation_time\": {},\n    \"max_abs_tau\": {},\n    \"metrics\": {}\n"
                  "  }}\n}}\n",
-                 c.trackable, verdict, m.status, number(m.stop_time), json_list(m.rms_error_tail),
-                 json_list(m.saturation_time), json_list(m.max_abs_tau), to_json(m));
+                 c.trackable, verdict, m.status, json_number(m.stop_time),
+                 json_array(m.rms_error_tail), json_array(m.saturation_time),
+                 json_array(m.max_abs_tau), to_json(m));
 }
 
 FiguresResult write_excitation(const fs::path& dir, const Excitation& e, bool figures) {

@@ -4,37 +4,10 @@
 
 #include <cmath>
 
+#include "cadapt/io/json.hpp"
+
 namespace cadapt {
 namespace {
-
-std::string num(double v) { return std::isfinite(v) ? fmt::format("{}", v) : "null"; }
-
-std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      out += fmt::format("\\u{:04x}", static_cast<unsigned>(static_cast<unsigned char>(c)));
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
-
-std::string array(const Vec& v) {
-  std::string s = "[";
-  for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + num(v[i]);
-  return s + "]";
-}
-
-std::string array(const std::vector<std::string>& v) {
-  std::string s = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + quoted(v[i]);
-  return s + "]";
-}
 
 // YAML flow list in shortest round-trip form (a non-finite value cannot be an initial value:
 // written as 0 and said in the header).
@@ -71,25 +44,25 @@ std::string feasible_json(const FeasibleResult& f, bool asymmetric) {
   auto put = [&](const char* key, const std::string& value) {
     s += fmt::format("    \"{}\": {},\n", key, value);
   };
-  put("estimates", array(f.x));
-  put("theta", array(f.theta));
-  put("fc", array(f.fc));
+  put("estimates", json_array(f.x));
+  put("theta", json_array(f.theta));
+  put("fc", json_array(f.fc));
   if (asymmetric) {
-    put("fc_pos", array(f.fc_pos));
-    put("fc_neg", array(f.fc_neg));
+    put("fc_pos", json_array(f.fc_pos));
+    put("fc_neg", json_array(f.fc_neg));
   }
-  put("fv", array(f.fv));
-  put("residual_rms", array(f.residual_rms));
-  put("ls_residual_rms", array(f.ls_residual_rms));
-  put("chi2_increase", num(f.chi2_increase));
-  put("bodies", array(f.bodies));
-  put("min_eigenvalue", array(f.min_eigenvalue));
-  put("ls_min_eigenvalue", array(f.ls_min_eigenvalue));
+  put("fv", json_array(f.fv));
+  put("residual_rms", json_array(f.residual_rms));
+  put("ls_residual_rms", json_array(f.ls_residual_rms));
+  put("chi2_increase", json_number(f.chi2_increase));
+  put("bodies", json_array(f.bodies));
+  put("min_eigenvalue", json_array(f.min_eigenvalue));
+  put("ls_min_eigenvalue", json_array(f.ls_min_eigenvalue));
   put("ls_feasible", f.ls_feasible ? "true" : "false");
-  put("ls_violations", array(f.ls_violations));
-  put("standard", array(f.standard));
+  put("ls_violations", json_array(f.ls_violations));
+  put("standard", json_array(f.standard));
   put("evaluations", std::to_string(f.evaluations));
-  s += fmt::format("    \"stop_reason\": {}\n  }}", quoted(f.stop_reason));
+  s += fmt::format("    \"stop_reason\": {}\n  }}", json_string(f.stop_reason));
   return s;
 }
 
@@ -142,43 +115,43 @@ std::string identification_json(const IdentificationReport& r) {
   auto put = [&](const char* key, const std::string& value) {
     s += fmt::format("  \"{}\": {},\n", key, value);
   };
-  put("log", quoted(r.log_file));
-  put("signals", quoted(r.signals));
-  put("model", quoted(r.model));
-  put("lambda_f", num(r.options.lambda_f));
-  put("tanh_slope", num(r.options.tanh_slope));
+  put("log", json_string(r.log_file));
+  put("signals", json_string(r.signals));
+  put("model", json_string(r.model));
+  put("lambda_f", json_number(r.options.lambda_f));
+  put("tanh_slope", json_number(r.options.tanh_slope));
   put("asymmetric_coulomb", x.asymmetric_coulomb ? "true" : "false");
   put("samples", std::to_string(x.samples));
-  put("sample_time", num(x.sample_time));
-  put("names", array(names));
-  put("estimates", array(x.x));
-  put("rel_std", array(rel));
+  put("sample_time", json_number(x.sample_time));
+  put("names", json_array(names));
+  put("estimates", json_array(x.x));
+  put("rel_std", json_array(rel));
   put("excited", excited);
-  put("theta", array(x.theta));
-  put("theta_std", array(x.theta_std));
-  put("fc", array(x.fc));
-  put("fc_std", array(x.fc_std));
+  put("theta", json_array(x.theta));
+  put("theta_std", json_array(x.theta_std));
+  put("fc", json_array(x.fc));
+  put("fc_std", json_array(x.fc_std));
   if (x.asymmetric_coulomb) {
-    put("fc_pos", array(x.fc_pos));
-    put("fc_pos_std", array(x.fc_pos_std));
-    put("fc_neg", array(x.fc_neg));
-    put("fc_neg_std", array(x.fc_neg_std));
+    put("fc_pos", json_array(x.fc_pos));
+    put("fc_pos_std", json_array(x.fc_pos_std));
+    put("fc_neg", json_array(x.fc_neg));
+    put("fc_neg_std", json_array(x.fc_neg_std));
   }
-  put("fv", array(x.fv));
-  put("fv_std", array(x.fv_std));
-  put("condition_number", num(x.condition_number));
+  put("fv", json_array(x.fv));
+  put("fv_std", json_array(x.fv_std));
+  put("condition_number", json_number(x.condition_number));
   put("rank", std::to_string(x.rank));
   put("unknowns", std::to_string(x.parameters.size()));
-  put("singular_values", array(x.singular_values));
-  put("joint_sigma", array(x.joint_sigma));
-  put("residual_rms", array(x.residual_rms));
+  put("singular_values", json_array(x.singular_values));
+  put("joint_sigma", json_array(x.joint_sigma));
+  put("residual_rms", json_array(x.residual_rms));
   if (r.validation) {
-    put("validation_log", quoted(r.validation_file));
-    put("validation_rms", array(r.validation->rms));
+    put("validation_log", json_string(r.validation_file));
+    put("validation_rms", json_array(r.validation->rms));
   }
-  put("unexcited", array(x.unexcited));
+  put("unexcited", json_array(x.unexcited));
   if (r.feasible) put("feasible", feasible_json(*r.feasible, x.asymmetric_coulomb));
-  s += fmt::format("  \"warnings\": {}\n}}\n", array(x.warnings));
+  s += fmt::format("  \"warnings\": {}\n}}\n", json_array(x.warnings));
   return s;
 }
 
