@@ -12,7 +12,7 @@ target_compile_definitions(cadapt_python PRIVATE CADAPT_VERSION="${PROJECT_VERSI
 # bind inside it and cannot clash with another extension's.
 target_link_options(cadapt_python PRIVATE -Wl,--exclude-libs,ALL)
 # The pure-Python half of the package, copied next to the extension (re-copied when it changes).
-foreach(_file __init__.py _runs.py _ident.py _excite.py)
+foreach(_file __init__.py _runs.py _ident.py _excite.py _table.py)
   configure_file(cadapt/${_file} ${_pkg}/${_file} COPYONLY)
 endforeach()
 
@@ -27,5 +27,5 @@ if(NOT DEFINED CADAPT_PYTHON_INSTALL_DIR)
       "Install folder of the Python package, relative to the prefix")
 endif()
 install(TARGETS cadapt_python LIBRARY DESTINATION ${CADAPT_PYTHON_INSTALL_DIR}/cadapt)
-install(FILES cadapt/__init__.py cadapt/_runs.py cadapt/_ident.py cadapt/_excite.py
+install(FILES cadapt/__init__.py cadapt/_runs.py cadapt/_ident.py cadapt/_excite.py cadapt/_table.py
         DESTINATION ${CADAPT_PYTHON_INSTALL_DIR}/cadapt)

@@ -12,6 +12,7 @@
 #include "cadapt/config/config.hpp"
 #include "cadapt/config/factory.hpp"
 #include "cadapt/experiment/run_folder.hpp"
+#include "cadapt/io/json.hpp"
 #include "cadapt/io/metrics_json.hpp"
 #include "cadapt/io/output_dir.hpp"
 #include "cadapt/io/run_report.hpp"
@@ -141,11 +142,12 @@ std::string timing_json(const HardwareRunResult& r, const Hardware& h,
   t.resize(t.rfind('}'));
   while (!t.empty() && (t.back() == '\n' || t.back() == ' ')) t.pop_back();
   t += fmt::format(
-      ",\n  \"hardware\": \"{}\",\n  \"status\": \"{}\",\n  \"stop_reason\": \"{}\",\n"
-      "  \"stop_detail\": \"{}\",\n  \"stop_period\": {},\n  \"last_fresh_period\": {},\n"
+      ",\n  \"hardware\": {},\n  \"status\": {},\n  \"stop_reason\": {},\n"
+      "  \"stop_detail\": {},\n  \"stop_period\": {},\n  \"last_fresh_period\": {},\n"
       "  \"missed_replies\": {},\n  \"max_missed\": {},\n  \"log_dropped\": {}",
-      h.hw->name(), r.metrics.status, r.metrics.stop_reason, r.stop_detail, r.stop_period,
-      r.last_fresh_period, r.missed_replies, ro.max_missed, r.log_dropped);
+      json_string(h.hw->name()), json_string(r.metrics.status), json_string(r.metrics.stop_reason),
+      json_string(r.stop_detail), r.stop_period, r.last_fresh_period, r.missed_replies,
+      ro.max_missed, r.log_dropped);
   if (h.udp_hw) t += fmt::format(",\n  \"protocol\": {}", counters_json(h.udp_hw->counters()));
   return t + "\n}\n";
 }

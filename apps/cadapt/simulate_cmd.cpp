@@ -34,6 +34,17 @@ std::string fmt_vec(const std::vector<double>& v, double scale, const char* spec
   return s;
 }
 
+// The window the tail metrics cover: the last third of the configured duration; of a stopped run,
+// the part of it that ran (none when the run stopped before it).
+bool has_tail(const Metrics& m) { return m.status == "completed" || m.stop_time >= m.tail_start; }
+std::string tail_window(const Metrics& m) {
+  if (m.status == "completed") return fmt::format("t >= {:.4g} s", m.tail_start);
+  if (!has_tail(m)) {
+    return fmt::format("t >= {:.4g} s: none, the run stopped before it", m.tail_start);
+  }
+  return fmt::format("{:.4g} s <= t <= {:.4g} s, up to the stop", m.tail_start, m.stop_time);
+}
+
 // Progress on a terminal for runs longer than a second.
 ProgressFn terminal_progress(const std::string& label) {
   if (!::isatty(STDERR_FILENO)) return {};
@@ -67,21 +78,30 @@ void print_summary(const Config& cfg, const RunResult& run, bool no_plots) {
       "friction truth '{}'\n",
       cfg.scenario.name, to_string(c.type), to_string(c.update), to_string(c.regressor),
       to_string(c.adaptation), to_string(cfg.plant.friction.model));
-  fmt::print("  {:.0f} s at {:.0f} Hz, plant {} at {:.0f} Hz\n", cfg.simulation.duration,
-             1.0 / cfg.simulation.sample_time,
+  const bool stopped = m.status != "completed";
+  const std::string ran =
+      stopped ? fmt::format("ran {:.4g} s of {:.4g} s (stopped: {}{})", m.stop_time,
+                            cfg.simulation.duration, m.stop_reason,
+                            m.safety_joint > 0 ? fmt::format(", joint {}", m.safety_joint) : "")
+              : fmt::format("{:.4g} s", cfg.simulation.duration);
+  fmt::print("  {} at {:.0f} Hz, plant {} at {:.0f} Hz\n", ran, 1.0 / cfg.simulation.sample_time,
              cfg.plant.backend == Config::Plant::Backend::kMujoco ? "MuJoCo RK4" : "RK4",
              cfg.simulation.substeps / cfg.simulation.sample_time);
   if (!uses_paper_layout(cfg)) {  // any other arm: a row per joint, the estimates summarised
-    fmt::print("  tail: t >= {:.4g} s\n{}{}", m.tail_start, joint_table(m), parameter_digest(m));
+    fmt::print("  tail: {}\n{}{}", tail_window(m), joint_table(m), parameter_digest(m));
     print_results_line(run, no_plots);
     return;
   }
-  fmt::print("  tracking error RMS      [mrad]  {}   (tail, t >= {:.4g} s: {})\n",
-             fmt_vec(m.rms_error, 1e3, "{:8.3f}"), m.tail_start,
-             fmt_vec(m.rms_error_tail, 1e3, "{:.3f}"));
-  fmt::print("  tracking error max |.|  [mrad]  {}   (tail: {})\n",
-             fmt_vec(m.max_abs_error, 1e3, "{:8.3f}"),
-             fmt_vec(m.max_abs_error_tail, 1e3, "{:.3f}"));
+  fmt::print("  tracking error RMS      [mrad]  {}   (tail, {}{})\n",
+             fmt_vec(m.rms_error, 1e3, "{:8.3f}"), tail_window(m),
+             has_tail(m) ? ": " + fmt_vec(m.rms_error_tail, 1e3, "{:.3f}") : "");
+  if (has_tail(m)) {
+    fmt::print("  tracking error max |.|  [mrad]  {}   (tail: {})\n",
+               fmt_vec(m.max_abs_error, 1e3, "{:8.3f}"),
+               fmt_vec(m.max_abs_error_tail, 1e3, "{:.3f}"));
+  } else {
+    fmt::print("  tracking error max |.|  [mrad]  {}\n", fmt_vec(m.max_abs_error, 1e3, "{:8.3f}"));
+  }
   fmt::print("  torque RMS / max        [N m]   {}   / {}\n", fmt_vec(m.rms_tau, 1, "{:8.2f}"),
              fmt_vec(m.max_abs_tau, 1, "{:.2f}"));
   if (!m.theta_final.empty()) {

@@ -5,6 +5,7 @@ import os
 import sys
 
 from . import _cadapt
+from ._table import Table
 
 # NumPy, json and tempfile are imported when first needed (a run's log or metrics, compare()):
 # `import cadapt` then costs the extension alone (NumPy's import is ~120 ms here, docs/python.md
@@ -183,7 +184,9 @@ def simulate(config=None, overrides=None, out=None, plots=False, trajectory=None
 class ComparisonResult:
     """What compare() returns: scenario, controllers, frictions, runs (a list of dicts with
     friction, controller, outcome, metrics, error, folder), summary_csv, summary_markdown,
-    folder (None if compare() was not given out)."""
+    folder (None if compare() was not given out), and the table: ``table`` (a cadapt.Table:
+    summary.csv's columns as NumPy arrays, one row per run, NaN where a value does not apply),
+    also reached as ``result["tail_rms_err1_mrad"]``, ``result.keys()``, ``result.to_markdown()``."""
 
     def __init__(self, raw, keep_folder):
         import json
@@ -202,6 +205,18 @@ class ComparisonResult:
         self.summary_csv = raw["summary_csv"]
         self.summary_markdown = raw["summary_markdown"]
         self.folder = raw["folder"] if keep_folder else None
+        self.table = Table.from_csv(self.summary_csv, text_columns=("friction", "controller",
+                                                                    "status"))
+
+    def __getitem__(self, column):
+        return self.table[column]
+
+    def keys(self):
+        return self.table.keys()
+
+    def to_markdown(self):
+        """The table of every column (summary_markdown is the grouped table people read)."""
+        return self.table.to_markdown()
 
     def __repr__(self):
         return f"<cadapt.ComparisonResult '{self.scenario}': {len(self.runs)} runs>"

@@ -317,16 +317,14 @@ std::string excitation_json(const Excitation& x) {
   const TrackabilityCheck& c = x.check;
   if (!c.run) return s + "  \"check\": null\n}\n";
   const Metrics& m = c.metrics;
-  std::string verdict;
-  for (char ch : c.verdict) verdict += (ch == '"' || ch == '\\') ? ' ' : ch;
   return s + fmt::format(
-                 "  \"check\": {{\n    \"trackable\": {},\n    \"verdict\": \"{}\",\n"
-                 "    \"status\": \"{}\",\n    \"stop_time\": {},\n    \"rms_error_tail\": {},\n"
+                 "  \"check\": {{\n    \"trackable\": {},\n    \"verdict\": {},\n"
+                 "    \"status\": {},\n    \"stop_time\": {},\n    \"rms_error_tail\": {},\n"
                  "    \"saturation_time\": {},\n    \"max_abs_tau\": {},\n    \"metrics\": {}\n"
                  "  }}\n}}\n",
-                 c.trackable, verdict, m.status, json_number(m.stop_time),
-                 json_array(m.rms_error_tail), json_array(m.saturation_time),
-                 json_array(m.max_abs_tau), to_json(m));
+                 c.trackable, json_string(c.verdict), json_string(m.status),
+                 json_number(m.stop_time), json_array(m.rms_error_tail),
+                 json_array(m.saturation_time), json_array(m.max_abs_tau), to_json(m));
 }
 
 FiguresResult write_excitation(const fs::path& dir, const Excitation& e, bool figures) {

@@ -57,6 +57,10 @@ struct Column {
   std::string name;  // CSV header
   std::string head;  // Markdown header
   std::function<std::string(const ComparedRun&)> value;
+  // summary.csv's cell where it differs from the Markdown's: a number or empty, never a word
+  // or a sign (pandas and spreadsheets read the column as numbers).
+  std::function<std::string(const ComparedRun&)> csv_value = {};
+  std::string csv(const ComparedRun& r) const { return csv_value ? csv_value(r) : value(r); }
 };
 
 using Values = std::vector<double> Metrics::*;
@@ -81,6 +85,10 @@ void friction_errors(std::vector<Column>& c, int n, const char* name, const char
                  [=](const ComparedRun& r) {
                    if (!estimates_friction(r.controller)) return std::string("");
                    return cell(100.0 * at(r.metrics.*values, u), "{:+.1f}");
+                 },
+                 [=](const ComparedRun& r) {
+                   if (!estimates_friction(r.controller)) return std::string("");
+                   return cell(100.0 * at(r.metrics.*values, u), "{:.1f}");
                  }});
   }
 }
@@ -101,14 +109,17 @@ std::vector<Column> columns(int n) {
   per_joint(c, n, "rms_tau{}_Nm", "RMS τ{} [N·m]", &Metrics::rms_tau, 1.0, "{:.2f}");
   for (int i = 0; i < n; ++i) {
     const auto u = static_cast<std::size_t>(i);
-    c.push_back({fmt::format("settle{}_1mrad_s", i + 1), fmt::format("1 mrad band q{} [s]", i + 1),
-                 [u](const ComparedRun& r) {
-                   // "never" is a measurement (the run never entered the band): a run that was
-                   // not run or failed has none, its cell is empty as its other metrics.
-                   if (!has_results(r)) return std::string("");
-                   const double v = at(r.metrics.settle_time, u);
-                   return std::isfinite(v) ? fmt::format("{:.2f}", v) : std::string("never");
-                 }});
+    c.push_back(
+        {fmt::format("settle{}_1mrad_s", i + 1), fmt::format("1 mrad band q{} [s]", i + 1),
+         [u](const ComparedRun& r) {
+           // "never" is a measurement (the run never entered the band): a run that was
+           // not run or failed has none, its cell is empty as its other metrics.
+           if (!has_results(r)) return std::string("");
+           const double v = at(r.metrics.settle_time, u);
+           return std::isfinite(v) ? fmt::format("{:.2f}", v) : std::string("never");
+         },
+         // In summary.csv "never" is an empty cell of a run whose status has results.
+         [u](const ComparedRun& r) { return cell(at(r.metrics.settle_time, u), "{:.2f}"); }});
   }
   c.push_back({"theta_rel_err_pct", "‖θ̃‖/‖θ*‖ [%]", [](const ComparedRun& r) {
                  const Metrics& m = r.metrics;
@@ -275,7 +286,7 @@ SummaryTables summary_tables(const std::vector<ComparedRun>& runs,
     for (const auto& r : runs) {
       if (r.friction != f) continue;
       for (std::size_t c = 0; c < cols.size(); ++c) {
-        csv.append(c ? "," : "").append(cols[c].value(r));
+        csv.append(c ? "," : "").append(cols[c].csv(r));
       }
       csv += "\n";
       md += "|";

@@ -121,12 +121,16 @@ void MetricsAccumulator::finish(bool stopped, Metrics& m) const {
   m.max_abs_tau = to_std(max_tau_);
   m.saturation_time = to_std(sat_);
   m.energy = to_std(energy_);
-  // The first sample time after which |q̃_i| stays below the band to the end; NaN if the last
-  // period is out of it or the run stopped.
+  // The first sample time after which |q̃_i| stays below the band to the end; NaN if the run
+  // stopped or the error did not stay in the band over the whole tail window (t ≥ tail_start):
+  // an entry shorter than the window that judges the steady state is chance, not settling (a
+  // 60 s run that dips into the band in its last milliseconds "settled at 60.00 s" before).
   m.settle_time.clear();
   for (int i = 0; i < n_; ++i) {
     const long lo = last_out_[static_cast<std::size_t>(i)];
-    m.settle_time.push_back(stopped || lo >= steps_ - 1 ? kNaN : static_cast<double>(lo + 1) * Ts_);
+    const double t_in = static_cast<double>(lo + 1) * Ts_;
+    m.settle_time.push_back(stopped || lo >= steps_ - 1 || t_in > tail_start_ + 0.5 * Ts_ ? kNaN
+                                                                                          : t_in);
   }
   m.V_initial = V_initial_;
   m.V_final = V_;

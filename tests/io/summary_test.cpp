@@ -72,14 +72,18 @@ TEST(Summary, ARowPerRunFromItsMetrics) {
             "friction,controller,status,tail_rms_err1_mrad,tail_rms_err2_mrad,tail_max_err1_mrad,"
             "tail_max_err2_mrad,rms_tau1_Nm,rms_tau2_Nm,settle1_1mrad_s,settle2_1mrad_s,"
             "theta_rel_err_pct,fc1_rel_err_pct,fc2_rel_err_pct,fv1_rel_err_pct,fv2_rel_err_pct");
-  // Errors in mrad, ‖θ̃‖/‖θ*‖ = 0.5/5, friction errors signed; NaN is blank, or "never".
+  // Errors in mrad, ‖θ̃‖/‖θ*‖ = 0.5/5, friction errors; every cell a number or empty (the
+  // 1 mrad band never entered is empty: status says the run has results).
   EXPECT_EQ(csv[1],
             "paper,composite_friction,completed,1.234,0.500,4.000,2.000,12.35,1.50,3.25,"
-            "never,10.0,+5.2,-10.0,,+25.0");
+            ",10.0,5.2,-10.0,,25.0");
   // A controller that does not estimate friction has no friction errors.
   EXPECT_EQ(csv[2],
-            "paper,composite,completed,1.234,0.500,4.000,2.000,12.35,1.50,3.25,never,"
+            "paper,composite,completed,1.234,0.500,4.000,2.000,12.35,1.50,3.25,,"
             "10.0,,,,");
+  // The Markdown table is for people: "never" and signed friction errors.
+  EXPECT_TRUE(contains(t.markdown, "| 3.25 | never | 10.0 | +5.2 | -10.0 |  | +25.0 |"))
+      << t.markdown;
   // A run that failed or was not run has no metrics: every cell empty, the 1 mrad band's too
   // ("never" would read as a measurement).
   EXPECT_EQ(csv[3], "paper,slotine_li,failed" + std::string(13, ',')) << csv[3];
@@ -96,7 +100,7 @@ TEST(Summary, AnAdaptationLawRowKeepsItsTypesColumns) {
   ASSERT_EQ(csv.size(), 3u);
   EXPECT_EQ(csv[1],
             "paper,composite_friction+least_squares,completed,1.234,0.500,4.000,2.000,12.35,1.50,"
-            "3.25,never,10.0,+5.2,-10.0,,+25.0");
+            "3.25,,10.0,5.2,-10.0,,25.0");
   EXPECT_TRUE(csv[2].ends_with(",10.0,,,,")) << csv[2];
 }
 

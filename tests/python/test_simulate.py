@@ -208,6 +208,32 @@ def test_compare():
     assert "pd_gravity" in c.summary_markdown
     alone = cadapt.simulate(overrides={"simulation.duration": 2.0, "controller.type": "pd_gravity"})
     assert same(c.runs[1]["metrics"], alone.metrics)
+    # The table: summary.csv's columns as arrays, one row per run, numbers as float64.
+    assert isinstance(c.table, cadapt.Table) and c.table.rows == 2
+    assert list(c["controller"]) == ["composite_friction", "pd_gravity"]
+    assert list(c["status"]) == ["completed", "completed"]
+    for j in (1, 2):
+        rms = c[f"tail_rms_err{j}_mrad"]
+        assert rms.dtype == np.float64
+        assert np.allclose(rms, [1e3 * r["metrics"]["rms_error_tail"][j - 1] for r in c.runs],
+                           rtol=0, atol=5e-4)  # summary.csv's 3 decimals
+    assert np.isnan(c["fc1_rel_err_pct"][1])  # pd_gravity estimates no friction
+    assert c["theta_rel_err_pct"].dtype == np.float64
+    md = c.to_markdown()
+    assert md.splitlines()[0].startswith("| friction | controller | status | tail_rms_err1_mrad")
+    assert len(md.splitlines()) == 4
+
+
+def test_table_from_csv():
+    t = cadapt.Table.from_csv("a,b,c\n1,x,\n2.5,y,3\n", text_columns=("b",))
+    assert list(t.keys()) == ["a", "b", "c"] and t.rows == 2
+    assert t["a"].dtype == np.float64 and list(t["a"]) == [1.0, 2.5]
+    assert list(t["b"]) == ["x", "y"]
+    assert np.isnan(t["c"][0]) and t["c"][1] == 3.0
+    assert t.row(1)["b"] == "y"
+    assert t.to_markdown() == "| a | b | c |\n|---:|---|---:|\n| 1 | x |  |\n| 2.5 | y | 3 |\n"
+    with pytest.raises(ValueError, match="line 3"):
+        cadapt.Table.from_csv("a,b\n1,2\n3\n")
 
 
 def test_urdf_robot_from_a_configuration():
