@@ -356,6 +356,19 @@ TEST_F(cli, DefaultOutputFolderIsNewPerRunWithLatestLink) {
   EXPECT_EQ(fs::canonical(latest), fs::canonical(base / newest)) << "latest must be the newest run";
 }
 
+// A run the supervisor stops: the summary says how long it ran of how long, why, and that it has
+// no tail statistics (it stopped before the tail began); exit 3.
+TEST_F(cli, AStoppedRunSaysHowLongItRanAndWhatItsTailCovers) {
+  const Result r = run("simulate --out " + quote((dir_ / "stopped").string()) +
+                       " --no-plots --set simulation.duration=10 --set "
+                       "safety.max_tracking_error=[0.002,0.002]");
+  ASSERT_EQ(r.status, 3) << r.err;
+  EXPECT_TRUE(contains(r.out, "of 10 s (stopped: tracking_error, joint ")) << r.out;
+  EXPECT_TRUE(contains(r.out, "t >= 6.667 s: none, the run stopped before it")) << r.out;
+  EXPECT_FALSE(contains(r.out, "nan")) << r.out;
+  EXPECT_FALSE(contains(r.out, "10 s at 1000 Hz")) << r.out;
+}
+
 // SIGINT in the middle of `simulate`: the run stops at its next period and keeps everything up to
 // there (log, metrics with status "stopped" and stop_reason "interrupted"), exit status 3. The
 // signal goes once cadapt has its handler (not after a fixed sleep); 600 s of simulated time
