@@ -90,6 +90,8 @@ if(CADAPT_BUILD_PYTHON)
     message(STATUS "Python 3 (interpreter, headers) or pybind11 not found: no Python module")
   endif()
 endif()
+# For scripts/run-paper.sh: whether the target cadapt_python exists in this build folder.
+set(CADAPT_HAS_PYTHON_MODULE ${CADAPT_HAS_PYTHON} CACHE INTERNAL "cadapt_python is a target")
 
 # NLopt (Debian libnlopt-dev): the optimizer of `cadapt excite`; without it excite says so.
 option(CADAPT_WITH_NLOPT "Build cadapt excite with NLopt if find_package(NLopt) finds it" ON)
