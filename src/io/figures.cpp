@@ -22,6 +22,9 @@ struct Figure {
   std::string title;  // the paper's caption
   std::string ylabel;
   std::string plot;  // gnuplot plot clause
+  // A second panel below with the last third alone (t >= tail_start), y scaled to it: where an
+  // estimate's start-up transient sets the full run's range, its final error is still visible.
+  bool tail_panel = false;
 };
 
 std::vector<Figure> paper_figures(const Metrics& m) {
@@ -61,29 +64,33 @@ std::vector<Figure> paper_figures(const Metrics& m) {
                  fmt::format("Figure {}. Evolution of the estimated parameter θ{}", 9 + i, sub[i]),
                  fmt::format("θ_{} [{}]", i, units[i - 1]),
                  fmt::format("{0} every 5 using \"t\":\"theta{1}\" with lines lw 1.5 lc rgb "
-                             "'#1f77b4' title 'estimate θ̂_{1}', {2} with lines lw 2 dt 2 lc rgb "
+                             "'#1f77b4' title 'estimate of θ_{1}', {2} with lines lw 2 dt 2 lc rgb "
                              "'#d62728' title 'θ_{1}* = {2:.6g}'",
-                             data, i, truth)});
+                             data, i, truth),
+                 true});
   }
-  f.push_back({"fig14_coulomb",
-               "Figure 14. Estimated Coulomb-like friction coefficients f_C₁, f_C₂", "f_C [N·m]",
-               fmt::format("{0} every 5 using \"t\":\"fc1\" with lines lw 1.5 lc rgb '#1f77b4' "
-                           "title 'f̂_{{C1}}', {0} every 5 using \"t\":\"fc_true1\" with lines lw 2 "
-                           "dt 2 lc rgb '#1f77b4' title 'truth, joint 1 (mean of F_{{C+}}, "
-                           "F_{{C−}})', {0} every 5 using \"t\":\"fc2\" with lines lw 1.5 lc rgb "
-                           "'#ff7f0e' title 'f̂_{{C2}}', {0} every 5 using \"t\":\"fc_true2\" with "
-                           "lines lw 2 dt 2 lc rgb '#ff7f0e' title 'truth, joint 2'",
-                           data)});
-  f.push_back({"fig15_viscous",
-               "Figure 15. Estimated viscous-like friction coefficients f_v₁, f_v₂",
-               "f_v [N·m·s/rad]",
-               fmt::format("{0} every 5 using \"t\":\"fv1\" with lines lw 1.5 lc rgb '#1f77b4' "
-                           "title 'f̂_{{v1}}', {0} every 5 using \"t\":\"fv_true1\" with lines lw 2 "
-                           "dt 2 lc rgb '#1f77b4' title 'truth, joint 1', {0} every 5 using "
-                           "\"t\":\"fv2\" with lines lw 1.5 lc rgb '#ff7f0e' title 'f̂_{{v2}}', "
-                           "{0} every 5 using \"t\":\"fv_true2\" with lines lw 2 dt 2 lc rgb "
-                           "'#ff7f0e' title 'truth, joint 2'",
-                           data)});
+  f.push_back(
+      {"fig14_coulomb", "Figure 14. Estimated Coulomb-like friction coefficients of joints 1 and 2",
+       "f_C [N·m]",
+       fmt::format(
+           "{0} every 5 using \"t\":\"fc1\" with lines lw 1.5 lc rgb '#1f77b4' "
+           "title 'estimate of f_{{C1}}', {0} every 5 using \"t\":\"fc_true1\" with lines lw 2 "
+           "dt 2 lc rgb '#1f77b4' title 'truth, joint 1 (mean of F_{{C+}}, "
+           "F_{{C−}})', {0} every 5 using \"t\":\"fc2\" with lines lw 1.5 lc rgb "
+           "'#ff7f0e' title 'estimate of f_{{C2}}', {0} every 5 using \"t\":\"fc_true2\" with "
+           "lines lw 2 dt 2 lc rgb '#ff7f0e' title 'truth, joint 2'",
+           data)});
+  f.push_back(
+      {"fig15_viscous", "Figure 15. Estimated viscous-like friction coefficients of joints 1 and 2",
+       "f_v [N·m·s/rad]",
+       fmt::format(
+           "{0} every 5 using \"t\":\"fv1\" with lines lw 1.5 lc rgb '#1f77b4' "
+           "title 'estimate of f_{{v1}}', {0} every 5 using \"t\":\"fv_true1\" with lines lw 2 "
+           "dt 2 lc rgb '#1f77b4' title 'truth, joint 1', {0} every 5 using "
+           "\"t\":\"fv2\" with lines lw 1.5 lc rgb '#ff7f0e' title 'estimate of f_{{v2}}', "
+           "{0} every 5 using \"t\":\"fv_true2\" with lines lw 2 dt 2 lc rgb "
+           "'#ff7f0e' title 'truth, joint 2'",
+           data)});
   // Persistent-excitation report (not a figure of the paper), for controllers with a filter W.
   if (std::isfinite(m.pe_min_eig)) {
     f.push_back({"pe_min_eig",
@@ -228,22 +235,43 @@ FiguresResult render_run_figures(const fs::path& dir, const Metrics& metrics, Fi
       "set encoding utf8\n";
   const auto figs = paper_figures(metrics);
   for (const char* ext : {"png", "svg"}) {
-    if (std::string(ext) == "png") {
-      gp += "set terminal pngcairo size 1000,520 enhanced font 'DejaVu Sans,11'\n";
-    } else {
-      gp += "set terminal svg size 1000,520 enhanced dynamic font 'DejaVu Sans,11'\n";
-    }
+    // A figure with the tail panel is taller, so that each panel keeps the height of one.
+    const auto terminal = [&](int height) {
+      return std::string(ext) == "png"
+                 ? fmt::format(
+                       "set terminal pngcairo size 1000,{} enhanced font 'DejaVu Sans,11'\n",
+                       height)
+                 : fmt::format(
+                       "set terminal svg size 1000,{} enhanced dynamic font 'DejaVu Sans,11'\n",
+                       height);
+    };
     for (const auto& f : figs) {
+      gp += terminal(f.tail_panel ? 780 : 520);
       // Estimates converge from below and positions rise to b and oscillate about it: the lower
       // right corner is free for the key.
       const bool low_key = f.file.find("theta") != std::string::npos ||
                            f.file.find("coulomb") != std::string::npos ||
                            f.file.find("viscous") != std::string::npos ||
                            f.file.find("position") != std::string::npos;
+      const char* key = low_key ? "bottom right" : "top right";
+      if (!f.tail_panel) {
+        gp += fmt::format(
+            "set output '{}.{}'\nset title \"{}\" noenhanced\nset ylabel \"{}\"\n"
+            "set key {} box opaque\nplot {}\n",
+            f.file, ext, f.title, f.ylabel, key, f.plot);
+        continue;
+      }
+      // Two panels: the whole run (64 % of the height), then the last third on its own scale.
       gp += fmt::format(
-          "set output '{}.{}'\nset title \"{}\" noenhanced\nset ylabel \"{}\"\n"
-          "set key {} box opaque\nplot {}\n",
-          f.file, ext, f.title, f.ylabel, low_key ? "bottom right" : "top right", f.plot);
+          "set output '{0}.{1}'\nset multiplot\nset lmargin 11\n"
+          "set size 1,0.64\nset origin 0,0.36\nset title \"{2}\" noenhanced\n"
+          "set ylabel \"{3}\"\nset key {4} box opaque\nunset xlabel\nplot {5}\n"
+          "set size 1,0.36\nset origin 0,0\n"
+          "set title \"the last third (t ≥ {6:.4g} s), on its own scale\" noenhanced\n"
+          "set xlabel 't [s]'\nset xrange [{6}:*]\nunset key\nplot {5}\n"
+          "unset multiplot\nset size 1,1\nset origin 0,0\nset xrange [*:*]\nunset lmargin\nset "
+          "key\n",
+          f.file, ext, f.title, f.ylabel, key, f.plot, metrics.tail_start);
     }
   }
   gp += "set output\n";

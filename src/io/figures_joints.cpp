@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "cadapt/io/checked_write.hpp"
+#include "cadapt/io/run_report.hpp"
 #include "io/figures_internal.hpp"
 
 namespace fs = std::filesystem;
@@ -100,11 +101,12 @@ void write_joint_figure_data(const fs::path& log, const fs::path& data_dir, cons
   }
   run.text += '\n';
   series.push_back(std::move(run));
-  // θ̂_k of the parameters whose truth is not 0: their relative error, one block each.
+  // θ̂_k of the parameters whose relative error applies (relative_error_applies): their
+  // relative error, one block each.
   std::vector<std::size_t> theta_k, theta_col;
   const bool theta = !m.theta_final.empty() && m.theta_true.size() == m.theta_final.size();
   for (std::size_t k = 0; theta && k < m.theta_true.size(); ++k) {
-    if (m.theta_true[k] == 0.0) continue;
+    if (!relative_error_applies(m, k)) continue;
     theta_k.push_back(k);
     theta_col.push_back(h.at(fmt::format("theta{}", k + 1)));
   }
@@ -231,43 +233,56 @@ std::string friction_plot(int i, const char* est, const char* truth, const char*
          line(d, fmt::format("\"t\":\"{}\"", est), kEstimate, fmt::format("{} estimate", symbol));
 }
 
-// The relative error of every parameter against time, coloured by its index; the vector's
-// relative error in black; the worst few labelled at the end.
+// The relative error of the parameter vector against time in black, the five parameters worst
+// at the end (of those whose relative error applies, as in the terminal's digest) in colour (named
+// by index in the key, with their final error), every other one in grey beneath: 48 coloured curves
+// are a tangle nobody reads. The y range runs from below the smallest final error (so the vector's
+// curve is never cut off) up to what the run reached.
 std::string theta_figure(const Metrics& m, const std::string& ext) {
   double norm = 0.0;
   for (const double v : m.theta_true) norm += v * v;
   norm = std::sqrt(norm);
-  std::string gp = terminal(ext, 1200, 640);
-  gp += fmt::format(
-      "set output 'theta_rel_error.{}'\nset yrange [1e-4:*]\nset title \"Relative error of the {} "
-      "parameter "
-      "estimates\" noenhanced\nset ylabel \"|θ̂_k − θ_k*| / |θ_k*|\"\nset logscale y\n"
-      "set format y '10^{{%L}}'\nset palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', "
-      "3 '#5ec962', 4 '#fde725')\nset cblabel 'parameter index k'\nset cbrange [1:{}]\n"
-      "set key top right box opaque\n",
-      ext, m.theta_true.size(), std::max<std::size_t>(2, m.theta_true.size()));
-  // The five largest final relative errors, labelled by index at the end of their curve.
   std::vector<std::size_t> order;
   for (std::size_t k = 0; k < m.theta_true.size() && k < m.theta_final.size(); ++k) {
-    if (m.theta_true[k] != 0.0) order.push_back(k);
+    if (relative_error_applies(m, k)) order.push_back(k);
   }
   auto rel = [&](std::size_t k) {
     return std::abs((m.theta_final[k] - m.theta_true[k]) / m.theta_true[k]);
   };
   std::sort(order.begin(), order.end(), [&](auto a, auto b) { return rel(a) > rel(b); });
-  for (std::size_t j = 0; j < std::min<std::size_t>(5, order.size()); ++j) {
-    const double v = rel(order[j]);
-    if (!(v > 0.0) || !std::isfinite(v)) continue;
-    gp += fmt::format("set label {} 'θ_{{{}}}' at {:.6g},{:.6g} right offset -0.5,0.6 font ',9'\n",
-                      j + 1, order[j] + 1, run_span(m), v);
+  const std::size_t worst = std::min<std::size_t>(5, order.size());
+  double low = norm > 0.0 ? m.theta_error_norm_final / norm : 1.0;
+  for (const std::size_t k : order) low = std::min(low, rel(k) > 0.0 ? rel(k) : low);
+  if (!(low > 0.0) || !std::isfinite(low)) low = 1e-4;
+  low = std::clamp(std::pow(10.0, std::floor(std::log10(low) - 0.3)), 1e-8, 1e-1);
+  std::string gp = terminal(ext, 1200, 640);
+  gp += fmt::format(
+      "set output 'theta_rel_error.{}'\nset offsets 0, 0, 0, 0\nset logscale y\n"
+      "set yrange [{:g}:*]\nset title \"Relative error of the {} parameter estimates: the "
+      "vector, the {} worst at the end, the others in grey{}\" noenhanced\n"
+      "set ylabel \"|θ̂_k − θ_k*| / |θ_k*|\"\nset format y '10^{{%L}}'\n"
+      "set key outside right top vertical box opaque\n",
+      ext, low, m.theta_true.size(), worst,
+      order.size() < m.theta_true.size()
+          ? fmt::format(" ({} near 0 left out)", m.theta_true.size() - order.size())
+          : std::string());
+  static const char* const kColours[] = {"#d62728", "#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd"};
+  gp += fmt::format(
+      "plot 'data/theta.csv' using \"t\":\"rel\" with lines lw 0.7 lc rgb '#c8c8c8' title 'the "
+      "other {}'",
+      order.size() - worst);
+  for (std::size_t j = 0; j < worst; ++j) {
+    gp += fmt::format(
+        ", 'data/theta.csv' using \"t\":(column(\"k\") == {} ? column(\"rel\") : NaN) with lines "
+        "lw 1.5 lc rgb '{}' title 'θ_{{{}}}: {:.3g} % at the end'",
+        order[j] + 1, kColours[j], order[j] + 1, 100.0 * rel(order[j]));
   }
   gp += fmt::format(
-      "plot 'data/theta.csv' using \"t\":\"rel\":\"k\" with lines lw 1 lc palette notitle, "
-      "'data/run.csv' using \"t\":(column(\"theta_err_norm\")/{:.17g}) with lines lw 2.5 lc "
-      "rgb 'black' title '‖θ̂ − θ*‖ / ‖θ*‖'\n"
-      "unset label\nset autoscale y\nunset logscale y\nset format y '% h'\nunset colorbox\nunset "
-      "cblabel\n",
-      norm > 0.0 ? norm : 1.0);
+      ", 'data/run.csv' using \"t\":(column(\"theta_err_norm\")/{:.17g}) with lines lw 2.5 lc "
+      "rgb 'black' title '‖θ̂ − θ*‖ / ‖θ*‖: {:.3g} %'\n"
+      "set autoscale y\nunset logscale y\nset format y '% h'\n"
+      "set offsets 0, 0, graph 0.05, graph 0.05\nset key default\nset key top right box opaque\n",
+      norm > 0.0 ? norm : 1.0, norm > 0.0 ? 100.0 * m.theta_error_norm_final / norm : NAN);
   return gp;
 }
 

@@ -35,6 +35,13 @@ std::string shorten(const std::string& name, std::size_t width) {
 
 }  // namespace
 
+bool relative_error_applies(const Metrics& m, std::size_t k) {
+  double largest = 0.0;
+  for (const double v : m.theta_true) largest = std::max(largest, std::abs(v));
+  return k < m.theta_true.size() && k < m.theta_final.size() && largest > 0.0 &&
+         std::abs(m.theta_true[k]) >= kRelativeErrorFloor * largest;
+}
+
 std::string joint_table(const Metrics& m) {
   const std::size_t n = m.rms_error.size();
   std::vector<std::string> names;
@@ -72,17 +79,15 @@ std::string joint_table(const Metrics& m) {
 std::string parameter_digest(const Metrics& m, int worst) {
   const std::size_t p = m.theta_final.size();
   if (p == 0 || m.theta_true.size() != p) return "";
-  double norm_true = 0.0, norm_err = 0.0, largest = 0.0;
+  double norm_true = 0.0, norm_err = 0.0;
   for (std::size_t k = 0; k < p; ++k) {
     norm_true += m.theta_true[k] * m.theta_true[k];
     norm_err += std::pow(m.theta_final[k] - m.theta_true[k], 2);
-    largest = std::max(largest, std::abs(m.theta_true[k]));
   }
-  // Components whose truth is 0 up to round-off have no meaningful relative error.
   std::vector<std::size_t> kept;
   std::vector<double> rel(p, std::nan(""));
   for (std::size_t k = 0; k < p; ++k) {
-    if (std::abs(m.theta_true[k]) <= 1e-9 * largest) continue;
+    if (!relative_error_applies(m, k)) continue;
     rel[k] = (m.theta_final[k] - m.theta_true[k]) / m.theta_true[k];
     if (std::isfinite(rel[k])) kept.push_back(k);
   }
@@ -103,7 +108,10 @@ std::string parameter_digest(const Metrics& m, int worst) {
   const double median = mags.size() % 2 ? mags[h] : 0.5 * (mags[h - 1] + mags[h]);
   s += fmt::format("; per parameter: median {:.1f} %, max {:.1f} %", 100.0 * median,
                    100.0 * mags.back());
-  if (kept.size() < p) s += fmt::format(" ({} with truth 0 left out)", p - kept.size());
+  if (kept.size() < p) {
+    s += fmt::format(" ({} with |truth| below {:g} of the largest left out)", p - kept.size(),
+                     kRelativeErrorFloor);
+  }
   s += '\n' + learned;
   std::sort(kept.begin(), kept.end(),
             [&](std::size_t a, std::size_t b) { return std::abs(rel[a]) > std::abs(rel[b]); });

@@ -250,13 +250,20 @@ TEST(JointReport, OneRowPerJointAndTheParametersSummarised) {
   EXPECT_TRUE(contains(digest, "theta learned: below 10 % "));
 }
 
-TEST(JointReport, TheDigestRanksByRelativeErrorAndLeavesOutZeroTruths) {
+TEST(JointReport, TheDigestRanksByRelativeErrorAndLeavesOutNearZeroTruths) {
   Metrics m;
-  m.theta_true = {1.0, 2.0, 0.0, 4.0};
-  m.theta_final = {1.1, 1.0, 0.3, 4.0};  // +10 %, −50 %, (truth 0), 0 %
-  m.parameter_names = {"a", "b", "c", "d"};
+  m.theta_true = {1.0, 2.0, 0.0, 4.0, 3.9e-4, 4.1e-4};
+  // +10 %, −50 %, (truth 0), 0 %, (truth below 1e-4 of the largest: +1000 % left out), +10 %
+  m.theta_final = {1.1, 1.0, 0.3, 4.0, 4.29e-3, 4.51e-4};
+  m.parameter_names = {"a", "b", "c", "d", "e", "f"};
+  EXPECT_FALSE(relative_error_applies(m, 2));
+  EXPECT_FALSE(relative_error_applies(m, 4));
+  EXPECT_TRUE(relative_error_applies(m, 5));
+  EXPECT_FALSE(relative_error_applies(m, 6));  // no such component
   const std::string d = parameter_digest(m, 2);
-  EXPECT_TRUE(contains(d, "median 10.0 %, max 50.0 % (1 with truth 0 left out)")) << d;
+  EXPECT_TRUE(
+      contains(d, "median 10.0 %, max 50.0 % (2 with |truth| below 0.0001 of the largest left out)"))
+      << d;
   const auto b = d.find("theta2"), a = d.find("theta1");
   ASSERT_NE(b, std::string::npos);
   ASSERT_NE(a, std::string::npos);
