@@ -209,7 +209,7 @@ std::string grid_figure(int n, const std::vector<std::string>& joint_names, cons
       "set lmargin at screen 0.02\nset rmargin at screen 0.98\nset tmargin at screen {:.4f}\n"
       "set bmargin at screen {:.4f}\nunset border\nunset tics\nunset grid\nunset title\n"
       "unset xlabel\nunset ylabel\nset xrange [-2:-1]\nset yrange [-2:-1]\n"
-      "set key center center horizontal maxrows 1 noopaque nobox\nplot {}\n",
+      "set key inside center center horizontal maxrows 1 noopaque nobox\nplot {}\n",
       1.0 - 28.0 / height, 1.0 - 52.0 / height, f.plot(1));
   return gp +
          "unset multiplot\nunset lmargin\nunset rmargin\nunset tmargin\nunset bmargin\n"

@@ -185,11 +185,35 @@ std::vector<Column> joint_layout_columns(const std::vector<Column>& all, int n) 
   return c;
 }
 
+// The colours of the overlays, told apart also in print and by colour-blind readers (Okabe and
+// Ito's palette): the paper's scheme (composite_friction with its own law) in black, drawn last so
+// that it is on top, the others in the order of the runs.
+const char* const kColors[] = {"#E69F00", "#56B4E9", "#009E73", "#0072B2",
+                               "#D55E00", "#CC79A7", "#999999", "#F0E442"};
+bool is_paper_scheme(const ComparedRun& r) { return r.controller == "composite_friction"; }
+
+// The runs of one friction truth that have results, the paper's scheme last, each with its
+// line style.
+std::vector<std::pair<const ComparedRun*, std::string>> overlay_runs(
+    const std::vector<ComparedRun>& runs, const std::string& friction) {
+  std::vector<std::pair<const ComparedRun*, std::string>> out;
+  const ComparedRun* paper = nullptr;
+  int c = 0;
+  for (const auto& r : runs) {
+    if (r.friction != friction || !has_results(r)) continue;
+    if (is_paper_scheme(r)) {
+      paper = &r;
+      continue;
+    }
+    out.emplace_back(&r, fmt::format("lw 1 lc rgb '{}'", kColors[c++ % 8]));
+  }
+  if (paper) out.emplace_back(paper, "lw 1.8 lc rgb '#000000'");
+  return out;
+}
+
 // The overlay plots of one friction truth, `kind` 0: q̃_i, 1: τ_i, as gnuplot commands.
 std::string overlay_plot(const fs::path& fig, const std::vector<ComparedRun>& runs,
                          const std::string& friction, int i, int kind) {
-  static const char* const colors[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728",
-                                       "#9467bd", "#8c564b", "#e377c2", "#7f7f7f"};
   const std::string file = kind == 0 ? fmt::format("{}_error_q{}.png", friction, i)
                                      : fmt::format("{}_torque_tau{}.png", friction, i);
   std::string gp = fmt::format("set output '{}'\n", file);
@@ -199,23 +223,63 @@ std::string overlay_plot(const fs::path& fig, const std::vector<ComparedRun>& ru
                     kind == 0 ? fmt::format("q̃_{} [mrad]", i) : fmt::format("τ_{} [N·m]", i));
   gp += "plot ";
   int c = 0;
-  for (const auto& r : runs) {
-    if (r.friction != friction || !has_results(r)) continue;
-    const std::string log = fs::relative(r.folder / "log.csv", fig).string();
+  for (const auto& [r, style] : overlay_runs(runs, friction)) {
+    const std::string log = fs::relative(r->folder / "log.csv", fig).string();
     const std::string expr = kind == 0
                                  ? fmt::format("(1000*(column(\"q{0}\")-column(\"qd{0}\")))", i)
                                  : fmt::format("\"tau{}\"", i);
-    gp += fmt::format(
-        "{}'{}' every 10 using \"t\":{} with lines lw 1 lc rgb '{}' title "
-        "'{}' noenhanced",
-        c ? ", " : "", log, expr, colors[c % 8], r.controller);
-    ++c;
+    gp += fmt::format("{}'{}' every 10 using \"t\":{} with lines {} title '{}' noenhanced",
+                      c++ ? ", " : "", log, expr, style, r->controller);
   }
   return gp + "\n";
 }
 
-const char* const kColors[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728",
-                               "#9467bd", "#8c564b", "#e377c2", "#7f7f7f"};
+// The tail RMS error of every joint and controller as clustered bars on a log scale (one cluster
+// per joint), from data/<friction>_tail_rms.csv (written here): the table's main column at a
+// glance, PD's tens of mrad and the paper's one on one axis. A run stopped before the tail has
+// no bar.
+std::string tail_rms_bars(const fs::path& fig, const std::vector<ComparedRun>& runs,
+                          const std::string& friction, int joints) {
+  std::vector<const ComparedRun*> rows;
+  for (const auto& r : runs) {
+    if (r.friction == friction && has_results(r)) rows.push_back(&r);
+  }
+  if (rows.empty()) return "";
+  std::string csv = "joint";
+  for (const auto* r : rows) csv += "," + r->controller;
+  csv += '\n';
+  double lowest = 1e300;
+  for (int i = 0; i < joints; ++i) {
+    csv += fmt::format("q{}", i + 1);
+    for (const auto* r : rows) {
+      const double v = 1e3 * at(r->metrics.rms_error_tail, static_cast<std::size_t>(i));
+      csv += std::isfinite(v) ? fmt::format(",{:.6g}", v) : std::string(",NaN");
+      if (std::isfinite(v) && v > 0.0) lowest = std::min(lowest, v);
+    }
+    csv += '\n';
+  }
+  create_folder(fig / "data");
+  write_text_file(fig / "data" / (friction + "_tail_rms.csv"), csv);
+  const double floor = lowest < 1e300 ? std::pow(10.0, std::floor(std::log10(lowest))) : 1e-3;
+  std::string gp = fmt::format(
+      "set output '{0}_tail_rms.png'\nset title \"Tail RMS tracking error per joint and "
+      "controller, friction truth '{0}'\" noenhanced\nset ylabel 'tail RMS q̃ [mrad]'\n"
+      "unset xlabel\nset logscale y\nset yrange [{1:g}:*]\nset style data histograms\n"
+      "set style histogram clustered gap 1\nset style fill solid 0.9 border -1\n"
+      "set boxwidth 0.9\nset key below horizontal noenhanced\nset xrange [-0.6:{2}.4]\nplot ",
+      friction, floor / 2.0, joints - 1);
+  int c = 0;
+  for (std::size_t j = 0; j < rows.size(); ++j) {
+    const std::string colour =
+        is_paper_scheme(*rows[j]) ? std::string("#000000") : kColors[c++ % 8];
+    gp +=
+        fmt::format("{}'data/{}_tail_rms.csv' using {}:xtic(1) title columnheader({}) lc rgb '{}'",
+                    j ? ", " : "", friction, j + 2, j + 2, colour);
+  }
+  return gp +
+         "\nunset logscale y\nset xrange [*:*]\nset yrange [*:*]\nset style data lines\n"
+         "set xlabel 't [s]'\n";
+}
 
 // The overlays of an arm of any size: for each friction truth, the tracking errors and the
 // torques of every run as a grid of one panel per joint, from thinned copies of the runs' logs
@@ -235,15 +299,12 @@ std::string joint_overlays(const fs::path& fig, const std::vector<ComparedRun>& 
       auto plot = [&runs, &f, kind](int i) {
         std::string clause;
         int c = 0;
-        for (const auto& r : runs) {
-          if (r.friction != f || !has_results(r)) continue;
+        for (const auto& [r, style] : overlay_runs(runs, f)) {
           clause += fmt::format(
-              "{}'data/{}/{}/joint{}.csv' using \"t\":{} with lines lw 1 lc rgb '{}' title '{}' "
-              "noenhanced",
-              c ? ", " : "", f, r.controller, i,
-              kind == 0 ? "(1000*(column(\"q\")-column(\"qd\")))" : "\"tau\"", kColors[c % 8],
-              r.controller);
-          ++c;
+              "{}'data/{}/{}/joint{}.csv' using \"t\":{} with lines {} title '{}' noenhanced",
+              c++ ? ", " : "", f, r->controller, i,
+              kind == 0 ? "(1000*(column(\"q\")-column(\"qd\")))" : "\"tau\"", style,
+              r->controller);
         }
         return clause.empty() ? std::string("NaN notitle") : clause;
       };
@@ -308,8 +369,8 @@ FiguresResult render_overlay_figures(const fs::path& root, const std::vector<Com
   std::string gp =
       "# Overlays of every controller. Re-render with: cd figures && gnuplot compare.gp\n"
       "set datafile separator ','\nset grid lc rgb '#dddddd'\nset xlabel 't [s]'\n"
-      "set encoding utf8\nset key top right box opaque\n"
-      "set terminal pngcairo size 1100,560 enhanced font 'DejaVu Sans,11'\n";
+      "set encoding utf8\nset key below horizontal\n"
+      "set terminal pngcairo size 1100,600 enhanced font 'DejaVu Sans,11'\n";
   // Every name below is a validated choice (friction model, controller type): nothing from a
   // path reaches the script.
   if (layout == FigureLayout::kJoints) {
@@ -321,6 +382,7 @@ FiguresResult render_overlay_figures(const fs::path& root, const std::vector<Com
       }
     }
   }
+  for (const auto& f : frictions) gp += tail_rms_bars(fig, runs, f, joints);
   gp += "set output\n";
   write_text_file(fig / "compare.gp", gp);
   FiguresResult r = run_gnuplot(fig, "compare.gp", stop_request);

@@ -7,6 +7,7 @@
 #include <sys/stat.h>
 
 #include <cmath>
+#include <set>
 #include <sstream>
 
 #include "io_support.hpp"
@@ -146,6 +147,39 @@ TEST_F(Overlays, OnlyRunsWithResultsAreDrawn) {
   EXPECT_TRUE(contains(gp, "'../runs/paper/composite/log.csv'"));
   EXPECT_TRUE(contains(gp, "'../runs/paper/pd_gravity/log.csv'"));  // stopped: up to the stop
   EXPECT_FALSE(contains(gp, "slotine_li"));                         // failed: nothing to draw
+  // The bars of the tail RMS error: one cluster per joint, one bar per run with results.
+  EXPECT_TRUE(contains(gp, "set output 'paper_tail_rms.png'")) << gp;
+  const std::string bars = read_text(dir_ / "figures" / "data" / "paper_tail_rms.csv");
+  EXPECT_EQ(bars, "joint,composite,pd_gravity\nq1,1.2341,1.2341\nq2,0.5,0.5\n") << bars;
+}
+
+// The paper's scheme is drawn last and in black, on top of the others; no two runs share a colour.
+TEST_F(Overlays, ThePapersSchemeIsOnTopInBlack) {
+  const fs::path bin = test::fake_gnuplot(dir_ / "bin", test::for_each_figure(test::kDrawFigure));
+  const test::ScopedPath path(bin.string());
+  std::vector<ComparedRun> runs;
+  for (const char* c :
+       {"composite_friction", "composite_friction+least_squares", "composite_friction+memory",
+        "composite_friction_lumped", "composite", "slotine_li", "computed_torque", "pd_gravity"}) {
+    runs.push_back(completed("paper", c));
+    runs.back().folder = dir_ / "runs" / "paper" / c;
+  }
+  ASSERT_TRUE(render_overlay_figures(dir_, runs, {"paper"}, 2).ok);
+  const std::string gp = read_text(dir_ / "figures" / "compare.gp");
+  const std::size_t plot = gp.find("set output 'paper_error_q1.png'");
+  ASSERT_NE(plot, std::string::npos);
+  const std::string line = gp.substr(
+      gp.find("plot ", plot), gp.find('\n', gp.find("plot ", plot)) - gp.find("plot ", plot));
+  const std::size_t paper = line.find("runs/paper/composite_friction/log.csv");
+  ASSERT_NE(paper, std::string::npos);
+  EXPECT_EQ(line.find("log.csv", paper + 40), std::string::npos) << "the paper's scheme is last";
+  EXPECT_TRUE(contains(line.substr(paper), "lc rgb '#000000'")) << line;
+  std::set<std::string> colours;
+  for (std::size_t at = line.find("lc rgb '"); at != std::string::npos;
+       at = line.find("lc rgb '", at + 1)) {
+    colours.insert(line.substr(at + 8, 7));
+  }
+  EXPECT_EQ(colours.size(), runs.size()) << line;
 }
 
 }  // namespace
