@@ -50,18 +50,24 @@ double max_of(const std::vector<double>& v) {
   return m;
 }
 
-// t, q_i, dq_i, ddq_i of the configured (0) and optimized (1) trajectory.
-std::string motion_csv(const ExciteResult& r, double duration, double dt) {
+// t, q_i, dq_i, ddq_i of the configured (0) and optimized (1) trajectory, and tau_i, the nominal
+// dynamics' torque along each, when the excitation had the nominal model (a torque limit).
+std::string motion_csv(const Excitation& e, double dt) {
+  const ExciteResult& r = e.result;
+  const double duration = e.options.duration;
   const SmoothMultisineTrajectory t0(r.initial), t1(r.optimized);
   const int n = t0.num_joints();
+  const bool torque = e.options.nominal.model != nullptr;
   TrajectoryPoint x0(n), x1(n);
   std::string s = "t";
-  for (const char* k : {"q", "dq", "ddq"}) {
+  for (const char* k : {"q", "dq", "ddq", "tau"}) {
+    if (std::string(k) == "tau" && !torque) continue;
     for (int v = 0; v < 2; ++v) {
       for (int i = 1; i <= n; ++i) s += fmt::format(",{}{}_{}", k, i, v);
     }
   }
   s += '\n';
+  Vec tau0, tau1;
   for (long k = 0; static_cast<double>(k) * dt <= duration + 1e-9; ++k) {
     const double t = static_cast<double>(k) * dt;
     t0.evaluate(t, x0);
@@ -70,28 +76,85 @@ std::string motion_csv(const ExciteResult& r, double duration, double dt) {
     for (const Vec* v : {&x0.q, &x1.q, &x0.dq, &x1.dq, &x0.ddq, &x1.ddq}) {
       for (int i = 0; i < n; ++i) s += fmt::format(",{}", (*v)[i]);
     }
+    if (torque) {
+      tau0 = nominal_torque(e.options.nominal, x0, e.options.tanh_slope);
+      tau1 = nominal_torque(e.options.nominal, x1, e.options.tanh_slope);
+      for (const Vec* v : {&tau0, &tau1}) {
+        for (int i = 0; i < n; ++i) s += fmt::format(",{}", (*v)[i]);
+      }
+    }
     s += '\n';
   }
   return s;
 }
 
-FiguresResult motion_figures(const fs::path& dir, int n, const std::atomic<bool>* stop_request) {
+// One figure per joint, four panels sharing the time axis: position, velocity, acceleration and
+// (with the nominal model) torque, the configured motion in grey, the optimized one in blue, each
+// limit the excitation kept as a red dashed line — the motion and its margins, before it runs.
+FiguresResult motion_figures(const fs::path& dir, const Excitation& e,
+                             const std::atomic<bool>* stop_request) {
   const fs::path fig = dir / "figures";
   create_folder(fig);
+  const ExcitationLimits& l = e.limits;
+  const int n = static_cast<int>(l.q_min.size());
+  const bool torque = e.options.nominal.model != nullptr;
+  const int panels = torque ? 4 : 3;
+  const auto at = [](const Vec& v, int i) {
+    return i < v.size() && std::isfinite(v[i]) ? v[i] : std::nan("");
+  };
+  // A horizontal limit line at ±v (both when `both`), none where the limit is not finite.
+  const auto limit_lines = [](double lo, double hi) {
+    std::string s;
+    if (std::isfinite(lo))
+      s += fmt::format(", {} with lines lw 1.5 dt 2 lc rgb '#d62728' title 'limit'", lo);
+    if (std::isfinite(hi)) {
+      s += fmt::format(", {} with lines lw 1.5 dt 2 lc rgb '#d62728' {}", hi,
+                       std::isfinite(lo) ? "notitle" : "title 'limit'");
+    }
+    return s;
+  };
   std::string gp =
-      "set datafile separator ','\nset grid lc rgb '#dddddd'\nset encoding utf8\n"
-      "set key top right box opaque\nset xlabel 't [s]'\n";
+      "# The excitation's motion per joint (docs/identification.md). Re-render with: cd figures "
+      "&& gnuplot figures.gp\n"
+      "set datafile separator ','\nset grid lc rgb '#dddddd'\nset encoding utf8\n";
   for (const char* ext : {"png", "svg"}) {
-    gp += std::string(ext) == "png"
-              ? "set terminal pngcairo size 1000,520 enhanced font 'DejaVu Sans,11'\n"
-              : "set terminal svg size 1000,520 enhanced dynamic font 'DejaVu Sans,11'\n";
+    const int height = 200 * panels + 80;
+    gp +=
+        std::string(ext) == "png"
+            ? fmt::format("set terminal pngcairo size 1000,{} enhanced font 'DejaVu Sans,10'\n",
+                          height)
+            : fmt::format("set terminal svg size 1000,{} enhanced dynamic font 'DejaVu Sans,10'\n",
+                          height);
     for (int i = 1; i <= n; ++i) {
+      const int j = i - 1;
+      struct Panel {
+        const char* column;
+        std::string ylabel;
+        double lo, hi;
+      };
+      std::vector<Panel> ps = {
+          {"q", fmt::format("q_{{d{}}} [rad]", i), at(l.q_min, j), at(l.q_max, j)},
+          {"dq", fmt::format("q̇_{{d{}}} [rad/s]", i), -at(l.dq_max, j), at(l.dq_max, j)},
+          {"ddq", fmt::format("q̈_{{d{}}} [rad/s²]", i), -at(l.ddq_max, j), at(l.ddq_max, j)}};
+      if (torque) {
+        ps.push_back(
+            {"tau", fmt::format("τ_{{{}}} nominal [N·m]", i), -at(l.tau_max, j), at(l.tau_max, j)});
+      }
       gp += fmt::format(
-          "set output 'motion_q{0}.{1}'\nset title 'Joint {0}: desired position'\n"
-          "set ylabel 'q_{{d{0}}} [rad]'\nplot '../motion.csv' using 't':'q{0}_0' "
-          "with lines lw 1 lc rgb '#7f7f7f' title 'configured', '' using 't':"
-          "'q{0}_1' with lines lw 1.5 lc rgb '#1f77b4' title 'optimized'\n",
-          i, ext);
+          "set output 'motion_q{0}.{1}'\nset multiplot layout {2},1 title 'Joint {0}: the "
+          "configured and the optimized motion, with the limits the excitation kept' font ',12'\n"
+          "set key top right box opaque font ',9'\nset lmargin 12\n",
+          i, ext, panels);
+      for (std::size_t p = 0; p < ps.size(); ++p) {
+        gp += fmt::format(
+            "set ylabel \"{0}\"\n{1}\nplot '../motion.csv' using 't':'{2}{3}_0' with lines lw 1 lc "
+            "rgb '#9a9a9a' title 'configured', '' using 't':'{2}{3}_1' with lines lw 1.5 lc rgb "
+            "'#1f77b4' title 'optimized'{4}\n",
+            ps[p].ylabel, p + 1 == ps.size() ? "set xlabel 't [s]'" : "unset xlabel", ps[p].column,
+            i, limit_lines(ps[p].lo, ps[p].hi));
+        if (p == 0) gp += "unset key\n";
+      }
+      gp += "unset multiplot\nunset lmargin\n";
     }
   }
   write_text_file(fig / "figures.gp", gp);
@@ -331,10 +394,8 @@ FiguresResult write_excitation(const fs::path& dir, const Excitation& e, bool fi
   write_text_file(dir / "excitation.yaml", excitation_yaml(e.result));
   write_text_file(dir / "excitation.json", excitation_json(e));
   write_text_file(dir / "report.md", excitation_markdown(e));
-  write_text_file(dir / "motion.csv", motion_csv(e.result, e.options.duration, 0.02));
-  return figures
-             ? motion_figures(dir, static_cast<int>(e.limits.q_min.size()), e.options.stop_request)
-             : FiguresResult{};
+  write_text_file(dir / "motion.csv", motion_csv(e, 0.02));
+  return figures ? motion_figures(dir, e, e.options.stop_request) : FiguresResult{};
 }
 
 }  // namespace cadapt

@@ -144,6 +144,23 @@ void check_nominal(const NominalDynamics& nd, Eigen::Index n) {
 
 }  // namespace
 
+Vec nominal_torque(const NominalDynamics& nd, const TrajectoryPoint& x, double tanh_slope) {
+  check_nominal(nd, static_cast<int>(x.q.size()));
+  const RobotModel& m = *nd.model;
+  const int n = m.num_joints();
+  auto data = m.make_data();
+  Mat M(n, n), C(n, n);
+  Vec g(n);
+  m.mass_matrix(*data, x.q, M);
+  m.coriolis_matrix(*data, x.q, x.dq, C);
+  m.gravity(*data, x.q, g);
+  Vec tau = M * x.ddq + C * x.dq + g;
+  for (int i = 0; i < n; ++i) {
+    tau[i] += nd.fc[i] * std::tanh(tanh_slope * x.dq[i]) + nd.fv[i] * x.dq[i];
+  }
+  return tau;
+}
+
 Vec excitation_torque_peaks(const NominalDynamics& nd, const Trajectory& trajectory,
                             const ExciteOptions& o) {
   check_nominal(nd, trajectory.num_joints());

@@ -145,6 +145,25 @@ TEST(Excite, TorquePeaksAreTheRegressorsTorque) {
       << peaks.transpose() << " vs " << expected.transpose();
 }
 
+// nominal_torque (the torque panel of excite's figures, motion.csv's tau columns) is the
+// regressor's torque plus the friction at each point.
+TEST(Excite, NominalTorqueIsTheRegressorsTorque) {
+  ExciteOptions o;
+  o.duration = 2.0;
+  o.sample_time = 0.1;
+  o.nominal = twin_nominal();
+  const SmoothMultisineTrajectory traj(paper_trajectory_parameters());
+  const Mat expected = regressor_torques(o.nominal, traj, o);  // |τ| at the samples
+  TrajectoryPoint x(traj.num_joints());
+  for (long k = 0; k < excite_sample_count(o); ++k) {
+    traj.evaluate(static_cast<double>(k) * o.sample_time, x);
+    const Vec tau = nominal_torque(o.nominal, x, o.tanh_slope);
+    EXPECT_LT((tau.cwiseAbs() - expected.col(k)).cwiseAbs().maxCoeff(),
+              1e-9 * (1.0 + expected.col(k).maxCoeff()))
+        << k;
+  }
+}
+
 // The same on the Panda: the chain's M, C, g against its base-parameter regressor.
 TEST(Excite, PandaTorquePeaksAreTheRegressorsTorque) {
   const Config cfg = load_config(std::string(CADAPT_SOURCE_DIR) + "/configs/panda.yaml", {});

@@ -90,6 +90,10 @@ struct ExcitationScores {
 ExcitationScores excitation_scores(const RobotModel& model, const Trajectory& trajectory,
                                    const ExciteOptions& options);
 
+/// The nominal dynamics' torque τ at `x` (n) [N·m]: M(q) q̈ + C(q, q̇) q̇ + g(q) + fc ∘
+/// tanh(tanh_slope q̇) + fv ∘ q̇.
+Vec nominal_torque(const NominalDynamics& nominal, const TrajectoryPoint& x, double tanh_slope);
+
 /// Per joint, max over the samples of |τ_i| for the nominal dynamics (n) [N·m].
 Vec excitation_torque_peaks(const NominalDynamics& nominal, const Trajectory& trajectory,
                             const ExciteOptions& options);
