@@ -20,8 +20,8 @@
 #include "cadapt/config/config.hpp"
 #include "cadapt/config/factory.hpp"
 #include "cadapt/experiment/compare.hpp"
+#include "cadapt/experiment/run_folder.hpp"
 #include "cadapt/io/checked_write.hpp"
-#include "cadapt/io/figures.hpp"
 #include "cadapt/io/metrics_json.hpp"
 #include "cadapt/io/output_dir.hpp"
 #include "interruptible.hpp"
@@ -102,26 +102,6 @@ class ColumnLog final : public LogSink {
   std::shared_ptr<LogBuffer> buffer_;
 };
 
-class TeeLog final : public LogSink {
- public:
-  TeeLog(LogSink& a, LogSink& b) : a_(a), b_(b) {}
-  void begin(const std::vector<std::string>& c) override {
-    a_.begin(c);
-    b_.begin(c);
-  }
-  void row(const double* v, std::size_t n) override {
-    a_.row(v, n);
-    b_.row(v, n);
-  }
-  void end() override {
-    a_.end();
-    b_.end();
-  }
-
- private:
-  LogSink &a_, &b_;
-};
-
 // A Python trajectory in a Scenario (which owns its trajectory): shares it.
 class SharedTrajectory final : public Trajectory {
  public:
@@ -132,33 +112,6 @@ class SharedTrajectory final : public Trajectory {
  private:
   std::shared_ptr<Trajectory> t_;
 };
-
-// What run_into does (config.yaml, log.csv, metrics.json, figures/), on a built scenario and
-// with the log kept in memory too.
-Metrics run_scenario_into(const Config& cfg, Scenario& sc, const std::filesystem::path& dir,
-                          bool figures, ColumnLog& mem, const std::atomic<bool>* stop,
-                          std::string& figures_message) {
-  write_text_file(dir / "config.yaml", to_yaml(cfg));
-  CheckedLog file(dir / "log.csv");
-  TeeLog tee(file, mem);
-  Metrics m = simulate(sc, &tee, {}, stop);
-  std::string failed;
-  for (auto step : {std::function<void()>([&] { file.check(); }), std::function<void()>([&] {
-                      write_text_file(dir / "metrics.json", to_json(m));
-                    })}) {
-    try {
-      step();
-    } catch (const OutputError& e) {
-      failed += (failed.empty() ? "" : "; ") + std::string(e.what());
-    }
-  }
-  if (!failed.empty()) throw OutputError(failed);
-  if (figures) {
-    const FiguresResult f = render_run_figures(dir, m);
-    if (!f.ok) figures_message = f.message;
-  }
-  return m;
-}
 
 // The supervisor's trip (None if it did not trip): reason, time [s], joint (1-based, None if
 // not joint-specific), value [SI], as metrics.json's safety_* keys have them.
@@ -198,9 +151,10 @@ py::dict simulate_impl(const std::string& path, const std::vector<std::string>& 
       return;
     }
     OutputDir dir(out, cfg.scenario.name, force);
-    m = dir.writing([&] {
-      return run_scenario_into(cfg, sc, dir.staging(), plots, mem, stop, figures_message);
-    });
+    const RunResult run =
+        dir.writing([&] { return run_into(cfg, sc, dir.staging(), plots, &mem, {}, stop); });
+    m = run.metrics;
+    figures_message = run.figures_ok ? std::string() : run.figures_message;
     dir.commit();
     folder = dir.final_path().string();
   });

@@ -13,13 +13,50 @@ bool uses_paper_layout(const Config& config) {
   return config.robot.model == Config::Robot::Model::kTwoLink;
 }
 
+namespace {
+
+// Writes every row to both sinks (the file and the caller's).
+class TeeLog final : public LogSink {
+ public:
+  TeeLog(LogSink& a, LogSink& b) : a_(a), b_(b) {}
+  void begin(const std::vector<std::string>& columns) override {
+    a_.begin(columns);
+    b_.begin(columns);
+  }
+  void row(const double* values, std::size_t n) override {
+    a_.row(values, n);
+    b_.row(values, n);
+  }
+  void end() override {
+    a_.end();
+    b_.end();
+  }
+
+ private:
+  LogSink &a_, &b_;
+};
+
+}  // namespace
+
 RunResult run_into(const Config& config, const std::filesystem::path& dir, bool figures,
                    const ProgressFn& progress, const std::atomic<bool>* stop_request) {
+  Scenario sc = build_scenario(config);
+  return run_into(config, sc, dir, figures, nullptr, progress, stop_request);
+}
+
+RunResult run_into(const Config& config, Scenario& scenario, const std::filesystem::path& dir,
+                   bool figures, LogSink* also_log, const ProgressFn& progress,
+                   const std::atomic<bool>* stop_request) {
   write_text_file(dir / "config.yaml", to_yaml(config));
   RunResult r;
   r.folder = dir;
   CheckedLog log(dir / "log.csv");
-  r.metrics = simulate(config, &log, progress, stop_request);
+  if (also_log) {
+    TeeLog tee(log, *also_log);
+    r.metrics = simulate(scenario, &tee, progress, stop_request);
+  } else {
+    r.metrics = simulate(scenario, &log, progress, stop_request);
+  }
   r.outcome = outcome_of(r.metrics);
   // The metrics are written even if the log could not be (they are complete); every failure is
   // reported, the log's first.

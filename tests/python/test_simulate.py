@@ -236,6 +236,28 @@ def test_table_from_csv():
         cadapt.Table.from_csv("a,b\n1,2\n3\n")
 
 
+def test_python_writes_the_folder_the_cli_writes(tmp_path):
+    """One pipeline: simulate(out=..., plots=True) on a URDF arm writes the files `cadapt
+    simulate` writes, figures in the layout for any arm (not the twin's Figures 4-15), and the
+    same log."""
+    from conftest import SOURCE_DIR
+    path = os.path.join(SOURCE_DIR, "configs", "panda.yaml")
+    py_out, cli_out = tmp_path / "py", tmp_path / "cli"
+    r = cadapt.simulate(path, overrides={"simulation.duration": 0.3}, out=str(py_out), plots=True)
+    assert r.status == "completed"
+    run_cli("simulate", path, "--set", "simulation.duration=0.3", "--out", str(cli_out), "-q")
+
+    def files(root):
+        return sorted(str(p.relative_to(root)) for p in root.rglob("*") if p.is_file())
+
+    assert files(py_out) == files(cli_out)
+    figures = {p.name for p in (py_out / "figures").iterdir()}
+    assert "errors.png" in figures and "theta_rel_error.png" in figures
+    assert not any(name.startswith("fig04") for name in figures)
+    assert (py_out / "log.csv").read_bytes() == (cli_out / "log.csv").read_bytes()
+    assert (py_out / "metrics.json").read_bytes() == (cli_out / "metrics.json").read_bytes()
+
+
 def test_urdf_robot_from_a_configuration():
     from conftest import SOURCE_DIR
     path = os.path.join(SOURCE_DIR, "configs", "panda.yaml")

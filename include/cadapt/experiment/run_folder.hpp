@@ -52,6 +52,14 @@ RunResult run_into(const Config& config, const std::filesystem::path& dir, bool 
                    const ProgressFn& progress = {},
                    const std::atomic<bool>* stop_request = nullptr);
 
+/// The same on a scenario already built from `config` (build_scenario; a front end may have
+/// replaced its trajectory, as Python's simulate(trajectory=...) does), the log also going to
+/// `also_log` when it is not null (Python keeps the log in memory): every front end writes its
+/// folder through this one function, figures in the layout the robot calls for included.
+RunResult run_into(const Config& config, Scenario& scenario, const std::filesystem::path& dir,
+                   bool figures, LogSink* also_log, const ProgressFn& progress = {},
+                   const std::atomic<bool>* stop_request = nullptr);
+
 /// `cadapt simulate`: runs `config` into the results folder `options.out` (OutputDir: written
 /// under a hidden name, moved into place at the end, never overwriting results but with
 /// `force`). Throws OutputFolderError before the run if the folder cannot be used, ConfigError /
