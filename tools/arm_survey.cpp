@@ -31,12 +31,14 @@ struct Row {
   std::uint64_t seed = 0;
   int joints = 0;
   bool completed = false;
-  std::string stop;        // reason (empty if completed)
-  double stop_time = 0.0;  // [s]
-  double tail_max = 0.0;   // largest tail RMS over the joints [rad]
-  int worst = 0;           // its joint (1-based)
-  double derive = 0.0;     // wall time of loading + deriving the defaults [s]
-  std::string error;       // a configuration the defaults could not make
+  std::string stop;         // reason (empty if completed)
+  double stop_time = 0.0;   // [s]
+  int stop_joint = 0;       // the supervisor's joint (1-based, 0: none)
+  double stop_value = 0.0;  // and the offending value [SI]
+  double tail_max = 0.0;    // largest tail RMS over the joints [rad]
+  int worst = 0;            // its joint (1-based)
+  double derive = 0.0;      // wall time of loading + deriving the defaults [s]
+  std::string error;        // a configuration the defaults could not make
 };
 
 Row survey_one(std::uint64_t seed, double duration, const fs::path& dir) {
@@ -60,6 +62,8 @@ Row survey_one(std::uint64_t seed, double duration, const fs::path& dir) {
     row.completed = m.status == "completed";
     row.stop = m.stop_reason;
     row.stop_time = m.stop_time;
+    row.stop_joint = m.safety_joint;
+    row.stop_value = m.safety_value;
     for (std::size_t i = 0; i < m.rms_error_tail.size(); ++i) {
       const double e = m.rms_error_tail[i];
       if (!(e <= row.tail_max)) {
@@ -128,7 +132,9 @@ std::string markdown(const std::vector<Row>& rows, double duration) {
     }
     s += fmt::format("| {} | {} | {} | {} | {} | {} | {:.3f} |\n", r.seed, r.joints,
                      r.completed ? "yes" : "no",
-                     r.completed ? "" : fmt::format("{:.3f}: {}", r.stop_time, r.stop),
+                     r.completed ? ""
+                                 : fmt::format("{:.3f}: {} (joint {}, {:.3g})", r.stop_time, r.stop,
+                                               r.stop_joint, r.stop_value),
                      r.completed ? fmt::format("{:.3f}", 1e3 * r.tail_max) : "-",
                      r.completed ? std::to_string(r.worst) : "-", r.derive);
   }
@@ -175,11 +181,15 @@ int main(int argc, char** argv) {
           survey_one(first + static_cast<std::uint64_t>(k), duration, out);
       const Row& r = rows[static_cast<std::size_t>(k)];
       const std::lock_guard<std::mutex> lock(print);
-      std::fprintf(stderr, "arm %llu (%d joints): %s, tail max %.3f mrad %s\n",
+      std::fprintf(stderr, "arm %llu (%d joints): %s, tail max %.3f mrad %s",
                    static_cast<unsigned long long>(r.seed), r.joints,
                    !r.error.empty() ? "error" : (r.completed ? "completed" : "stopped"),
                    1e3 * r.tail_max,
                    r.completed ? "" : (r.error.empty() ? r.stop : r.error).c_str());
+      if (!r.completed && r.error.empty()) {
+        std::fprintf(stderr, " at %.3f s, joint %d, %.3g", r.stop_time, r.stop_joint, r.stop_value);
+      }
+      std::fprintf(stderr, "\n");
     }
   };
   std::vector<std::thread> pool;

@@ -23,23 +23,25 @@ constexpr double kMargin = 0.8;  // the defaults use 80 % of every URDF limit
 // The trajectory's peak speed: at most 60 % of each velocity limit (80 % stopped 21 of 200
 // random arms on the velocity limit, 60 % 12, 50 % 13; docs/arms.md).
 constexpr double kSpeedShare = 0.6;
-// ω_D: K_D = ω_D M(home), ω_D = 0.2 / T_s [1/s] (200/s at 1 kHz; on the Panda 400/s tracks
-// better still, 800/s diverges) -- raised, up to 0.4 / T_s, where the start-up needs it: with
-// θ̂(0) = 0 the arm first falls under gravity until the damping holds it, at about
-// |(K_D⁻¹ g(home))_i| = |(M⁻¹ g)_i| / ω_D, and that speed must stay within half of joint i's
-// velocity limit, or the supervisor trips on it in the first milliseconds (docs/theory.md §10.9).
-double damping_rate(double sample_time, const Mat& m_home, const Vec& g_home, const Vec& velocity) {
-  const Vec fall = m_home.ldlt().solve(g_home).cwiseAbs();  // ω_D × the fall speed [rad/s²]
-  const double needed = 2.0 * (fall.array() / velocity.array()).maxCoeff();
+// The start-up fall per unit of ω_D [rad/s²]: with θ̂(0) = 0 the arm first falls under gravity
+// until the damping K_D = ω_D M̄ holds it, at s ≈ −K_D⁻¹ (g(home) − f), f the friction's reaction,
+// anywhere within ±F_S on each joint (a heavy joint held by its stiction leaves its neighbours to
+// fall as if it were locked): |M̄⁻¹ g|_i + Σ_j |M̄⁻¹|_ij F_S,j bounds ω_D |s_i| (docs/theory.md
+// §10.9).
+Vec fall_per_rate(const Mat& m_bar, const Vec& g_home, const Vec& static_level) {
+  const Mat inv = m_bar.ldlt().solve(Mat::Identity(m_bar.rows(), m_bar.cols()));
+  return (inv * g_home).cwiseAbs() + inv.cwiseAbs() * static_level;
+}
+// ω_D = 0.2 / T_s [1/s] (200/s at 1 kHz; on the Panda 400/s tracks better still, 800/s
+// diverges) -- raised, up to 0.4 / T_s, where the start-up needs it: the fall must stay within
+// half of joint i's velocity limit, or the supervisor trips on it in the first milliseconds.
+double damping_rate(double sample_time, const Vec& fall_unit, const Vec& velocity) {
+  const double needed = 2.0 * (fall_unit.array() / velocity.array()).maxCoeff();
   return std::clamp(needed, 0.2 / sample_time, 0.4 / sample_time);
 }
 // Λ = kLambdaShare · 0.2 / T_s (20/s at 1 kHz): the position loop's corner a tenth of the
 // damping's, so that a disturbance d leaves e ≈ d / (ω_D Λ M) (docs/theory.md §10.9).
 constexpr double kLambdaShare = 0.1;
-// The fastest mode K_D may give along the trajectory, 0.8 / T_s (a cap of 0.4 / T_s, the
-// Panda's rate at home, scaled K_D down so far that the start-up fall of 6 more random arms
-// passed their velocity limits; docs/theory.md §10.9).
-constexpr double kRateCap = 0.8;
 // The safety damping's largest T_s eig(D^½ M(q)⁻¹ D^½) over the poses: half the validator's 1.
 constexpr double kDampingStep = 0.5;
 constexpr double kHomeLoad = 0.8;       // = kMargin: the trajectory needs at most 80 % of an effort
@@ -234,7 +236,7 @@ bool is_panda(const ChainModel& chain) {
 // coaxial there); the integral actions of the estimators (Γ1 Yᵀ s, Γ2 Y_Cᵀ s, Γ3 Y_vᵀ s) stay below
 // ω_D²/16 per unit of inertia, a quarter of the critical value.
 void gain_defaults(Config& d, const Vec& effort, const Mat& m_home, const Vec& energy,
-                   double damping, double kd_scale) {
+                   const Mat& K_D) {
   auto& g = d.controller.gains;
   const auto n = effort.size();
   // The adaptation keeps the base rate 0.2 / T_s when the damping is raised for the start-up
@@ -242,7 +244,7 @@ void gain_defaults(Config& d, const Vec& effort, const Mat& m_home, const Vec& e
   const double rate = 0.2 / d.simulation.sample_time;
   const double integral = rate * rate / 16.0;  // [1/s²]
   g.Lambda = Vec::Constant(n, kLambdaShare * rate).asDiagonal();
-  g.K_D = (kd_scale * damping) * m_home;
+  g.K_D = K_D;
   // Γ1 = 1 / (T_a E_k), E_k the mean over the trajectory of Σ_i Y_ik² / M_ii(home) (floored at
   // 10⁻⁶ of the largest), T_a = r / (n ω_D²/16): the mean of Σ_k Γ_kk Y_ik² / M_ii over the joints
   // is then ω_D²/16.
@@ -317,15 +319,31 @@ double damping_defaults(Config& d, const ChainArm& arm, const Mat& m_home,
   return scale;
 }
 
-// The largest rate of K_D = ω M(q_home) at the poses, max eig(M(q)⁻¹ K_D) / ω: 1 at home.
-double spread_along(const ChainArm& arm, const Mat& m_home, const std::vector<Vec>& poses) {
-  double top = 1.0;
+// The largest matrix below M(q) at every pose, M(q_home) where no pose is lighter: starting from
+// M̄ = M(q_home), at each pose with M̄ = L Lᵀ and L⁻¹ M(q) L⁻ᵀ = V diag(μ) Vᵀ, M̄ ← L V diag(min(μ,
+// 1)) Vᵀ Lᵀ — only the directions in which M(q) is lighter shrink, and M̄ ≼ M(q) at every pose seen
+// (each step keeps M̄ below the earlier ones). K_D = ω_D M̄ then keeps every mode of M(q)⁻¹ K_D
+// at most ω_D along the trajectory (docs/theory.md §10.9).
+Mat lower_inertia(const ChainArm& arm, const Mat& m_home, const std::vector<Vec>& poses) {
+  Mat bar = m_home;
   for (const Vec& q : poses) {
-    const Eigen::GeneralizedSelfAdjointEigenSolver<Mat> es(m_home, mass_matrix(arm, q),
-                                                           Eigen::EigenvaluesOnly);
-    top = std::max(top, es.eigenvalues().maxCoeff());
+    const Mat L = Eigen::LLT<Mat>(bar).matrixL();
+    const Mat B = L.triangularView<Eigen::Lower>().solve(
+        L.triangularView<Eigen::Lower>().solve(mass_matrix(arm, q)).transpose());
+    const Eigen::SelfAdjointEigenSolver<Mat> es(0.5 * (B + B.transpose()));
+    if (es.eigenvalues().minCoeff() >= 1.0) continue;
+    const Vec mu = es.eigenvalues().cwiseMin(1.0);
+    const Mat LV = L * es.eigenvectors();
+    bar = LV * mu.asDiagonal() * LV.transpose();
+    bar = 0.5 * (bar + bar.transpose());
   }
-  return top;
+  return bar;
+}
+
+// The smallest eigenvalue of M(q_home)⁻¹ M̄ (1: M̄ = M(q_home)), for the notes.
+double shrink_of(const Mat& m_home, const Mat& m_bar) {
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Mat> es(m_bar, m_home, Eigen::EigenvaluesOnly);
+  return es.eigenvalues().minCoeff();
 }
 
 // A few numbers of a vector, for the notes.
@@ -337,11 +355,11 @@ std::string list(const Vec& v) {
 
 // What the rules came to, for the notes.
 struct Derived {
-  double rate;      // ω_D [1/s]
-  double kd_scale;  // K_D's scale for its fastest mode along the trajectory
-  double spread;    // max eig(M(q)⁻¹ M(q_home)) along the trajectory
-  double d_scale;   // safety.damping's scale for the poses
-  int shrunk;       // times the amplitudes were scaled by 0.8 for the effort limits
+  double rate;     // ω_D [1/s]
+  double needed;   // what the start-up fall asks of it [1/s]
+  double shrink;   // the smallest eigenvalue of M(q_home)⁻¹ M̄
+  double d_scale;  // safety.damping's scale for the poses
+  int shrunk;      // times the amplitudes were scaled by 0.8 for the effort limits
   double Ts;
   HomeLoad load;
 };
@@ -360,13 +378,15 @@ void explain(std::map<std::string, std::string>& why, const Config& d,
     }
   }
   why["controller.gains.K_D"] = fmt::format(
-      "omega_D M(q_home), omega_D = {:.4g}/s: 0.2/T_s = {:.4g}/s, raised (up to 0.4/T_s) until "
-      "the start-up fall |M^-1 g(q_home)|/omega_D is within half of every velocity limit{}; its "
-      "fastest mode along the trajectory, max eig(M(q)^-1 K_D), is {:.4g}/s{}",
-      r.kd_scale * r.rate, base, r.rate > base ? fmt::format(" (needs {:.4g}/s)", r.rate) : "",
-      r.spread * r.kd_scale * r.rate,
-      r.kd_scale < 1.0 ? fmt::format(" (K_D scaled by {:.3g} to keep it at 0.8/T_s)", r.kd_scale)
-                       : " (at most 0.8/T_s)");
+      "omega_D M_bar, omega_D = {:.4g}/s: 0.2/T_s = {:.4g}/s, raised (up to 0.4/T_s) until the "
+      "start-up fall (|M_bar^-1 g(q_home)| + |M_bar^-1| F_S)/omega_D is within half of every "
+      "velocity limit{}; M_bar = M(q_home){}, so that every mode of M(q)^-1 K_D along the "
+      "trajectory is at most omega_D",
+      r.rate, base, r.rate > base ? fmt::format(" (needs {:.4g}/s)", r.needed) : "",
+      r.shrink < 1.0 ? fmt::format(" shrunk where M(q) is lighter along the trajectory (smallest "
+                                   "eigenvalue of M(q_home)^-1 M_bar {:.3g})",
+                                   r.shrink)
+                     : " (no pose of the trajectory is lighter)");
   why["controller.gains.Lambda"] = fmt::format(
       "{:.4g}/s on every joint: a tenth of 0.2/T_s, the position loop's corner (tail error ~ "
       "disturbance / (omega_D Lambda M))",
@@ -487,8 +507,7 @@ Config urdf_defaults(const ChainArm& arm, const Config& config,
   take_set_keys(config, traj);
   a = along(arm, traj, config.simulation.duration, fc, fv, m_home);
   const Vec g_home = gravity(arm, home);
-  const double rate = damping_rate(Ts, M_home, g_home, velocity);
-  // K_D's modes along the trajectory: at most kRateCap / T_s where M(q) is lighter than at home.
+  // K_D's modes along the trajectory: at most ω_D where M(q) is lighter than at home.
   std::vector<Vec> path;
   {
     const SmoothMultisineTrajectory trajectory(traj);
@@ -499,11 +518,13 @@ Config urdf_defaults(const ChainArm& arm, const Config& config,
       path.push_back(pt.q);
     }
   }
-  const double spread = spread_along(arm, M_home, path);
-  const double kd_scale = std::min(1.0, kRateCap / (Ts * rate * spread));
-  gain_defaults(d, effort, M_home, a.column_energy, rate, kd_scale);
+  const Mat M_bar = lower_inertia(arm, M_home, path);
+  const Vec fall_unit = fall_per_rate(M_bar, g_home, d.plant.friction.static_level);
+  const double needed = 2.0 * (fall_unit.array() / velocity.array()).maxCoeff();
+  const double rate = damping_rate(Ts, fall_unit, velocity);
+  gain_defaults(d, effort, M_home, a.column_energy, rate * M_bar);
   StartUp start;
-  start.fall = M_home.ldlt().solve(g_home).cwiseAbs() / (kd_scale * rate);
+  start.fall = fall_unit / rate;
   start.error = start.fall / (kLambdaShare * 0.2 / Ts);
   safety_defaults(d, info, start, Ts);
   poses.push_back(home);
@@ -520,7 +541,10 @@ Config urdf_defaults(const ChainArm& arm, const Config& config,
   auto& cm = d.hardware.comedi;
   cm.volts_per_nm = 10.0 * effort.cwiseInverse();  // ±10 V at the effort limit
   cm.counts_per_rev = d.sensors.encoder_counts;
-  if (why) explain(*why, d, info, start, {rate, kd_scale, spread, d_scale, shrunk, Ts, load});
+  if (why) {
+    explain(*why, d, info, start,
+            {rate, needed, shrink_of(M_home, M_bar), d_scale, shrunk, Ts, load});
+  }
   return d;
 }
 
