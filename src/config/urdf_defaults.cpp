@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <random>
 #include <string>
 
 #include "cadapt/control/trajectory.hpp"
@@ -24,13 +25,13 @@ constexpr double kMargin = 0.8;  // the defaults use 80 % of every URDF limit
 // random arms on the velocity limit, 60 % 12, 50 % 13; docs/arms.md).
 constexpr double kSpeedShare = 0.6;
 // The start-up fall per unit of ω_D [rad/s²]: with θ̂(0) = 0 the arm first falls under gravity
-// until the damping K_D = ω_D M̄ holds it, at s ≈ −K_D⁻¹ (g(home) − f), f the friction's reaction,
-// anywhere within ±F_S on each joint (a heavy joint held by its stiction leaves its neighbours to
-// fall as if it were locked): |M̄⁻¹ g|_i + Σ_j |M̄⁻¹|_ij F_S,j bounds ω_D |s_i| (docs/theory.md
-// §10.9).
+// until the damping K_D = ω_D M̄ holds it, at s ≈ −K_D⁻¹ (g(home) − f), f the friction's reaction:
+// anywhere within ±min(F_S, |g|) on each joint (stiction holds at most F_S, and at most what
+// gravity pushes with; a heavy joint held by it leaves its neighbours to fall as if it were
+// locked): |M̄⁻¹ g|_i + Σ_j |M̄⁻¹|_ij min(F_S,j, |g_j|) bounds ω_D |s_i| (docs/theory.md §10.9).
 Vec fall_per_rate(const Mat& m_bar, const Vec& g_home, const Vec& static_level) {
   const Mat inv = m_bar.ldlt().solve(Mat::Identity(m_bar.rows(), m_bar.cols()));
-  return (inv * g_home).cwiseAbs() + inv.cwiseAbs() * static_level;
+  return (inv * g_home).cwiseAbs() + inv.cwiseAbs() * static_level.cwiseMin(g_home.cwiseAbs());
 }
 // ω_D = 0.2 / T_s [1/s] (200/s at 1 kHz; on the Panda 400/s tracks better still, 800/s
 // diverges) -- raised, up to 0.4 / T_s, where the start-up needs it: the fall must stay within
@@ -42,6 +43,10 @@ double damping_rate(double sample_time, const Vec& fall_unit, const Vec& velocit
 // Λ = kLambdaShare · 0.2 / T_s (20/s at 1 kHz): the position loop's corner a tenth of the
 // damping's, so that a disturbance d leaves e ≈ d / (ω_D Λ M) (docs/theory.md §10.9).
 constexpr double kLambdaShare = 0.1;
+// The fastest mode K_D may have along the trajectory, 0.4 / T_s: the rate at which the Panda
+// still tracked at home (800/s diverges; a cap of 0.8 / T_s let 125 Hz oscillations stop random
+// arms 9, 61 and 148 on the velocity limit after 2.5-9 s, docs/arms.md).
+constexpr double kRateCap = 0.4;
 // The safety damping's largest T_s eig(D^½ M(q)⁻¹ D^½) over the poses: half the validator's 1.
 constexpr double kDampingStep = 0.5;
 constexpr double kHomeLoad = 0.8;       // = kMargin: the trajectory needs at most 80 % of an effort
@@ -64,10 +69,13 @@ struct JointInfo {
 // What moving home did: gravity's largest share of an effort limit at the middle of the ranges
 // and at the home chosen.
 struct HomeLoad {
-  double middle = 0.0, chosen = 0.0;
+  double middle = 0.0, chosen = 0.0;              // gravity's share of an effort
+  double need_middle = 0.0, need_chosen = 0.0;  // ω_D the start-up fall asks for there [1/s]
+  bool moved = false;
 };
 
-std::vector<JointInfo> joint_info(const ChainArm& arm, std::vector<Vec>& poses, HomeLoad& load) {
+std::vector<JointInfo> joint_info(const ChainArm& arm, double sample_time, std::vector<Vec>& poses,
+                                  HomeLoad& load) {
   const ChainModel& chain = arm.chain();
   const int n = chain.num_joints();
   std::vector<JointInfo> out(static_cast<std::size_t>(n));
@@ -112,30 +120,61 @@ std::vector<JointInfo> joint_info(const ChainArm& arm, std::vector<Vec>& poses, 
     auto& o = out[static_cast<std::size_t>(i)];
     if (o.effort <= 0.0) o.effort = std::max(1.0, 2.0 * gmax[i] + 10.0 * M(i, i));
   }
-  // Home where gravity leaves the effort limits room: the middle of the ranges, unless holding
-  // the arm there takes more than kHomeLoad of some joint's effort; then, of 64 seeded poses
-  // within the middle half of the ranges (a quarter of each range stays on either side for the
-  // trajectory), the one whose largest |g_i| / effort_i is the least.
-  Vec effort(n);
-  for (int i = 0; i < n; ++i) effort[i] = out[static_cast<std::size_t>(i)].effort;
-  const auto share = [&](const Vec& q) {
-    return (gravity(arm, q).cwiseAbs().array() / effort.array()).maxCoeff();
+  // Home where gravity leaves the effort limits room and the damping can hold the start-up
+  // fall: the middle of the ranges, unless holding the arm there takes more than kHomeLoad of
+  // some joint's effort, or the fall there needs ω_D above kRateCap / T_s (with K_D = ω_D M(q),
+  // fall_per_rate); then, of 64 seeded poses within the middle half of the ranges (a quarter of
+  // each range stays on either side for the trajectory) and the poses a descent of the potential
+  // energy from the best of them passes (q ← q − h M(q)⁻¹ g(q) within that box: towards where
+  // the arm hangs), the one whose larger ratio to its bound is the least.
+  Vec effort(n), velocity(n), static_level(n), lo(n), hi(n);
+  for (int i = 0; i < n; ++i) {
+    const auto& o = out[static_cast<std::size_t>(i)];
+    effort[i] = o.effort;
+    velocity[i] = o.velocity;
+    static_level[i] = 1.4 * 1.08 * kCoulombShare * o.effort;  // F_S+ of friction_defaults
+    lo[i] = o.home - 0.25 * (o.upper - o.lower);
+    hi[i] = o.home + 0.25 * (o.upper - o.lower);
+  }
+  const double cap = kRateCap / sample_time;
+  struct Score {
+    double share, need, worst;
   };
-  load.middle = load.chosen = share(home);
-  if (load.middle > kHomeLoad) {
+  const auto score = [&](const Vec& q) {
+    const Vec g = gravity(arm, q);
+    const Vec fall = fall_per_rate(mass_matrix(arm, q), g, static_level);
+    const double share = (g.cwiseAbs().array() / effort.array()).maxCoeff();
+    const double need = 2.0 * (fall.array() / velocity.array()).maxCoeff();
+    return Score{share, need, std::max(share / kHomeLoad, need / cap)};
+  };
+  const Score middle = score(home);
+  load.middle = load.chosen = middle.share;
+  load.need_middle = load.need_chosen = middle.need;
+  if (middle.worst > 1.0) {
     Vec best = home;
-    for (int k = 0; k < 64; ++k) {
-      Vec q(n);
-      for (int i = 0; i < n; ++i) {
-        const auto& o = out[static_cast<std::size_t>(i)];
-        q[i] = o.home + 0.5 * (o.upper - o.lower) * (uniform() - 0.5);
-      }
-      const double l = share(q);
-      if (l < load.chosen) {
-        load.chosen = l;
+    Score top = middle;
+    const auto consider = [&](const Vec& q) {
+      const Score sc = score(q);
+      if (sc.worst < top.worst) {
+        top = sc;
         best = q;
       }
+    };
+    for (int k = 0; k < 64; ++k) {
+      Vec q(n);
+      for (int i = 0; i < n; ++i) q[i] = lo[i] + (hi[i] - lo[i]) * uniform();
+      consider(q);
     }
+    Vec q = best;
+    for (int k = 0; k < 200; ++k) {
+      const Vec step = mass_matrix(arm, q).ldlt().solve(gravity(arm, q));
+      const double h = 0.02 / std::max(step.cwiseAbs().maxCoeff(), 1e-12);  // ≤ 0.02 rad a step
+      q = (q - h * step).cwiseMax(lo).cwiseMin(hi);
+      consider(q);
+    }
+    load.chosen = top.share;
+    load.need_chosen = top.need;
+    load.moved = true;
     for (int i = 0; i < n; ++i) out[static_cast<std::size_t>(i)].home = best[i];
   }
   return out;
@@ -324,12 +363,13 @@ double damping_defaults(Config& d, const ChainArm& arm, const Mat& m_home,
 // 1)) Vᵀ Lᵀ — only the directions in which M(q) is lighter shrink, and M̄ ≼ M(q) at every pose seen
 // (each step keeps M̄ below the earlier ones). K_D = ω_D M̄ then keeps every mode of M(q)⁻¹ K_D
 // at most ω_D along the trajectory (docs/theory.md §10.9).
-Mat lower_inertia(const ChainArm& arm, const Mat& m_home, const std::vector<Vec>& poses) {
+Mat lower_inertia(const ChainArm& arm, const Mat& m_home, const std::vector<Vec>& poses,
+                  double ratio) {
   Mat bar = m_home;
   for (const Vec& q : poses) {
     const Mat L = Eigen::LLT<Mat>(bar).matrixL();
     const Mat B = L.triangularView<Eigen::Lower>().solve(
-        L.triangularView<Eigen::Lower>().solve(mass_matrix(arm, q)).transpose());
+        L.triangularView<Eigen::Lower>().solve(ratio * mass_matrix(arm, q)).transpose());
     const Eigen::SelfAdjointEigenSolver<Mat> es(0.5 * (B + B.transpose()));
     if (es.eigenvalues().minCoeff() >= 1.0) continue;
     const Vec mu = es.eigenvalues().cwiseMin(1.0);
@@ -381,12 +421,15 @@ void explain(std::map<std::string, std::string>& why, const Config& d,
       "omega_D M_bar, omega_D = {:.4g}/s: 0.2/T_s = {:.4g}/s, raised (up to 0.4/T_s) until the "
       "start-up fall (|M_bar^-1 g(q_home)| + |M_bar^-1| F_S)/omega_D is within half of every "
       "velocity limit{}; M_bar = M(q_home){}, so that every mode of M(q)^-1 K_D along the "
-      "trajectory is at most omega_D",
+      "trajectory is at most 0.4/T_s = {:.4g}/s",
       r.rate, base, r.rate > base ? fmt::format(" (needs {:.4g}/s)", r.needed) : "",
-      r.shrink < 1.0 ? fmt::format(" shrunk where M(q) is lighter along the trajectory (smallest "
-                                   "eigenvalue of M(q_home)^-1 M_bar {:.3g})",
-                                   r.shrink)
-                     : " (no pose of the trajectory is lighter)");
+      r.shrink < 1.0
+          ? fmt::format(" shrunk in the directions in which M(q) is lighter than (omega_D T_s/0.4) "
+                        "M(q_home) somewhere along the trajectory (smallest eigenvalue of "
+                        "M(q_home)^-1 M_bar {:.3g})",
+                        r.shrink)
+          : " (no pose of the trajectory is that much lighter)",
+      0.4 / r.Ts);
   why["controller.gains.Lambda"] = fmt::format(
       "{:.4g}/s on every joint: a tenth of 0.2/T_s, the position loop's corner (tail error ~ "
       "disturbance / (omega_D Lambda M))",
@@ -403,16 +446,19 @@ void explain(std::map<std::string, std::string>& why, const Config& d,
   why["controller.gains.Kv"] = "K_D";
   why["controller.gains.Lambda_ct"] = "20 on every joint (the twin's)";
   const std::string home =
-      r.load.chosen < r.load.middle
+      r.load.moved
           ? fmt::format(
-                "q_home: holding the arm at the middle of the URDF ranges takes {:.3g} of an "
-                "effort limit (> 0.8): of 64 poses within the middle half of the ranges, the "
-                "one that takes the least, {:.3g}",
-                r.load.middle, r.load.chosen)
+                "q_home: at the middle of the URDF ranges holding the arm takes {:.3g} of an "
+                "effort limit (at most 0.8) and the start-up fall needs omega_D = {:.4g}/s (at "
+                "most 0.4/T_s = {:.4g}/s); of 64 poses within the middle half of the ranges and "
+                "a descent of the potential energy from the best of them, the one with the "
+                "least larger ratio to its bound: {:.3g} of an effort, {:.4g}/s",
+                r.load.middle, r.load.need_middle, 0.4 / r.Ts, r.load.chosen, r.load.need_chosen)
           : fmt::format(
                 "q_home: the middle of each joint's URDF range (0 without one); holding the arm "
-                "there takes {:.3g} of an effort limit at most",
-                r.load.middle);
+                "there takes {:.3g} of an effort limit at most (<= 0.8), the start-up fall needs "
+                "omega_D = {:.4g}/s (<= 0.4/T_s)",
+                r.load.middle, r.load.need_middle);
   why["plant.initial_q"] = home;
   why["trajectory.b"] = home;
   const std::string amp = fmt::format(
@@ -465,7 +511,7 @@ Config urdf_defaults(const ChainArm& arm, const Config& config,
   size_only_defaults(d, n, p);
   std::vector<Vec> poses;  // seeded poses within the limits (the workspace)
   HomeLoad load;
-  const std::vector<JointInfo> info = joint_info(arm, poses, load);
+  const std::vector<JointInfo> info = joint_info(arm, Ts, poses, load);
   Vec effort(n), home(n), velocity(n);
   for (int i = 0; i < n; ++i) {
     effort[i] = info[static_cast<std::size_t>(i)].effort;
@@ -518,10 +564,18 @@ Config urdf_defaults(const ChainArm& arm, const Config& config,
       path.push_back(pt.q);
     }
   }
-  const Mat M_bar = lower_inertia(arm, M_home, path);
-  const Vec fall_unit = fall_per_rate(M_bar, g_home, d.plant.friction.static_level);
+  // ω_D from the fall with K_D's modes at most kRateCap / T_s for the base rate, then M̄ again for
+  // the ω_D chosen (the fall quoted is that of the final K_D).
+  const Vec& f_s = d.plant.friction.static_level;
+  const double base = 0.2 / Ts;
+  Mat M_bar = lower_inertia(arm, M_home, path, kRateCap / (Ts * base));
+  Vec fall_unit = fall_per_rate(M_bar, g_home, f_s);
   const double needed = 2.0 * (fall_unit.array() / velocity.array()).maxCoeff();
   const double rate = damping_rate(Ts, fall_unit, velocity);
+  if (rate > base) {
+    M_bar = lower_inertia(arm, M_home, path, kRateCap / (Ts * rate));
+    fall_unit = fall_per_rate(M_bar, g_home, f_s);
+  }
   gain_defaults(d, effort, M_home, a.column_energy, rate * M_bar);
   StartUp start;
   start.fall = fall_unit / rate;
@@ -529,6 +583,26 @@ Config urdf_defaults(const ChainArm& arm, const Config& config,
   safety_defaults(d, info, start, Ts);
   poses.push_back(home);
   poses.insert(poses.end(), path.begin(), path.end());
+  // And the poses configuration validation checks the damping at (config_validate.cpp): its
+  // std::mt19937 (seed 20251222, the standard's outputs) over the safety position range, a
+  // range wider than 2π sampled over 2π around its middle.
+  {
+    std::mt19937 rng(20251222u);
+    const auto unit = [&rng] { return static_cast<double>(rng()) / 4294967296.0; };
+    for (int k = 0; k < 64; ++k) {
+      Vec q(n);
+      for (int i = 0; i < n; ++i) {
+        const auto& o = info[static_cast<std::size_t>(i)];
+        double lo = o.lower, width = o.upper - o.lower;
+        if (!(width <= 2.0 * pi)) {
+          lo = std::isfinite(lo + width) ? lo + 0.5 * width - pi : -pi;
+          width = 2.0 * pi;
+        }
+        q[i] = lo + width * unit();
+      }
+      poses.push_back(q);
+    }
+  }
   const double d_scale = damping_defaults(d, arm, M_home, poses, Ts, rate);
 
   // Base parameters have either sign: boxes symmetric about 0, wide enough for the truth.
