@@ -29,9 +29,55 @@ constexpr double kSpeedShare = 0.6;
 // anywhere within ±min(F_S, |g|) on each joint (stiction holds at most F_S, and at most what
 // gravity pushes with; a heavy joint held by it leaves its neighbours to fall as if it were
 // locked): |M̄⁻¹ g|_i + Σ_j |M̄⁻¹|_ij min(F_S,j, |g_j|) bounds ω_D |s_i| (docs/theory.md §10.9).
+//
+// And the adaptation learns some joints' gravity before others': where it has, s_j → 0 as if the
+// joint were held, and the rest must hold themselves with their own inertia (random arm 130's
+// light wrist fell 0.35 → 0.71 rad/s within 40 ms of the start while its heavy neighbour's s
+// went to 0). So the bound is the largest over the sets S of joints still falling, the others
+// held: ω_D |s_i| ≤ |M̄_SS⁻¹ g_S|_i + Σ_j |M̄_SS⁻¹|_ij min(F_S,j, |g_j|) for i ∈ S — every S up to
+// 12 joints (4095 sets), beyond that the single joints, the whole arm and its base-to-tip runs.
 Vec fall_per_rate(const Mat& m_bar, const Vec& g_home, const Vec& static_level) {
-  const Mat inv = m_bar.ldlt().solve(Mat::Identity(m_bar.rows(), m_bar.cols()));
-  return (inv * g_home).cwiseAbs() + inv.cwiseAbs() * static_level.cwiseMin(g_home.cwiseAbs());
+  const auto n = m_bar.rows();
+  const Vec f = static_level.cwiseMin(g_home.cwiseAbs());
+  Vec top = Vec::Zero(n);
+  std::vector<Eigen::Index> idx;
+  const auto take = [&](const std::vector<Eigen::Index>& set) {
+    const auto k = static_cast<Eigen::Index>(set.size());
+    Mat A(k, k);
+    Vec g(k), fs(k);
+    for (Eigen::Index a = 0; a < k; ++a) {
+      g[a] = g_home[set[static_cast<std::size_t>(a)]];
+      fs[a] = f[set[static_cast<std::size_t>(a)]];
+      for (Eigen::Index b = 0; b < k; ++b) {
+        A(a, b) = m_bar(set[static_cast<std::size_t>(a)], set[static_cast<std::size_t>(b)]);
+      }
+    }
+    const Mat inv = A.ldlt().solve(Mat::Identity(k, k));
+    const Vec v = (inv * g).cwiseAbs() + inv.cwiseAbs() * fs;
+    for (Eigen::Index a = 0; a < k; ++a) {
+      const auto i = set[static_cast<std::size_t>(a)];
+      top[i] = std::max(top[i], v[a]);
+    }
+  };
+  if (n <= 12) {
+    for (unsigned mask = 1; mask < (1u << n); ++mask) {
+      idx.clear();
+      for (Eigen::Index i = 0; i < n; ++i) {
+        if (mask & (1u << i)) idx.push_back(i);
+      }
+      take(idx);
+    }
+  } else {
+    for (Eigen::Index i = 0; i < n; ++i) take({i});
+    for (Eigen::Index a = 0; a < n; ++a) {
+      for (Eigen::Index b = a + 1; b < n; ++b) {  // the runs a..b
+        idx.clear();
+        for (Eigen::Index i = a; i <= b; ++i) idx.push_back(i);
+        take(idx);
+      }
+    }
+  }
+  return top;
 }
 // ω_D = 0.2 / T_s [1/s] (200/s at 1 kHz; on the Panda 400/s tracks better still, 800/s
 // diverges) -- raised, up to 0.4 / T_s, where the start-up needs it: the fall must stay within
@@ -69,7 +115,7 @@ struct JointInfo {
 // What moving home did: gravity's largest share of an effort limit at the middle of the ranges
 // and at the home chosen.
 struct HomeLoad {
-  double middle = 0.0, chosen = 0.0;              // gravity's share of an effort
+  double middle = 0.0, chosen = 0.0;            // gravity's share of an effort
   double need_middle = 0.0, need_chosen = 0.0;  // ω_D the start-up fall asks for there [1/s]
   bool moved = false;
 };
@@ -270,10 +316,11 @@ bool is_panda(const ChainModel& chain) {
   return true;
 }
 
-// The loop's rates, relative to M(q_home) (docs/theory.md §10.9): K_D = ω_D M gives every mode
-// the bandwidth ω_D at home however the joints are coupled (the Panda's joints 1 and 3 are
-// coaxial there); the integral actions of the estimators (Γ1 Yᵀ s, Γ2 Y_Cᵀ s, Γ3 Y_vᵀ s) stay below
-// ω_D²/16 per unit of inertia, a quarter of the critical value.
+// The loop's rates, relative to M(q_home) (docs/theory.md §10.9): K_D = ω_D M̄ (given) gives
+// every mode the bandwidth ω_D at home however the joints are coupled (the Panda's joints 1 and 3
+// are coaxial there) and at most kRateCap / T_s along the trajectory; the integral actions of the
+// estimators (Γ1 Yᵀ s, Γ2 Y_Cᵀ s, Γ3 Y_vᵀ s) stay below ω_D²/16 per unit of inertia, a quarter of
+// the critical value.
 void gain_defaults(Config& d, const Vec& effort, const Mat& m_home, const Vec& energy,
                    const Mat& K_D) {
   auto& g = d.controller.gains;
@@ -305,7 +352,7 @@ void gain_defaults(Config& d, const Vec& effort, const Mat& m_home, const Vec& e
 }
 
 // The start-up (θ̂(0) = 0, no gravity model yet): the arm falls under g(q_home) until the damping
-// holds it, at about |(M⁻¹ g)_i| / ω_D [rad/s], and settles e_i ≈ that / Λ_i away from q_d.
+// holds it, at most about fall_per_rate / ω_D [rad/s], and settles e_i ≈ that / Λ_i from q_d.
 struct StartUp {
   Vec fall;   // peak speed [rad/s]
   Vec error;  // peak tracking error [rad]
@@ -358,11 +405,12 @@ double damping_defaults(Config& d, const ChainArm& arm, const Mat& m_home,
   return scale;
 }
 
-// The largest matrix below M(q) at every pose, M(q_home) where no pose is lighter: starting from
-// M̄ = M(q_home), at each pose with M̄ = L Lᵀ and L⁻¹ M(q) L⁻ᵀ = V diag(μ) Vᵀ, M̄ ← L V diag(min(μ,
-// 1)) Vᵀ Lᵀ — only the directions in which M(q) is lighter shrink, and M̄ ≼ M(q) at every pose seen
-// (each step keeps M̄ below the earlier ones). K_D = ω_D M̄ then keeps every mode of M(q)⁻¹ K_D
-// at most ω_D along the trajectory (docs/theory.md §10.9).
+// The largest matrix below ratio · M(q) at every pose, M(q_home) where no pose is that light:
+// starting from M̄ = M(q_home), at each pose with M̄ = L Lᵀ and L⁻¹ ratio M(q) L⁻ᵀ = V diag(μ) Vᵀ,
+// M̄ ← L V diag(min(μ, 1)) Vᵀ Lᵀ — only the directions in which M(q) is that much lighter shrink,
+// and M̄ ≼ ratio · M(q) at every pose seen (each step keeps M̄ below the earlier ones). K_D = ω_D M̄
+// with ratio = kRateCap / (T_s ω_D) then keeps every mode of M(q)⁻¹ K_D within kRateCap / T_s
+// along the trajectory (docs/theory.md §10.9).
 Mat lower_inertia(const ChainArm& arm, const Mat& m_home, const std::vector<Vec>& poses,
                   double ratio) {
   Mat bar = m_home;
@@ -419,7 +467,8 @@ void explain(std::map<std::string, std::string>& why, const Config& d,
   }
   why["controller.gains.K_D"] = fmt::format(
       "omega_D M_bar, omega_D = {:.4g}/s: 0.2/T_s = {:.4g}/s, raised (up to 0.4/T_s) until the "
-      "start-up fall (|M_bar^-1 g(q_home)| + |M_bar^-1| F_S)/omega_D is within half of every "
+      "start-up fall (the largest over the sets S of joints still falling, the others held, of "
+      "|M_bar_SS^-1 g_S| + |M_bar_SS^-1| min(F_S, |g|)) / omega_D is within half of every "
       "velocity limit{}; M_bar = M(q_home){}, so that every mode of M(q)^-1 K_D along the "
       "trajectory is at most 0.4/T_s = {:.4g}/s",
       r.rate, base, r.rate > base ? fmt::format(" (needs {:.4g}/s)", r.needed) : "",
@@ -476,15 +525,15 @@ void explain(std::map<std::string, std::string>& why, const Config& d,
       raised.empty()
           ? std::string("the URDF's velocity limits")
           : "the URDF's velocity limits, raised to 1.5 x the start-up fall on joint " + raised +
-                ": the damping (omega_D at its cap, or K_D scaled down along the trajectory) "
-                "cannot hold that fall within the limit";
-  why["safety.max_tracking_error"] = fmt::format(
-      "min(0.5, range/4), at least twice the start-up error |M^-1 g|/(omega_D Lambda) = {} rad",
-      list(start.error));
+                ": the damping (omega_D at its cap 0.4/T_s) cannot hold that fall within the "
+                "limit";
+  why["safety.max_tracking_error"] =
+      fmt::format("min(0.5, range/4), at least twice the start-up error (the fall)/Lambda = {} rad",
+                  list(start.error));
   why["safety.max_position_step"] = "5 T_s velocity_max";
   why["safety.damping"] = fmt::format(
-      "0.2 omega_D/(M^-1)_ii(q_home){}: T_s eig(D^1/2 M(q)^-1 D^1/2) <= 0.5 at 64 poses and "
-      "along the trajectory",
+      "0.2 omega_D/(M^-1)_ii(q_home){}: T_s eig(D^1/2 M(q)^-1 D^1/2) <= 0.5 at 64 poses, along "
+      "the trajectory and at configuration validation's 64 poses",
       r.d_scale < 1.0 ? fmt::format(" x {:.3g}", r.d_scale) : "");
   const std::string box = "+-max(1e3, 10 |beta_k|): base parameters have either sign";
   why["controller.projection.theta_min"] = why["controller.projection.theta_max"] = box;
