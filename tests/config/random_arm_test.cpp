@@ -5,11 +5,17 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <vector>
 
 #include "cadapt/config/config.hpp"
+#include "cadapt/config/factory.hpp"
+#include "cadapt/control/trajectory.hpp"
 #include "cadapt/model/chain_arm.hpp"
 #include "cadapt/model/urdf.hpp"
 
@@ -70,15 +76,53 @@ TEST(RandomArm, TheDefaultsDeriveFromTheUrdfAlone) {
   fs::remove(file);
 }
 
-TEST(RandomArm, TheDampingHoldsTheStartUpFallWithinHalfTheSpeedLimits) {
-  // With theta(0) = 0 the arm falls under gravity until K_D s holds it, at |K_D^-1 g(home)|:
-  // K_D = w_D M(home) with w_D from 0.2 / T_s up to 0.4 / T_s as that needs, scaled down where its
-  // fastest mode along the trajectory would pass 0.8 / T_s (docs/theory.md §10.9). Seed 1 stopped
-  // on its wrist's speed limit at 9 ms with 200/s (docs/arms.md). Where the damping cannot hold
-  // the fall within half the URDF's limit, safety.velocity_max is at least 1.5 times the fall.
+// The largest |(K_SS^-1 (g_S - f_S))_i| over every set S of joints still falling (the others
+// held) and every vertex f of the friction's box |f_j| <= min(F_S,j, |g_j|): the maximum of the
+// modulus of a linear function over a box is at a vertex, so this enumerates what
+// docs/theory.md §10.9's closed form |K_SS^-1 g_S| + |K_SS^-1| f bounds.
+Vec fall_by_vertices(const Mat& K, const Vec& g, const Vec& fs) {
+  const auto n = K.rows();
+  Vec top = Vec::Zero(n);
+  for (unsigned mask = 1; mask < (1u << n); ++mask) {
+    std::vector<Eigen::Index> S;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if (mask & (1u << i)) S.push_back(i);
+    }
+    const auto k = static_cast<Eigen::Index>(S.size());
+    Mat A(k, k);
+    for (Eigen::Index a = 0; a < k; ++a) {
+      for (Eigen::Index b = 0; b < k; ++b) {
+        A(a, b) = K(S[static_cast<std::size_t>(a)], S[static_cast<std::size_t>(b)]);
+      }
+    }
+    const Mat inv = A.inverse();
+    for (unsigned v = 0; v < (1u << k); ++v) {
+      Vec r(k);
+      for (Eigen::Index a = 0; a < k; ++a) {
+        const auto j = S[static_cast<std::size_t>(a)];
+        const double f = std::min(fs[j], std::abs(g[j]));
+        r[a] = g[j] - ((v & (1u << a)) ? f : -f);
+      }
+      const Vec s = (inv * r).cwiseAbs();
+      for (Eigen::Index a = 0; a < k; ++a) {
+        top[S[static_cast<std::size_t>(a)]] = std::max(top[S[static_cast<std::size_t>(a)]], s[a]);
+      }
+    }
+  }
+  return top;
+}
+
+TEST(RandomArm, TheSpeedThresholdCoversTheStartUpFall) {
+  // With theta(0) = 0 the arm falls under gravity until K_D s holds it: K_D = w_D M_bar, w_D from
+  // 0.2 / T_s up to 0.4 / T_s as the fall needs, M_bar <= M(home) shrunk where the arm gets
+  // lighter along the trajectory (docs/theory.md §10.9). Seed 1 stopped on its wrist's speed
+  // limit at 9 ms with 200/s, seed 59 when its stuck shoulder left the elbow to fall at twice
+  // the decoupled |M^-1 g| / w_D (docs/arms.md). safety.velocity_max is the URDF's limit, or at
+  // least 1.5 times the fall where that is more (this checks the closed form of the bound the
+  // defaults use against an enumeration of the friction box's vertices).
   const fs::path file = fs::temp_directory_path() / "cadapt_random_arm_fall_test.urdf";
   int raised = 0;
-  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+  for (std::uint64_t seed : {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 59}) {
     SCOPED_TRACE(seed);
     const tools::RandomArm drawn = tools::random_arm(seed);
     {
@@ -89,22 +133,64 @@ TEST(RandomArm, TheDampingHoldsTheStartUpFallWithinHalfTheSpeedLimits) {
     const ChainArm arm(std::make_shared<const ChainModel>(load_urdf_file(file.string())));
     const Vec& home = c.plant.initial_q;
     const Mat M = mass_matrix(arm, home);
-    const double rate = c.controller.gains.K_D(0, 0) / M(0, 0);
-    EXPECT_LE((c.controller.gains.K_D - rate * M).cwiseAbs().maxCoeff(), 1e-9 * M.norm());
-    EXPECT_GT(rate, 0.0);
-    EXPECT_LE(rate, 400.0 * (1 + 1e-12));
-    const Vec fall = c.controller.gains.K_D.ldlt().solve(gravity(arm, home)).cwiseAbs();
+    const Mat& K = c.controller.gains.K_D;
+    // K_D <= w_D M(home) <= 0.4 / T_s M(home): no mode at home is faster than the cap.
+    const Eigen::GeneralizedSelfAdjointEigenSolver<Mat> at_home(K, M, Eigen::EigenvaluesOnly);
+    const double rate = at_home.eigenvalues().maxCoeff();
+    EXPECT_GT(at_home.eigenvalues().minCoeff(), 0.0);
+    EXPECT_LE(rate, 400.0 * (1 + 1e-9));
+    const Vec fs = c.plant.friction.static_level;
+    const Vec fall = fall_by_vertices(K, gravity(arm, home), fs);
+    const Vec decoupled = K.ldlt().solve(gravity(arm, home)).cwiseAbs();
     for (int i = 0; i < arm.num_joints(); ++i) {
       const double limit = drawn.velocity[static_cast<std::size_t>(i)];
       EXPECT_GE(c.safety.velocity_max[i], limit);
       EXPECT_LE(1.5 * fall[i], c.safety.velocity_max[i] * (1 + 1e-9)) << "joint " << i + 1;
-      if (rate >= 200.0 * (1 - 1e-12) && rate < 400.0 * (1 - 1e-12)) {  // raised, not capped
-        EXPECT_LE(fall[i], 0.5 * limit * (1 + 1e-9)) << "joint " << i + 1;
-      }
+      EXPECT_GE(fall[i], decoupled[i] * (1 - 1e-9));
     }
-    raised += rate > 200.0 * (1 + 1e-12);
+    if (seed == 59) {  // the elbow of the stuck shoulder
+      EXPECT_GT(fall[1], 1.5 * decoupled[1]);
+    }
+    raised += (c.safety.velocity_max -
+               Vec(Eigen::Map<const Vec>(drawn.velocity.data(), arm.num_joints())))
+                  .maxCoeff() > 0.0;
   }
   EXPECT_GT(raised, 0);
+  fs::remove(file);
+}
+
+TEST(RandomArm, EveryModeOfTheDampingAlongTheTrajectoryIsWithinTheCap) {
+  // eig(M(q)^-1 K_D) <= 0.4 / T_s at the 200 samples of the trajectory the defaults use, over
+  // the first 20 s (docs/theory.md §10.9), and within 5 % of it between them; K_D is SPD.
+  const fs::path file = fs::temp_directory_path() / "cadapt_random_arm_modes_test.urdf";
+  double top = 0.0;
+  for (std::uint64_t seed : {9, 13, 21, 61, 148}) {
+    SCOPED_TRACE(seed);
+    const tools::RandomArm drawn = tools::random_arm(seed);
+    {
+      std::ofstream f(file);
+      f << drawn.urdf;
+    }
+    const Config c = parse_config(
+        "", {"robot.model=urdf", "robot.urdf=" + file.string(), "simulation.duration=20"});
+    const ChainArm arm(std::make_shared<const ChainModel>(load_urdf_file(file.string())));
+    const Mat& K = c.controller.gains.K_D;
+    EXPECT_EQ(Eigen::LLT<Mat>(K).info(), Eigen::Success);
+    const SmoothMultisineTrajectory trajectory(
+        trajectory_parameters(c.trajectory, c.plant.initial_q));
+    TrajectoryPoint pt(arm.num_joints());
+    for (int j = 0; j < 200; ++j) {  // the derivation's samples, and the midpoints after them
+      for (const int mid : {0, 1}) {
+        trajectory.evaluate(20.0 * (j + 0.5 + 0.5 * mid) / 200.0, pt);
+        const Eigen::GeneralizedSelfAdjointEigenSolver<Mat> es(K, mass_matrix(arm, pt.q),
+                                                               Eigen::EigenvaluesOnly);
+        const double mode = es.eigenvalues().maxCoeff();
+        EXPECT_LE(mode, (mid ? 1.05 : 1.0 + 1e-9) * 400.0) << "sample " << j << ", " << mid;
+        top = std::max(top, mode);
+      }
+    }
+  }
+  EXPECT_GT(top, 300.0);  // the cap binds on these arms
   fs::remove(file);
 }
 

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -72,10 +73,13 @@ void check_defaults(const std::string& file) {
       EXPECT_LT(ratio, 5.0 / 3.0);
     }
   }
-  // K_D = (0.2 / T_s) M(home) (neither arm needs the start-up raise nor the scale along the
-  // trajectory); Λ = (0.02 / T_s) I; the gains symmetric positive definite (validation checks).
+  // K_D = ω_D M̄ with M̄ ≼ M(home) (docs/theory.md §10.9): its modes at home are positive and at
+  // most 0.4 / T_s; Λ = (0.02 / T_s) I; the gains symmetric positive definite (validation checks).
   const Mat M = mass_matrix(arm, c.plant.initial_q);
-  EXPECT_LE((c.controller.gains.K_D - 200.0 * M).cwiseAbs().maxCoeff(), 1e-9 * M.norm());
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Mat> modes(c.controller.gains.K_D, M,
+                                                            Eigen::EigenvaluesOnly);
+  EXPECT_GT(modes.eigenvalues().minCoeff(), 0.0);
+  EXPECT_LE(modes.eigenvalues().maxCoeff(), 400.0 * (1 + 1e-9));
   EXPECT_LE((c.controller.gains.Lambda - 20.0 * Mat::Identity(n, n)).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_DOUBLE_EQ(c.hardware.comedi.volts_per_nm[0] * c.robot.torque_limits[0], 10.0);
   EXPECT_EQ(c.sensors.encoder_counts[0], 1048576.0);

@@ -3,8 +3,10 @@
 // complete without a safety stop and track within 3 mrad (tail RMS) on every joint. The seeds
 // span 2 to 7 joints and what failed before the rules of docs/theory.md §10.9 (docs/arms.md):
 // 107 (2 joints) and 4 (3) tripped the velocity limit in their first 6 ms; 7 (4) tracked its
-// light wrist at 10.7 mrad (now 1.9); 13 (5) needs K_D scaled along the trajectory; 47 (6) had
-// no valid safety.damping; 6 (7 joints) is a 7-DOF arm that tracks (0.9 mrad).
+// light wrist at 10.7 mrad (now 1.9); 13 (5) needs K_D shrunk along the trajectory; 47 (6) had
+// no valid safety.damping; 6 (7 joints) is a 7-DOF arm that tracks (0.9 mrad); 59 (3) and 130 (5)
+// stopped in their first 40 ms before the start-up fall was bounded over the joints still falling
+// (a stuck shoulder, a learnt neighbour); 151 (7) needs home moved for its fall.
 
 #include <gtest/gtest.h>
 
@@ -47,7 +49,8 @@ TEST_P(RandomArmRun, CompletesAndTracksWithOnlyItsUrdf) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Seeds, RandomArmRun, ::testing::Values(107, 4, 7, 13, 47, 6));
+INSTANTIATE_TEST_SUITE_P(Seeds, RandomArmRun,
+                         ::testing::Values(107, 4, 7, 13, 47, 6, 59, 130, 151));
 
 }  // namespace
 }  // namespace cadapt

@@ -125,7 +125,7 @@ TEST_F(ModelCli, SummaryIsATable) {
        {"7 joints from panda_link0 to panda_link7", "panda_finger_joint1", "panda_joint4",
         "-3.0718", "+ panda_hand", "base parameters: ", "of 77 standard", "panda_link1.Izz",
         // The derived defaults explained (the rule and the number, as cadapt config writes).
-        "derived defaults", "  controller.gains.K_D: omega_D M(q_home), omega_D = 200/s",
+        "derived defaults", "  controller.gains.K_D: omega_D M_bar, omega_D = ",
         "  controller.gains.Lambda: 20/s on every joint", "  safety.velocity_max: the URDF's"}) {
     EXPECT_NE(r.out.find(s), std::string::npos) << "missing '" << s << "' in\n" << r.out;
   }
