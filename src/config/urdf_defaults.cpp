@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <random>
 #include <string>
 
 #include "cadapt/control/trajectory.hpp"
@@ -23,23 +24,75 @@ constexpr double kMargin = 0.8;  // the defaults use 80 % of every URDF limit
 // The trajectory's peak speed: at most 60 % of each velocity limit (80 % stopped 21 of 200
 // random arms on the velocity limit, 60 % 12, 50 % 13; docs/arms.md).
 constexpr double kSpeedShare = 0.6;
-// ω_D: K_D = ω_D M(home), ω_D = 0.2 / T_s [1/s] (200/s at 1 kHz; on the Panda 400/s tracks
-// better still, 800/s diverges) -- raised, up to 0.4 / T_s, where the start-up needs it: with
-// θ̂(0) = 0 the arm first falls under gravity until the damping holds it, at about
-// |(K_D⁻¹ g(home))_i| = |(M⁻¹ g)_i| / ω_D, and that speed must stay within half of joint i's
-// velocity limit, or the supervisor trips on it in the first milliseconds (docs/theory.md §10.9).
-double damping_rate(double sample_time, const Mat& m_home, const Vec& g_home, const Vec& velocity) {
-  const Vec fall = m_home.ldlt().solve(g_home).cwiseAbs();  // ω_D × the fall speed [rad/s²]
-  const double needed = 2.0 * (fall.array() / velocity.array()).maxCoeff();
+// The start-up fall per unit of ω_D [rad/s²]: with θ̂(0) = 0 the arm first falls under gravity
+// until the damping K_D = ω_D M̄ holds it, at s ≈ −K_D⁻¹ (g(home) − f), f the friction's reaction:
+// anywhere within ±min(F_S, |g|) on each joint (stiction holds at most F_S, and at most what
+// gravity pushes with; a heavy joint held by it leaves its neighbours to fall as if it were
+// locked): |M̄⁻¹ g|_i + Σ_j |M̄⁻¹|_ij min(F_S,j, |g_j|) bounds ω_D |s_i| (docs/theory.md §10.9).
+//
+// And the adaptation learns some joints' gravity before others': where it has, s_j → 0 as if the
+// joint were held, and the rest must hold themselves with their own inertia (random arm 130's
+// light wrist fell 0.35 → 0.71 rad/s within 40 ms of the start while its heavy neighbour's s
+// went to 0). So the bound is the largest over the sets S of joints still falling, the others
+// held: ω_D |s_i| ≤ |M̄_SS⁻¹ g_S|_i + Σ_j |M̄_SS⁻¹|_ij min(F_S,j, |g_j|) for i ∈ S — every S up to
+// 12 joints (4095 sets), beyond that the single joints, the whole arm and its base-to-tip runs.
+Vec fall_per_rate(const Mat& m_bar, const Vec& g_home, const Vec& static_level) {
+  const auto n = m_bar.rows();
+  const Vec f = static_level.cwiseMin(g_home.cwiseAbs());
+  Vec top = Vec::Zero(n);
+  std::vector<Eigen::Index> idx;
+  const auto take = [&](const std::vector<Eigen::Index>& set) {
+    const auto k = static_cast<Eigen::Index>(set.size());
+    Mat A(k, k);
+    Vec g(k), fs(k);
+    for (Eigen::Index a = 0; a < k; ++a) {
+      g[a] = g_home[set[static_cast<std::size_t>(a)]];
+      fs[a] = f[set[static_cast<std::size_t>(a)]];
+      for (Eigen::Index b = 0; b < k; ++b) {
+        A(a, b) = m_bar(set[static_cast<std::size_t>(a)], set[static_cast<std::size_t>(b)]);
+      }
+    }
+    const Mat inv = A.ldlt().solve(Mat::Identity(k, k));
+    const Vec v = (inv * g).cwiseAbs() + inv.cwiseAbs() * fs;
+    for (Eigen::Index a = 0; a < k; ++a) {
+      const auto i = set[static_cast<std::size_t>(a)];
+      top[i] = std::max(top[i], v[a]);
+    }
+  };
+  if (n <= 12) {
+    for (unsigned mask = 1; mask < (1u << n); ++mask) {
+      idx.clear();
+      for (Eigen::Index i = 0; i < n; ++i) {
+        if (mask & (1u << i)) idx.push_back(i);
+      }
+      take(idx);
+    }
+  } else {
+    for (Eigen::Index i = 0; i < n; ++i) take({i});
+    for (Eigen::Index a = 0; a < n; ++a) {
+      for (Eigen::Index b = a + 1; b < n; ++b) {  // the runs a..b
+        idx.clear();
+        for (Eigen::Index i = a; i <= b; ++i) idx.push_back(i);
+        take(idx);
+      }
+    }
+  }
+  return top;
+}
+// ω_D = 0.2 / T_s [1/s] (200/s at 1 kHz; on the Panda 400/s tracks better still, 800/s
+// diverges) -- raised, up to 0.4 / T_s, where the start-up needs it: the fall must stay within
+// half of joint i's velocity limit, or the supervisor trips on it in the first milliseconds.
+double damping_rate(double sample_time, const Vec& fall_unit, const Vec& velocity) {
+  const double needed = 2.0 * (fall_unit.array() / velocity.array()).maxCoeff();
   return std::clamp(needed, 0.2 / sample_time, 0.4 / sample_time);
 }
 // Λ = kLambdaShare · 0.2 / T_s (20/s at 1 kHz): the position loop's corner a tenth of the
 // damping's, so that a disturbance d leaves e ≈ d / (ω_D Λ M) (docs/theory.md §10.9).
 constexpr double kLambdaShare = 0.1;
-// The fastest mode K_D may give along the trajectory, 0.8 / T_s (a cap of 0.4 / T_s, the
-// Panda's rate at home, scaled K_D down so far that the start-up fall of 6 more random arms
-// passed their velocity limits; docs/theory.md §10.9).
-constexpr double kRateCap = 0.8;
+// The fastest mode K_D may have along the trajectory, 0.4 / T_s: the rate at which the Panda
+// still tracked at home (800/s diverges; a cap of 0.8 / T_s let 125 Hz oscillations stop random
+// arms 9, 61 and 148 on the velocity limit after 2.5-9 s, docs/arms.md).
+constexpr double kRateCap = 0.4;
 // The safety damping's largest T_s eig(D^½ M(q)⁻¹ D^½) over the poses: half the validator's 1.
 constexpr double kDampingStep = 0.5;
 constexpr double kHomeLoad = 0.8;       // = kMargin: the trajectory needs at most 80 % of an effort
@@ -62,10 +115,13 @@ struct JointInfo {
 // What moving home did: gravity's largest share of an effort limit at the middle of the ranges
 // and at the home chosen.
 struct HomeLoad {
-  double middle = 0.0, chosen = 0.0;
+  double middle = 0.0, chosen = 0.0;            // gravity's share of an effort
+  double need_middle = 0.0, need_chosen = 0.0;  // ω_D the start-up fall asks for there [1/s]
+  bool moved = false;
 };
 
-std::vector<JointInfo> joint_info(const ChainArm& arm, std::vector<Vec>& poses, HomeLoad& load) {
+std::vector<JointInfo> joint_info(const ChainArm& arm, double sample_time, std::vector<Vec>& poses,
+                                  HomeLoad& load) {
   const ChainModel& chain = arm.chain();
   const int n = chain.num_joints();
   std::vector<JointInfo> out(static_cast<std::size_t>(n));
@@ -110,30 +166,61 @@ std::vector<JointInfo> joint_info(const ChainArm& arm, std::vector<Vec>& poses, 
     auto& o = out[static_cast<std::size_t>(i)];
     if (o.effort <= 0.0) o.effort = std::max(1.0, 2.0 * gmax[i] + 10.0 * M(i, i));
   }
-  // Home where gravity leaves the effort limits room: the middle of the ranges, unless holding
-  // the arm there takes more than kHomeLoad of some joint's effort; then, of 64 seeded poses
-  // within the middle half of the ranges (a quarter of each range stays on either side for the
-  // trajectory), the one whose largest |g_i| / effort_i is the least.
-  Vec effort(n);
-  for (int i = 0; i < n; ++i) effort[i] = out[static_cast<std::size_t>(i)].effort;
-  const auto share = [&](const Vec& q) {
-    return (gravity(arm, q).cwiseAbs().array() / effort.array()).maxCoeff();
+  // Home where gravity leaves the effort limits room and the damping can hold the start-up
+  // fall: the middle of the ranges, unless holding the arm there takes more than kHomeLoad of
+  // some joint's effort, or the fall there needs ω_D above kRateCap / T_s (with K_D = ω_D M(q),
+  // fall_per_rate); then, of 64 seeded poses within the middle half of the ranges (a quarter of
+  // each range stays on either side for the trajectory) and the poses a descent of the potential
+  // energy from the best of them passes (q ← q − h M(q)⁻¹ g(q) within that box: towards where
+  // the arm hangs), the one whose larger ratio to its bound is the least.
+  Vec effort(n), velocity(n), static_level(n), lo(n), hi(n);
+  for (int i = 0; i < n; ++i) {
+    const auto& o = out[static_cast<std::size_t>(i)];
+    effort[i] = o.effort;
+    velocity[i] = o.velocity;
+    static_level[i] = 1.4 * 1.08 * kCoulombShare * o.effort;  // F_S+ of friction_defaults
+    lo[i] = o.home - 0.25 * (o.upper - o.lower);
+    hi[i] = o.home + 0.25 * (o.upper - o.lower);
+  }
+  const double cap = kRateCap / sample_time;
+  struct Score {
+    double share, need, worst;
   };
-  load.middle = load.chosen = share(home);
-  if (load.middle > kHomeLoad) {
+  const auto score = [&](const Vec& q) {
+    const Vec g = gravity(arm, q);
+    const Vec fall = fall_per_rate(mass_matrix(arm, q), g, static_level);
+    const double share = (g.cwiseAbs().array() / effort.array()).maxCoeff();
+    const double need = 2.0 * (fall.array() / velocity.array()).maxCoeff();
+    return Score{share, need, std::max(share / kHomeLoad, need / cap)};
+  };
+  const Score middle = score(home);
+  load.middle = load.chosen = middle.share;
+  load.need_middle = load.need_chosen = middle.need;
+  if (middle.worst > 1.0) {
     Vec best = home;
-    for (int k = 0; k < 64; ++k) {
-      Vec q(n);
-      for (int i = 0; i < n; ++i) {
-        const auto& o = out[static_cast<std::size_t>(i)];
-        q[i] = o.home + 0.5 * (o.upper - o.lower) * (uniform() - 0.5);
-      }
-      const double l = share(q);
-      if (l < load.chosen) {
-        load.chosen = l;
+    Score top = middle;
+    const auto consider = [&](const Vec& q) {
+      const Score sc = score(q);
+      if (sc.worst < top.worst) {
+        top = sc;
         best = q;
       }
+    };
+    for (int k = 0; k < 64; ++k) {
+      Vec q(n);
+      for (int i = 0; i < n; ++i) q[i] = lo[i] + (hi[i] - lo[i]) * uniform();
+      consider(q);
     }
+    Vec q = best;
+    for (int k = 0; k < 200; ++k) {
+      const Vec step = mass_matrix(arm, q).ldlt().solve(gravity(arm, q));
+      const double h = 0.02 / std::max(step.cwiseAbs().maxCoeff(), 1e-12);  // ≤ 0.02 rad a step
+      q = (q - h * step).cwiseMax(lo).cwiseMin(hi);
+      consider(q);
+    }
+    load.chosen = top.share;
+    load.need_chosen = top.need;
+    load.moved = true;
     for (int i = 0; i < n; ++i) out[static_cast<std::size_t>(i)].home = best[i];
   }
   return out;
@@ -229,12 +316,13 @@ bool is_panda(const ChainModel& chain) {
   return true;
 }
 
-// The loop's rates, relative to M(q_home) (docs/theory.md §10.9): K_D = ω_D M gives every mode
-// the bandwidth ω_D at home however the joints are coupled (the Panda's joints 1 and 3 are
-// coaxial there); the integral actions of the estimators (Γ1 Yᵀ s, Γ2 Y_Cᵀ s, Γ3 Y_vᵀ s) stay below
-// ω_D²/16 per unit of inertia, a quarter of the critical value.
+// The loop's rates, relative to M(q_home) (docs/theory.md §10.9): K_D = ω_D M̄ (given) gives
+// every mode the bandwidth ω_D at home however the joints are coupled (the Panda's joints 1 and 3
+// are coaxial there) and at most kRateCap / T_s along the trajectory; the integral actions of the
+// estimators (Γ1 Yᵀ s, Γ2 Y_Cᵀ s, Γ3 Y_vᵀ s) stay below ω_D²/16 per unit of inertia, a quarter of
+// the critical value.
 void gain_defaults(Config& d, const Vec& effort, const Mat& m_home, const Vec& energy,
-                   double damping, double kd_scale) {
+                   const Mat& K_D) {
   auto& g = d.controller.gains;
   const auto n = effort.size();
   // The adaptation keeps the base rate 0.2 / T_s when the damping is raised for the start-up
@@ -242,7 +330,7 @@ void gain_defaults(Config& d, const Vec& effort, const Mat& m_home, const Vec& e
   const double rate = 0.2 / d.simulation.sample_time;
   const double integral = rate * rate / 16.0;  // [1/s²]
   g.Lambda = Vec::Constant(n, kLambdaShare * rate).asDiagonal();
-  g.K_D = (kd_scale * damping) * m_home;
+  g.K_D = K_D;
   // Γ1 = 1 / (T_a E_k), E_k the mean over the trajectory of Σ_i Y_ik² / M_ii(home) (floored at
   // 10⁻⁶ of the largest), T_a = r / (n ω_D²/16): the mean of Σ_k Γ_kk Y_ik² / M_ii over the joints
   // is then ω_D²/16.
@@ -264,7 +352,7 @@ void gain_defaults(Config& d, const Vec& effort, const Mat& m_home, const Vec& e
 }
 
 // The start-up (θ̂(0) = 0, no gravity model yet): the arm falls under g(q_home) until the damping
-// holds it, at about |(M⁻¹ g)_i| / ω_D [rad/s], and settles e_i ≈ that / Λ_i away from q_d.
+// holds it, at most about fall_per_rate / ω_D [rad/s], and settles e_i ≈ that / Λ_i from q_d.
 struct StartUp {
   Vec fall;   // peak speed [rad/s]
   Vec error;  // peak tracking error [rad]
@@ -317,15 +405,33 @@ double damping_defaults(Config& d, const ChainArm& arm, const Mat& m_home,
   return scale;
 }
 
-// The largest rate of K_D = ω M(q_home) at the poses, max eig(M(q)⁻¹ K_D) / ω: 1 at home.
-double spread_along(const ChainArm& arm, const Mat& m_home, const std::vector<Vec>& poses) {
-  double top = 1.0;
+// The largest matrix below ratio · M(q) at every pose, M(q_home) where no pose is that light:
+// starting from M̄ = M(q_home), at each pose with M̄ = L Lᵀ and L⁻¹ ratio M(q) L⁻ᵀ = V diag(μ) Vᵀ,
+// M̄ ← L V diag(min(μ, 1)) Vᵀ Lᵀ — only the directions in which M(q) is that much lighter shrink,
+// and M̄ ≼ ratio · M(q) at every pose seen (each step keeps M̄ below the earlier ones). K_D = ω_D M̄
+// with ratio = kRateCap / (T_s ω_D) then keeps every mode of M(q)⁻¹ K_D within kRateCap / T_s
+// along the trajectory (docs/theory.md §10.9).
+Mat lower_inertia(const ChainArm& arm, const Mat& m_home, const std::vector<Vec>& poses,
+                  double ratio) {
+  Mat bar = m_home;
   for (const Vec& q : poses) {
-    const Eigen::GeneralizedSelfAdjointEigenSolver<Mat> es(m_home, mass_matrix(arm, q),
-                                                           Eigen::EigenvaluesOnly);
-    top = std::max(top, es.eigenvalues().maxCoeff());
+    const Mat L = Eigen::LLT<Mat>(bar).matrixL();
+    const Mat B = L.triangularView<Eigen::Lower>().solve(
+        L.triangularView<Eigen::Lower>().solve(ratio * mass_matrix(arm, q)).transpose());
+    const Eigen::SelfAdjointEigenSolver<Mat> es(0.5 * (B + B.transpose()));
+    if (es.eigenvalues().minCoeff() >= 1.0) continue;
+    const Vec mu = es.eigenvalues().cwiseMin(1.0);
+    const Mat LV = L * es.eigenvectors();
+    bar = LV * mu.asDiagonal() * LV.transpose();
+    bar = 0.5 * (bar + bar.transpose());
   }
-  return top;
+  return bar;
+}
+
+// The smallest eigenvalue of M(q_home)⁻¹ M̄ (1: M̄ = M(q_home)), for the notes.
+double shrink_of(const Mat& m_home, const Mat& m_bar) {
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Mat> es(m_bar, m_home, Eigen::EigenvaluesOnly);
+  return es.eigenvalues().minCoeff();
 }
 
 // A few numbers of a vector, for the notes.
@@ -337,11 +443,11 @@ std::string list(const Vec& v) {
 
 // What the rules came to, for the notes.
 struct Derived {
-  double rate;      // ω_D [1/s]
-  double kd_scale;  // K_D's scale for its fastest mode along the trajectory
-  double spread;    // max eig(M(q)⁻¹ M(q_home)) along the trajectory
-  double d_scale;   // safety.damping's scale for the poses
-  int shrunk;       // times the amplitudes were scaled by 0.8 for the effort limits
+  double rate;     // ω_D [1/s]
+  double needed;   // what the start-up fall asks of it [1/s]
+  double shrink;   // the smallest eigenvalue of M(q_home)⁻¹ M̄
+  double d_scale;  // safety.damping's scale for the poses
+  int shrunk;      // times the amplitudes were scaled by 0.8 for the effort limits
   double Ts;
   HomeLoad load;
 };
@@ -360,13 +466,19 @@ void explain(std::map<std::string, std::string>& why, const Config& d,
     }
   }
   why["controller.gains.K_D"] = fmt::format(
-      "omega_D M(q_home), omega_D = {:.4g}/s: 0.2/T_s = {:.4g}/s, raised (up to 0.4/T_s) until "
-      "the start-up fall |M^-1 g(q_home)|/omega_D is within half of every velocity limit{}; its "
-      "fastest mode along the trajectory, max eig(M(q)^-1 K_D), is {:.4g}/s{}",
-      r.kd_scale * r.rate, base, r.rate > base ? fmt::format(" (needs {:.4g}/s)", r.rate) : "",
-      r.spread * r.kd_scale * r.rate,
-      r.kd_scale < 1.0 ? fmt::format(" (K_D scaled by {:.3g} to keep it at 0.8/T_s)", r.kd_scale)
-                       : " (at most 0.8/T_s)");
+      "omega_D M_bar, omega_D = {:.4g}/s: 0.2/T_s = {:.4g}/s, raised (up to 0.4/T_s) until the "
+      "start-up fall (the largest over the sets S of joints still falling, the others held, of "
+      "|M_bar_SS^-1 g_S| + |M_bar_SS^-1| min(F_S, |g|)) / omega_D is within half of every "
+      "velocity limit{}; M_bar = M(q_home){}, so that every mode of M(q)^-1 K_D along the "
+      "trajectory is at most 0.4/T_s = {:.4g}/s",
+      r.rate, base, r.rate > base ? fmt::format(" (needs {:.4g}/s)", r.needed) : "",
+      r.shrink < 1.0
+          ? fmt::format(" shrunk in the directions in which M(q) is lighter than (omega_D T_s/0.4) "
+                        "M(q_home) somewhere along the trajectory (smallest eigenvalue of "
+                        "M(q_home)^-1 M_bar {:.3g})",
+                        r.shrink)
+          : " (no pose of the trajectory is that much lighter)",
+      0.4 / r.Ts);
   why["controller.gains.Lambda"] = fmt::format(
       "{:.4g}/s on every joint: a tenth of 0.2/T_s, the position loop's corner (tail error ~ "
       "disturbance / (omega_D Lambda M))",
@@ -383,16 +495,19 @@ void explain(std::map<std::string, std::string>& why, const Config& d,
   why["controller.gains.Kv"] = "K_D";
   why["controller.gains.Lambda_ct"] = "20 on every joint (the twin's)";
   const std::string home =
-      r.load.chosen < r.load.middle
+      r.load.moved
           ? fmt::format(
-                "q_home: holding the arm at the middle of the URDF ranges takes {:.3g} of an "
-                "effort limit (> 0.8): of 64 poses within the middle half of the ranges, the "
-                "one that takes the least, {:.3g}",
-                r.load.middle, r.load.chosen)
+                "q_home: at the middle of the URDF ranges holding the arm takes {:.3g} of an "
+                "effort limit (at most 0.8) and the start-up fall needs omega_D = {:.4g}/s (at "
+                "most 0.4/T_s = {:.4g}/s); of 64 poses within the middle half of the ranges and "
+                "a descent of the potential energy from the best of them, the one with the "
+                "least larger ratio to its bound: {:.3g} of an effort, {:.4g}/s",
+                r.load.middle, r.load.need_middle, 0.4 / r.Ts, r.load.chosen, r.load.need_chosen)
           : fmt::format(
                 "q_home: the middle of each joint's URDF range (0 without one); holding the arm "
-                "there takes {:.3g} of an effort limit at most",
-                r.load.middle);
+                "there takes {:.3g} of an effort limit at most (<= 0.8), the start-up fall needs "
+                "omega_D = {:.4g}/s (<= 0.4/T_s)",
+                r.load.middle, r.load.need_middle);
   why["plant.initial_q"] = home;
   why["trajectory.b"] = home;
   const std::string amp = fmt::format(
@@ -410,15 +525,15 @@ void explain(std::map<std::string, std::string>& why, const Config& d,
       raised.empty()
           ? std::string("the URDF's velocity limits")
           : "the URDF's velocity limits, raised to 1.5 x the start-up fall on joint " + raised +
-                ": the damping (omega_D at its cap, or K_D scaled down along the trajectory) "
-                "cannot hold that fall within the limit";
-  why["safety.max_tracking_error"] = fmt::format(
-      "min(0.5, range/4), at least twice the start-up error |M^-1 g|/(omega_D Lambda) = {} rad",
-      list(start.error));
+                ": the damping (omega_D at its cap 0.4/T_s) cannot hold that fall within the "
+                "limit";
+  why["safety.max_tracking_error"] =
+      fmt::format("min(0.5, range/4), at least twice the start-up error (the fall)/Lambda = {} rad",
+                  list(start.error));
   why["safety.max_position_step"] = "5 T_s velocity_max";
   why["safety.damping"] = fmt::format(
-      "0.2 omega_D/(M^-1)_ii(q_home){}: T_s eig(D^1/2 M(q)^-1 D^1/2) <= 0.5 at 64 poses and "
-      "along the trajectory",
+      "0.2 omega_D/(M^-1)_ii(q_home){}: T_s eig(D^1/2 M(q)^-1 D^1/2) <= 0.5 at 64 poses, along "
+      "the trajectory and at configuration validation's 64 poses",
       r.d_scale < 1.0 ? fmt::format(" x {:.3g}", r.d_scale) : "");
   const std::string box = "+-max(1e3, 10 |beta_k|): base parameters have either sign";
   why["controller.projection.theta_min"] = why["controller.projection.theta_max"] = box;
@@ -445,7 +560,7 @@ Config urdf_defaults(const ChainArm& arm, const Config& config,
   size_only_defaults(d, n, p);
   std::vector<Vec> poses;  // seeded poses within the limits (the workspace)
   HomeLoad load;
-  const std::vector<JointInfo> info = joint_info(arm, poses, load);
+  const std::vector<JointInfo> info = joint_info(arm, Ts, poses, load);
   Vec effort(n), home(n), velocity(n);
   for (int i = 0; i < n; ++i) {
     effort[i] = info[static_cast<std::size_t>(i)].effort;
@@ -487,8 +602,7 @@ Config urdf_defaults(const ChainArm& arm, const Config& config,
   take_set_keys(config, traj);
   a = along(arm, traj, config.simulation.duration, fc, fv, m_home);
   const Vec g_home = gravity(arm, home);
-  const double rate = damping_rate(Ts, M_home, g_home, velocity);
-  // K_D's modes along the trajectory: at most kRateCap / T_s where M(q) is lighter than at home.
+  // K_D's modes along the trajectory: at most ω_D where M(q) is lighter than at home.
   std::vector<Vec> path;
   {
     const SmoothMultisineTrajectory trajectory(traj);
@@ -499,15 +613,45 @@ Config urdf_defaults(const ChainArm& arm, const Config& config,
       path.push_back(pt.q);
     }
   }
-  const double spread = spread_along(arm, M_home, path);
-  const double kd_scale = std::min(1.0, kRateCap / (Ts * rate * spread));
-  gain_defaults(d, effort, M_home, a.column_energy, rate, kd_scale);
+  // ω_D from the fall with K_D's modes at most kRateCap / T_s for the base rate, then M̄ again for
+  // the ω_D chosen (the fall quoted is that of the final K_D).
+  const Vec& f_s = d.plant.friction.static_level;
+  const double base = 0.2 / Ts;
+  Mat M_bar = lower_inertia(arm, M_home, path, kRateCap / (Ts * base));
+  Vec fall_unit = fall_per_rate(M_bar, g_home, f_s);
+  const double needed = 2.0 * (fall_unit.array() / velocity.array()).maxCoeff();
+  const double rate = damping_rate(Ts, fall_unit, velocity);
+  if (rate > base) {
+    M_bar = lower_inertia(arm, M_home, path, kRateCap / (Ts * rate));
+    fall_unit = fall_per_rate(M_bar, g_home, f_s);
+  }
+  gain_defaults(d, effort, M_home, a.column_energy, rate * M_bar);
   StartUp start;
-  start.fall = M_home.ldlt().solve(g_home).cwiseAbs() / (kd_scale * rate);
+  start.fall = fall_unit / rate;
   start.error = start.fall / (kLambdaShare * 0.2 / Ts);
   safety_defaults(d, info, start, Ts);
   poses.push_back(home);
   poses.insert(poses.end(), path.begin(), path.end());
+  // And the poses configuration validation checks the damping at (config_validate.cpp): its
+  // std::mt19937 (seed 20251222, the standard's outputs) over the safety position range, a
+  // range wider than 2π sampled over 2π around its middle.
+  {
+    std::mt19937 rng(20251222u);
+    const auto unit = [&rng] { return static_cast<double>(rng()) / 4294967296.0; };
+    for (int k = 0; k < 64; ++k) {
+      Vec q(n);
+      for (int i = 0; i < n; ++i) {
+        const auto& o = info[static_cast<std::size_t>(i)];
+        double lo = o.lower, width = o.upper - o.lower;
+        if (!(width <= 2.0 * pi)) {
+          lo = std::isfinite(lo + width) ? lo + 0.5 * width - pi : -pi;
+          width = 2.0 * pi;
+        }
+        q[i] = lo + width * unit();
+      }
+      poses.push_back(q);
+    }
+  }
   const double d_scale = damping_defaults(d, arm, M_home, poses, Ts, rate);
 
   // Base parameters have either sign: boxes symmetric about 0, wide enough for the truth.
@@ -520,7 +664,10 @@ Config urdf_defaults(const ChainArm& arm, const Config& config,
   auto& cm = d.hardware.comedi;
   cm.volts_per_nm = 10.0 * effort.cwiseInverse();  // ±10 V at the effort limit
   cm.counts_per_rev = d.sensors.encoder_counts;
-  if (why) explain(*why, d, info, start, {rate, kd_scale, spread, d_scale, shrunk, Ts, load});
+  if (why) {
+    explain(*why, d, info, start,
+            {rate, needed, shrink_of(M_home, M_bar), d_scale, shrunk, Ts, load});
+  }
   return d;
 }
 
