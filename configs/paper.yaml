@@ -72,9 +72,10 @@ controller:
   dead_zone: 0  # Width delta of a dead zone on s in the adaptation laws (docs/theory.md §5.3): the tracking terms use s_i - delta sat(s_i/delta), zero while abs(s_i) <= delta; the control law keeps s. 0 = off. [rad/s]
   adaptation: gradient  # Adaptation law of theta (composite, composite_friction; docs/theory.md §6.8): gradient, the paper's constant gain Gamma1; least_squares, the gain P of dP/dt = lambda(t) P - P W^T kappa W P with bounded-gain forgetting; memory, Gamma1 and a forgetting memory of the filtered regressor (composite learning). (gradient | least_squares | memory)
   least_squares:
-    forgetting: 0.1  # least_squares: forgetting rate lambda_0 of lambda(t) = lambda_0 max(0, 1 - tr(Gamma1^-1 P) / (p k_0)); 0 = no forgetting; lambda_0 T_s at most 0.1. [1/s]
+    forgetting: 0.02  # least_squares: forgetting rate lambda_0 of lambda(t) = lambda_0 max(0, 1 - tr(Gamma1^-1 P) / (p k_0)); 0 = no forgetting; lambda_0 T_s at most 0.1. [1/s]
     gain_bound: 1000  # least_squares: k_0 > 0, the bound of tr(Gamma1^-1 P) / p at which forgetting stops (the mean gain in units of Gamma1; the largest is below p k_0); at most 1e12.
     initial_gain: 10  # least_squares: P(0) = initial_gain Gamma1 (> 0, at most 1e12).
+    prediction_weight: 1000  # least_squares: c > 0 (at most 1e6), the law weighs the prediction error with c kappa instead of kappa: the tracking term's bias on the fit shrinks as 1/c.
   memory:
     forgetting: 0.05  # memory: forgetting rate sigma > 0 of the memory M = sigma int exp(-sigma (t - tau)) W^T kappa W dtau (its time constant 1/sigma); sigma T_s at most 0.1. [1/s]
     weight: 1000  # memory: weight w >= 0 (at most 1e6) of the memory's prediction error M theta + M_C theta_C + M_v theta_v - m_y beside W^T kappa e in the update of theta.

@@ -99,6 +99,9 @@ void bind_gain_structs(py::module_& m) {
                      "least_squares: k_0, bound of tr(Gamma1^-1 P)/p.")
       .def_readwrite("ls_initial_gain", &CompositeOptions::ls_initial_gain,
                      "least_squares: P(0) = ls_initial_gain Gamma1.")
+      .def_readwrite(
+          "ls_prediction_weight", &CompositeOptions::ls_prediction_weight,
+          "least_squares: the law's prediction-error weight is ls_prediction_weight kappa.")
       .def_readwrite("memory_forgetting", &CompositeOptions::memory_forgetting,
                      "memory: forgetting rate sigma [1/s].")
       .def_readwrite("memory_weight", &CompositeOptions::memory_weight,

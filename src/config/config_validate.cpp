@@ -228,6 +228,7 @@ void adaptation(const Config::Controller& c, double sample_time) {
   within(ls.forgetting, 0.0, 0.1 / ts, false, "controller.least_squares.forgetting", per_period);
   within(ls.gain_bound, 0.0, 1e12, true, "controller.least_squares.gain_bound");
   within(ls.initial_gain, 0.0, 1e12, true, "controller.least_squares.initial_gain");
+  within(ls.prediction_weight, 0.0, 1e6, true, "controller.least_squares.prediction_weight");
   within(mem.forgetting, 0.0, 0.1 / ts, true, "controller.memory.forgetting", per_period);
   within(mem.weight, 0.0, 1e6, false, "controller.memory.weight");
   const bool composite = c.type == Type::kCompositeFriction || c.type == Type::kComposite;

@@ -116,6 +116,7 @@ void visit(Config::Controller& c, V& v) {
   v.field("controller.least_squares.forgetting", c.least_squares.forgetting, "1/s", "least_squares: forgetting rate lambda_0 of lambda(t) = lambda_0 max(0, 1 - tr(Gamma1^-1 P) / (p k_0)); 0 = no forgetting; lambda_0 T_s at most 0.1.");
   v.field("controller.least_squares.gain_bound", c.least_squares.gain_bound, "", "least_squares: k_0 > 0, the bound of tr(Gamma1^-1 P) / p at which forgetting stops (the mean gain in units of Gamma1; the largest is below p k_0); at most 1e12.");
   v.field("controller.least_squares.initial_gain", c.least_squares.initial_gain, "", "least_squares: P(0) = initial_gain Gamma1 (> 0, at most 1e12).");
+  v.field("controller.least_squares.prediction_weight", c.least_squares.prediction_weight, "", "least_squares: c > 0 (at most 1e6), the law weighs the prediction error with c kappa instead of kappa: the tracking term's bias on the fit shrinks as 1/c.");
   v.field("controller.memory.forgetting", c.memory.forgetting, "1/s", "memory: forgetting rate sigma > 0 of the memory M = sigma int exp(-sigma (t - tau)) W^T kappa W dtau (its time constant 1/sigma); sigma T_s at most 0.1.");
   v.field("controller.memory.weight", c.memory.weight, "", "memory: weight w >= 0 (at most 1e6) of the memory's prediction error M theta + M_C theta_C + M_v theta_v - m_y beside W^T kappa e in the update of theta.");
   v.field("controller.model_error", c.model_error, "", "computed_torque: relative error of its model (masses, inertias and friction scaled by 1 + model_error; 0 = the true model).");

@@ -87,6 +87,7 @@ void adaptation_options(const Config::Controller& cc, CompositeOptions& o) {
   o.ls_forgetting = cc.least_squares.forgetting;
   o.ls_gain_bound = cc.least_squares.gain_bound;
   o.ls_initial_gain = cc.least_squares.initial_gain;
+  o.ls_prediction_weight = cc.least_squares.prediction_weight;
   o.memory_forgetting = cc.memory.forgetting;
   o.memory_weight = cc.memory.weight;
 }

@@ -103,6 +103,8 @@ CompositeAdaptiveController::CompositeAdaptiveController(std::shared_ptr<const R
               "controller.least_squares.forgetting (times simulation.sample_time)");
     finite_in(o_.ls_initial_gain, 0.0, 1e12, true, "controller.least_squares.initial_gain");
     finite_in(o_.ls_gain_bound, 0.0, 1e12, true, "controller.least_squares.gain_bound");
+    finite_in(o_.ls_prediction_weight, 0.0, 1e6, true,
+              "controller.least_squares.prediction_weight");
   }
   if (o_.adaptation == AdaptationLaw::kMemory) {
     finite_in(o_.memory_forgetting * o_.sample_time, 0.0, 0.1, true,
@@ -128,9 +130,17 @@ CompositeAdaptiveController::CompositeAdaptiveController(std::shared_ptr<const R
   gamma1_diagonal_ = g_.Gamma1.isDiagonal(0.0);
   if (o_.adaptation != AdaptationLaw::kGradient) {
     law_ = std::make_unique<detail::LawWorkspace>();
-    law_->resize(n_, p_, g_.kappa, o_.sample_time);
+    // least_squares weighs the prediction error with c κ (docs/theory.md §6.8).
+    ls_kappa_ =
+        (o_.adaptation == AdaptationLaw::kLeastSquares ? o_.ls_prediction_weight : 1.0) * g_.kappa;
+    law_->resize(n_, p_, ls_kappa_, o_.sample_time);
   }
-  if (o_.adaptation == AdaptationLaw::kLeastSquares) P_ = o_.ls_initial_gain * g_.Gamma1;
+  if (o_.adaptation == AdaptationLaw::kLeastSquares) {
+    P_ = o_.ls_initial_gain * g_.Gamma1;
+    C_C_ = C_v_ = Mat::Zero(p_, n_);
+    fc_last_ = o_.fc0;
+    fv_last_ = o_.fv0;
+  }
   if (o_.adaptation == AdaptationLaw::kMemory) {
     M_ = Mat::Zero(p_, p_);
     M_C_ = M_v_ = Mat::Zero(p_, n_);
@@ -172,7 +182,13 @@ void CompositeAdaptiveController::reset(double /*t0*/, const VecCRef& /*q0*/,
   diag_.s.setZero();
   diag_.e.setZero();
   tau_prev_.setZero();
-  if (o_.adaptation == AdaptationLaw::kLeastSquares) P_ = o_.ls_initial_gain * g_.Gamma1;
+  if (o_.adaptation == AdaptationLaw::kLeastSquares) {
+    P_ = o_.ls_initial_gain * g_.Gamma1;
+    C_C_.setZero();
+    C_v_.setZero();
+    fc_last_ = o_.fc0;
+    fv_last_ = o_.fv0;
+  }
   gain_refused_ = 0;
   if (o_.adaptation == AdaptationLaw::kMemory) {
     M_.setZero();
@@ -298,9 +314,38 @@ void CompositeAdaptiveController::adapt() {
     }
     const double lambda =
         o_.ls_forgetting * std::max(0.0, 1.0 - tr / (static_cast<double>(p) * o_.ls_gain_bound));
+    const double decay = std::exp(-lambda * Ts);
     if (!detail::least_squares_gain<N, P>(W, lambda, Ts, Pm, *law_)) ++gain_refused_;
-    detail::matvec(kappa, e, tmp);
+    const auto kappa_ls = cview<MatNN>(ls_kappa_);
+    detail::matvec(kappa_ls, e, tmp);
     for (Eigen::Index j = 0; j < p; ++j) r[j] = r[j] + detail::col_dot(W, j, tmp);
+    // The friction cross terms: the past prediction errors re-evaluated with today's friction
+    // estimates, r += e^{−λT} (C_C δ_C + C_v δ_v) / T with δ the friction estimates' change
+    // since the last update; then C ← e^{−λT} C + T Wᵀ κ diag(W_C) (and W_v).
+    auto C_C = view<Eigen::Matrix<double, P, N>>(C_C_),
+         C_v = view<Eigen::Matrix<double, P, N>>(C_v_);
+    auto fcl = view<VecN>(fc_last_), fvl = view<VecN>(fv_last_);
+    const auto W_C = cview<VecN>(filter_.W_C()), W_v = cview<VecN>(filter_.W_v());
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double dc = (fc[i] - fcl[i]) * (decay / Ts), dv = (fv[i] - fvl[i]) * (decay / Ts);
+      fcl[i] = fc[i];
+      fvl[i] = fv[i];
+      if (dc != 0.0) r += dc * C_C.col(i);
+      if (dv != 0.0) r += dv * C_v.col(i);
+    }
+    for (Eigen::Index i = 0; i < n; ++i) {
+      // Column i of Wᵀ κ diag(W_C) is W_C,i Wᵀ κ_{:,i}.
+      auto ci = C_C.col(i);
+      auto vi = C_v.col(i);
+      ci *= decay;
+      vi *= decay;
+      for (Eigen::Index k = 0; k < n; ++k) {
+        const double kk = kappa_ls(k, i);
+        if (kk == 0.0) continue;
+        ci += (Ts * kk * W_C[i]) * W.row(k).transpose();
+        vi += (Ts * kk * W_v[i]) * W.row(k).transpose();
+      }
+    }
     auto v = detail::scratch<VecP>(law_->v);
     v.noalias() = Pm * r;
     theta -= Ts * v;

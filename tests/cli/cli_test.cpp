@@ -549,6 +549,8 @@ TEST_F(cli, EveryRejectedInputClassIsBadInputNamingTheKey) {
       {"controller.least_squares.gain_bound=0", "controller.least_squares.gain_bound", "> 0"},
       {"controller.least_squares.initial_gain=1e13", "controller.least_squares.initial_gain",
        "<= 1e+12"},
+      {"controller.least_squares.prediction_weight=.nan",
+       "controller.least_squares.prediction_weight", "finite"},
       {"controller.memory.forgetting=0", "controller.memory.forgetting", "> 0"},
       {"controller.memory.weight=.nan", "controller.memory.weight", "finite"},
       {"controller.memory.weight=-1", "controller.memory.weight", ">= 0"},

@@ -608,6 +608,10 @@ TEST(configErrors, Substeps) {
                    "controller.least_squares.initial_gain", {"finite"});
   expect_set_error("controller.least_squares.initial_gain=0",
                    "controller.least_squares.initial_gain", {"> 0"});
+  expect_set_error("controller.least_squares.prediction_weight=0",
+                   "controller.least_squares.prediction_weight", {"> 0"});
+  expect_set_error("controller.least_squares.prediction_weight=2e6",
+                   "controller.least_squares.prediction_weight", {"<= 1e+06"});
   expect_set_error("controller.memory.forgetting=-0.1", "controller.memory.forgetting", {"> 0"});
   expect_set_error("controller.memory.weight=2e6", "controller.memory.weight", {"<= 1e+06"});
   expect_config_error(

@@ -54,35 +54,53 @@ double rel_diff(const Mat& a, const Mat& b) { return (a - b).norm() / std::max(1
 
 // Without the tracking term (a dead zone wider than any s) and without forgetting, the
 // least-squares estimate after K periods is the minimizer of
-//   (θ − θ0)ᵀ P0⁻¹ (θ − θ0) + T Σ_k ‖W_k θ − ỹ_k‖²_κ,  ỹ = y − W_C θ_C − W_v θ_v,
-// i.e. θ_K = R_K⁻¹ (P0⁻¹ θ0 + T Σ W_kᵀ κ ỹ_k), R_K = P0⁻¹ + T Σ W_kᵀ κ W_k, and P_K = R_K⁻¹.
-void expect_batch_least_squares(bool dynamic) {
+//   (θ − θ0)ᵀ P0⁻¹ (θ − θ0) + T Σ_k ‖W_k θ − ỹ_k‖²_{cκ},  ỹ = y − W_C θ_C − W_v θ_v,
+// i.e. θ_K = R_K⁻¹ (P0⁻¹ θ0 + T Σ W_kᵀ cκ ỹ_k), R_K = P0⁻¹ + T Σ W_kᵀ cκ W_k, and P_K = R_K⁻¹,
+// with c the law's prediction weight. With `moving_friction` the friction estimates change
+// (their composite terms W_Cᵀκe, W_vᵀκe, the tracking terms being off): every ỹ_k is then the
+// one of the friction estimates of the last update, θ_C, θ_v of period K−1, not those of its
+// own period (the cross terms C_C, C_v of docs/theory.md §6.8).
+void expect_batch_least_squares(bool dynamic, bool moving_friction) {
   auto arm = std::make_shared<TwoLinkArm>();
   const CompositeGains g = paper_gains();
   CompositeOptions o = options(AdaptationLaw::kLeastSquares);
-  o.estimate_friction = false;  // θ_C, θ_v constant: ỹ is known
-  o.dead_zone = 1e12;           // s_Δ = 0: no tracking term
+  o.estimate_friction = moving_friction;  // else θ_C, θ_v constant
+  o.composite_friction_terms = moving_friction;
+  o.dead_zone = 1e12;  // s_Δ = 0: no tracking term
   o.ls_forgetting = 0.0;
   o.ls_initial_gain = 50.0;
+  o.ls_prediction_weight = 3.0;
   CompositeAdaptiveController c(arm, g, o);
   if (dynamic) c.use_dynamic_sizes();
   const double T = o.sample_time;
+  const Mat kappa = o.ls_prediction_weight * g.kappa;
   const Mat P0 = o.ls_initial_gain * g.Gamma1, R0 = P0.inverse();
   Mat R = R0;
   Vec b = R0 * o.theta0;
-  Vec tau(2);
+  // Σ T W_kᵀ cκ y_k, Σ T W_kᵀ cκ diag(W_C,k), likewise W_v: ỹ with any friction values.
+  Vec by = Vec::Zero(4);
+  Mat BC = Mat::Zero(4, 2), Bv = Mat::Zero(4, 2);
+  Vec b_frozen = b;  // the same sums with the friction of each period (no cross terms)
+  Vec tau(2), fc_used, fv_used;
   const Vec phase = Eigen::Vector2d(0.3, 1.1);
   c.reset(0.0, Vec::Zero(2), Vec::Zero(2));
   for (int k = 0; k < 20000; ++k) {
     const double t = k * T;
     const Input in = input_at(t, phase);
+    fc_used = c.diagnostics().fc;
+    fv_used = c.diagnostics().fv;
     c.update(t, in.q, in.dq, in.ref, tau);
     const Mat& W = c.filter().W();
-    const Vec ytilde = c.filter().y() - c.filter().W_C().cwiseProduct(o.fc0) -
-                       c.filter().W_v().cwiseProduct(o.fv0);
-    R += T * W.transpose() * g.kappa * W;
-    b += T * W.transpose() * g.kappa * ytilde;
+    const Vec& W_C = c.filter().W_C();
+    const Vec& W_v = c.filter().W_v();
+    R += T * W.transpose() * kappa * W;
+    by += T * W.transpose() * kappa * c.filter().y();
+    BC += T * W.transpose() * kappa * W_C.asDiagonal();
+    Bv += T * W.transpose() * kappa * W_v.asDiagonal();
+    b_frozen += T * W.transpose() * kappa *
+                (c.filter().y() - W_C.cwiseProduct(fc_used) - W_v.cwiseProduct(fv_used));
   }
+  b += by - BC * fc_used - Bv * fv_used;
   const Vec theta_batch = R.ldlt().solve(b);
   EXPECT_LT(rel_diff(c.diagnostics().theta, theta_batch), 1e-9)
       << c.diagnostics().theta.transpose() << "\n"
@@ -91,13 +109,24 @@ void expect_batch_least_squares(bool dynamic) {
   EXPECT_EQ(c.gain_updates_refused(), 0);
   // The data determine θ here: the estimate moved far from θ0.
   EXPECT_GT((theta_batch - o.theta0).norm(), 0.1 * o.theta0.norm());
+  if (moving_friction) {
+    // The friction estimates moved, and the fit with each period's own friction differs.
+    EXPECT_GT((fc_used - o.fc0).norm(), 0.05 * o.fc0.norm());
+    EXPECT_GT(rel_diff(R.ldlt().solve(b_frozen), theta_batch), 1e-4);
+  }
 }
 
 TEST(LeastSquaresLaw, WithoutTrackingTermAndForgettingIsTheBatchFit) {
-  expect_batch_least_squares(false);
+  expect_batch_least_squares(false, false);
 }
 TEST(LeastSquaresLaw, WithoutTrackingTermAndForgettingIsTheBatchFitRunTimeSizes) {
-  expect_batch_least_squares(true);
+  expect_batch_least_squares(true, false);
+}
+TEST(LeastSquaresLaw, MovingFrictionEstimatesTheBatchFitWithTheLatestOnes) {
+  expect_batch_least_squares(false, true);
+}
+TEST(LeastSquaresLaw, MovingFrictionEstimatesTheBatchFitWithTheLatestOnesRunTimeSizes) {
+  expect_batch_least_squares(true, true);
 }
 
 // With forgetting, P_k is the inverse of R_{k+1} = e^{−λ_k T} R_k + T W_kᵀ κ W_k, λ_k =
@@ -129,7 +158,7 @@ TEST(LeastSquaresLaw, GainIsTheInverseOfTheInformationFormWithBoundedForgetting)
     const double lambda = o.ls_forgetting * std::max(0.0, 1.0 - mean_gain / o.ls_gain_bound);
     c.update(t, held.q, held.dq, held.ref, tau);
     const Mat& W = c.filter().W();
-    R = std::exp(-lambda * T) * R + T * W.transpose() * g.kappa * W;
+    R = std::exp(-lambda * T) * R + T * W.transpose() * (o.ls_prediction_weight * g.kappa) * W;
     if (k % 1000 == 999) worst = std::max(worst, rel_diff(c.gain(), R.inverse()));
   }
   EXPECT_LT(worst, 1e-8);
@@ -232,6 +261,9 @@ TEST(AdaptationLaws, RejectBadOptionsNamingThem) {
   o = options(AdaptationLaw::kLeastSquares);
   o.ls_gain_bound = std::nan("");
   expect_throw(o, "controller.least_squares.gain_bound");
+  o = options(AdaptationLaw::kLeastSquares);
+  o.ls_prediction_weight = -3.0;
+  expect_throw(o, "controller.least_squares.prediction_weight");
   o = options(AdaptationLaw::kLeastSquares);
   o.ls_forgetting = -1.0;
   expect_throw(o, "controller.least_squares.forgetting");

@@ -40,6 +40,7 @@ def test_options_build_the_configured_least_squares_controller():
     options.ls_forgetting = 0.5
     options.ls_gain_bound = cfg["least_squares"]["gain_bound"]
     options.ls_initial_gain = cfg["least_squares"]["initial_gain"]
+    options.ls_prediction_weight = cfg["least_squares"]["prediction_weight"]
     options.torque_limits = sc.settings["torque_limits"]
     options.theta0 = cfg["initial"]["theta"]
     options.fc0 = cfg["initial"]["fc"]

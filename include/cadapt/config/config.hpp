@@ -179,9 +179,10 @@ struct Config {
     /// The adaptation law of theta (docs/theory.md §6.8); gradient is the paper's.
     Adaptation adaptation = Adaptation::kGradient;
     struct LeastSquares {
-      double forgetting = 0.1;     ///< lambda_0 of the bounded-gain forgetting [1/s].
-      double gain_bound = 1000.0;  ///< k_0: forgetting stops at tr(Gamma1^-1 P)/p = k_0.
-      double initial_gain = 10.0;  ///< P(0) = initial_gain Gamma1.
+      double forgetting = 0.02;           ///< lambda_0 of the bounded-gain forgetting [1/s].
+      double gain_bound = 1000.0;         ///< k_0: forgetting stops at tr(Gamma1^-1 P)/p = k_0.
+      double initial_gain = 10.0;         ///< P(0) = initial_gain Gamma1.
+      double prediction_weight = 1000.0;  ///< c: the law's prediction-error weight is c kappa.
     } least_squares;
     struct Memory {
       double forgetting = 0.05;  ///< sigma of the regressor memory [1/s].

@@ -125,11 +125,13 @@ struct CompositeOptions {
   /// prediction error (use_prediction_error) and the implicit update.
   AdaptationLaw adaptation = AdaptationLaw::kGradient;
   /// least_squares: forgetting rate λ0 ≥ 0 [1/s] of λ(t) = λ0 max(0, 1 − tr(Γ1⁻¹ P) / (p k0)).
-  double ls_forgetting = 0.1;
+  double ls_forgetting = 0.02;
   /// least_squares: the gain bound k0 > 0: forgetting stops once tr(Γ1⁻¹ P) / p reaches k0.
   double ls_gain_bound = 1000.0;
   /// least_squares: P(0) = ls_initial_gain · Γ1 (> 0).
   double ls_initial_gain = 10.0;
+  /// least_squares: the weight c > 0 of the prediction error in the law, c κ (docs/theory.md §6.8).
+  double ls_prediction_weight = 1000.0;
   /// memory: forgetting rate σ > 0 [1/s] of the regressor memory (its time constant 1/σ).
   double memory_forgetting = 0.05;
   /// memory: weight w ≥ 0 of the memory's prediction error beside Wᵀ κ e.
@@ -217,6 +219,10 @@ class CompositeAdaptiveController final : public Controller {
   std::unique_ptr<detail::CompositeStepWorkspace> step_;
   // least_squares: the gain P, its workspace; memory: M, M_C, M_v, m_y (docs/theory.md §6.8).
   Mat P_, M_, M_C_, M_v_;
+  // least_squares: κ of the law (c_κ κ), the friction cross terms C_C, C_v (p×n) and the friction
+  // estimates of the last update (docs/theory.md §6.8).
+  Mat ls_kappa_, C_C_, C_v_;
+  Vec fc_last_, fv_last_;
   Vec m_y_;
   long gain_refused_ = 0;
   bool gamma1_diagonal_ = true;
