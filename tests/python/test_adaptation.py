@@ -71,6 +71,7 @@ def test_options_build_the_configured_least_squares_controller():
 @pytest.mark.parametrize("key,value", [("controller.least_squares.forgetting", -1.0),
                                        ("controller.least_squares.gain_bound", 0.0),
                                        ("controller.least_squares.initial_gain", float("inf")),
+                                       ("controller.least_squares.prediction_weight", 0.0),
                                        ("controller.memory.forgetting", 0.0),
                                        ("controller.memory.weight", -2.0),
                                        ("controller.adaptation", "rls")])
