@@ -304,7 +304,8 @@ void CompositeAdaptiveController::adapt() {
   detail::matTvec(cview<Eigen::Matrix<double, N, P>>(Y_), s_a, r);  // tracking term Y_SLᵀ s
   if (o_.use_prediction_error && o_.adaptation == AdaptationLaw::kLeastSquares) {
     // docs/theory.md §6.8: P⁺ from P (information form by Woodbury), then
-    // θ̂⁺ = θ̂ − T_s P⁺ (Y_SLᵀ s + Wᵀ κ e), the backward-Euler step of the prediction term.
+    // θ̂⁺ = θ̂ − T_s P⁺ (Y_SLᵀ s + Wᵀ κ_c e + ε_f), κ_c = c κ, the backward-Euler step of the
+    // prediction term (ε_f: the friction cross terms below).
     auto Pm = view<MatPP>(P_);
     double tr = 0.0;
     if (gamma1_diagonal_) {
