@@ -261,8 +261,8 @@ TEST(JointReport, TheDigestRanksByRelativeErrorAndLeavesOutNearZeroTruths) {
   EXPECT_TRUE(relative_error_applies(m, 5));
   EXPECT_FALSE(relative_error_applies(m, 6));  // no such component
   const std::string d = parameter_digest(m, 2);
-  EXPECT_TRUE(
-      contains(d, "median 10.0 %, max 50.0 % (2 with |truth| below 0.0001 of the largest left out)"))
+  EXPECT_TRUE(contains(
+      d, "median 10.0 %, max 50.0 % (2 with |truth| below 0.0001 of the largest left out)"))
       << d;
   const auto b = d.find("theta2"), a = d.find("theta1");
   ASSERT_NE(b, std::string::npos);
