@@ -20,7 +20,10 @@ namespace {
 
 struct IdentifyArgs {
   std::string log, config, out, validate, signals = "measured", velocity = "central";
-  double velocity_cutoff = 100.0;
+  double velocity_cutoff = 100.0, holdout = 0.0;
+  std::string lowpass = "auto", columns;
+  int max_fill = 4;
+  bool lowpass_torque = false, torque_offsets = false;
   std::vector<std::string> sets;
   bool asymmetric = false, feasible = false, force = false, no_plots = false, quiet = false;
   std::optional<double> settle;  // unset: 5/lambda_f
@@ -77,9 +80,32 @@ void print_result(const IdentificationReport& r, const fs::path& folder, const F
   }
   fmt::print("  residual RMS [N m]    {}\n", rms);
   if (r.feasible) print_feasible(*r.feasible);
-  if (r.validation) fmt::print("  validation RMS [N m]  {}   ({})\n", val, r.validation_file);
+  if (r.validation) {
+    std::string tau;
+    for (int i = 0; i < x.joints; ++i) {
+      tau += fmt::format("{}{:.4g}", i ? "  " : "", r.validation->torque_rms[i]);
+    }
+    fmt::print("  validation RMS [N m]  {}   ({})\n", val, r.validation_file);
+    fmt::print("  validation RMS of the torque itself (not filtered) [N m]  {}\n", tau);
+  }
   fmt::print("  results: {}{}\n", folder.string(),
              no_plots ? " (figures skipped: --no-plots)" : (f.ok ? " (with figures/)" : ""));
+}
+
+// How the log was read: its time base and the velocity's low-pass (stderr, as notices).
+void print_log_notes(const LogData& log) {
+  const TimeBase& tb = log.time_base;
+  if (!tb.regular) {
+    print_notice(fmt::format(
+        "{}: {} rows on a {:.6g} s grid (stamps: median spacing {:.6g} s, jitter {:.3g} s RMS, "
+        "{:.3g} s at most; {} of the rows placed by dq/dt): {} stale rows dropped; stale "
+        "groups repaired: q {}, dq {}, tau {}; {} missing samples interpolated (gaps of up to "
+        "{}), {} longer gaps split the log into {} segments (longest stamp spacing {:.4g} s)",
+        log.source, tb.rows, tb.period, tb.stamp_median, tb.jitter_rms, tb.jitter_max,
+        tb.slots_from_motion, tb.stale_rows, tb.stale_q, tb.stale_dq, tb.stale_tau, tb.filled,
+        tb.max_fill, tb.gaps, tb.gaps + 1, tb.longest_gap));
+  }
+  print_notice(fmt::format("{}: velocity low-pass {}", log.source, log.lowpass.rule));
 }
 
 int cmd_identify(const IdentifyArgs& a) {
@@ -97,6 +123,48 @@ int cmd_identify(const IdentifyArgs& a) {
         fmt::format("--velocity-cutoff {}: expected a finite number >= 0 [Hz]", a.velocity_cutoff));
   }
   settings.central_velocity = a.velocity == "central";
+  if (a.lowpass == "auto") {
+    settings.lowpass = -1.0;
+  } else if (a.lowpass == "none") {
+    settings.lowpass = 0.0;
+  } else {
+    std::size_t used = 0;
+    double hz = -1.0;
+    try {
+      hz = std::stod(a.lowpass, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != a.lowpass.size() || !(hz > 0.0) || !std::isfinite(hz)) {
+      throw UsageError(
+          fmt::format("--lowpass '{}': expected auto, none or a cutoff > 0 [Hz]", a.lowpass));
+    }
+    settings.lowpass = hz;
+  }
+  settings.lowpass_torque = a.lowpass_torque;
+  settings.torque_offsets = a.torque_offsets;
+  if (a.torque_offsets && a.feasible) {
+    throw UsageError(
+        "--torque-offsets with --feasible: the feasible fit does not take offsets (yet)");
+  }
+  if (!(a.holdout >= 0.0 && a.holdout < 1.0)) {
+    throw UsageError(fmt::format("--holdout {}: expected a fraction in [0, 1)", a.holdout));
+  }
+  if (a.holdout > 0.0 && !a.validate.empty()) {
+    throw UsageError("--holdout and --validate: give one of them");
+  }
+  settings.holdout = a.holdout;
+  if (a.max_fill < 0 || a.max_fill > 1000) {
+    throw UsageError(fmt::format("--max-fill {}: expected 0 to 1000 samples", a.max_fill));
+  }
+  settings.grid.max_fill = a.max_fill;
+  if (!a.columns.empty()) {
+    try {
+      settings.columns = parse_column_map(a.columns);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what());
+    }
+  }
   settings.velocity_cutoff = a.velocity_cutoff;
   settings.asymmetric = a.asymmetric;
   settings.feasible = a.feasible;
@@ -107,9 +175,14 @@ int cmd_identify(const IdentifyArgs& a) {
   settings.settle = a.settle.value_or(-1.0);
   const Config cfg = identification_config(a);
   const Robot robot = make_robot(cfg);
-  const LogData log = identification_log(a.log, *robot.controller, settings);
+  const double lambda_f = cfg.controller.gains.lambda_f;
+  const LogData log = identification_log(a.log, *robot.controller, settings, lambda_f);
   std::optional<LogData> second;
-  if (!a.validate.empty()) second = identification_log(a.validate, *robot.controller, settings);
+  if (!a.validate.empty()) {
+    second = identification_log(a.validate, *robot.controller, settings, lambda_f);
+  }
+  print_log_notes(log);
+  if (second) print_log_notes(*second);
   const IdentificationReport r = identify_configured(
       cfg, robot, log, a.log, second ? &*second : nullptr, a.validate, settings);
   // Everything read and computed: only now is a folder made (bad input writes nothing).
@@ -154,6 +227,23 @@ Subcommand add_identify(CLI::App& app) {
   c->add_option("--velocity-cutoff", a->velocity_cutoff,
                 "Cut-off of the zero-phase low-pass of --velocity central [Hz] (0: none; "
                 "default 100)");
+  c->add_option("--lowpass", a->lowpass,
+                "Zero-phase low-pass of the velocity (measured or differentiated): auto (the "
+                "cutoff from the log's spectrum; the default), none, or a cutoff [Hz]");
+  c->add_flag("--torque-offsets", a->torque_offsets,
+              "Fit a constant torque offset per joint (a torque sensor's bias) as n more unknowns");
+  c->add_flag("--lowpass-torque", a->lowpass_torque,
+              "Low-pass the torques with the same filter as the velocity");
+  c->add_option("--holdout", a->holdout,
+                "Fit the log's first (1 - F) in time and predict the rest (a fraction in [0, 1); "
+                "instead of --validate)");
+  c->add_option("--columns", a->columns,
+                "The log's column names and units: comma-separated t=NAME, q=PATTERN, dq=PATTERN, "
+                "tau=PATTERN ({i}: joint 1, 2, ..; {i0}: 0, 1, ..), q_scale=, dq_scale=, "
+                "tau_scale=, t_scale= (a number or deg)");
+  c->add_option("--max-fill", a->max_fill,
+                "Irregular logs: gaps of up to this many missing samples are interpolated, longer "
+                "ones split the log (default 4)");
   c->add_option("--settle", a->settle,
                 "Seconds at the start that run the filter but are not fitted: a finite time >= 0, "
                 "shorter than the log (default 5/lambda_f)");

@@ -9,7 +9,8 @@ from ._runs import SimulationResult, _path, _source
 # The arrays of identified.json that become NumPy arrays (null: NaN, not identifiable).
 _ARRAYS = ("estimates", "rel_std", "theta", "theta_std", "fc", "fc_std", "fc_pos", "fc_pos_std",
            "fc_neg", "fc_neg_std", "fv", "fv_std", "singular_values", "joint_sigma",
-           "residual_rms", "validation_rms")
+           "residual_rms", "validation_rms", "validation_torque_rms", "torque_rms", "tau_offset",
+           "tau_offset_std")
 _FEASIBLE_ARRAYS = ("estimates", "theta", "fc", "fc_pos", "fc_neg", "fv", "residual_rms",
                     "ls_residual_rms", "min_eigenvalue", "ls_min_eigenvalue", "standard")
 
@@ -103,7 +104,8 @@ class IdentificationResult:
                 value = _numbers(value)
             setattr(self, key, value)
         for key in ("fc_pos", "fc_pos_std", "fc_neg", "fc_neg_std", "validation_rms",
-                    "validation_log", "feasible"):
+                    "validation_torque_rms", "validation_log", "feasible", "tau_offset",
+                    "tau_offset_std"):
             if not hasattr(self, key):
                 setattr(self, key, None)
         if self.feasible is not None:
@@ -124,8 +126,21 @@ class IdentificationResult:
                 f"condition number {self.condition_number:.4g}, {len(self.warnings)} warnings>")
 
 
+def _columns(columns):
+    """--columns text of a str or a dict (None: "")."""
+    if columns is None:
+        return ""
+    if isinstance(columns, dict):
+        return ",".join(f"{k}={v}" for k, v in columns.items())
+    if isinstance(columns, str):
+        return columns
+    raise ValueError(f"columns: expected a str or a dict, got {columns!r}")
+
+
 def identify(log, config=None, overrides=None, validate=None, feasible=False, asymmetric=False,
              signals="measured", velocity="central", velocity_cutoff=100.0, settle=None,
+             lowpass="auto", lowpass_torque=False, holdout=None, max_fill=4,
+             torque_offsets=False, columns=None,
              out=None, plots=False, force=False):
     """Identifies the base parameters and the friction of a log, as ``cadapt identify`` does.
 
@@ -151,6 +166,17 @@ def identify(log, config=None, overrides=None, validate=None, feasible=False, as
         velocity: "central" (the positions' zero-phase derivative) or "log" (the log's velocity
             columns); velocity_cutoff: its low-pass cut-off [Hz] (0: none).
         settle: seconds at the start that run the filter but are not fitted (None: 5/lambda_f).
+        lowpass: the zero-phase low-pass of the velocity (measured or differentiated): "auto"
+            (the cutoff from the log's spectrum), "none" or a cutoff [Hz] (the command line's
+            --lowpass); lowpass_torque: the torques too.
+        holdout: a fraction in (0, 1): fit the log's first (1 - holdout) in time and predict the
+            rest (validation_rms; instead of validate).
+        torque_offsets: fit a constant torque offset per joint (tau_offset) as n more unknowns.
+        columns: the log's column names and units, as the command line's --columns: a str
+            ("t=time,q=pos{i},q_scale=deg") or a dict {"t": "time", "q": "pos{i}", "q_scale":
+            "deg", ...}; None: cadapt's own names.
+        max_fill: irregular logs: gaps of up to this many missing samples are interpolated,
+            longer ones split the log.
         out: results folder (identified.json, identified.yaml, report.md, fit.csv, ...,
             figures/ with plots=True), written as the command line writes it; None: nothing is
             written.
@@ -181,7 +207,25 @@ def identify(log, config=None, overrides=None, validate=None, feasible=False, as
     _choice(velocity, "velocity", ("central", "log"))
     cutoff = _number(velocity_cutoff, "velocity_cutoff", 0.0)
     settle = -1.0 if settle is None else _number(settle, "settle", 0.0)
+    if lowpass == "auto":
+        lowpass_hz = -1.0
+    elif lowpass == "none":
+        lowpass_hz = 0.0
+    else:
+        lowpass_hz = _number(lowpass, "lowpass", 0.0)
+        if not lowpass_hz > 0.0:
+            raise ValueError(f"lowpass {lowpass!r}: expected 'auto', 'none' or a cutoff > 0 [Hz]")
+    hold = 0.0 if holdout is None else _number(holdout, "holdout", 0.0)
+    if not 0.0 <= hold < 1.0:
+        raise ValueError(f"holdout {holdout!r}: expected a fraction in [0, 1)")
+    if hold > 0.0 and validate is not None:
+        raise ValueError("holdout and validate: give one of them")
+    if isinstance(max_fill, bool) or not isinstance(max_fill, int) or not 0 <= max_fill <= 1000:
+        raise ValueError(f"max_fill {max_fill!r}: expected an integer from 0 to 1000")
     raw = _cadapt._identify(log_arg, validate_arg, path, sets, log_config, signals, velocity,
-                            cutoff, bool(asymmetric), bool(feasible), settle, _out(out),
-                            bool(force), bool(plots))
+                            cutoff, bool(asymmetric), bool(feasible), settle, lowpass_hz,
+                            bool(lowpass_torque), hold, max_fill, bool(torque_offsets),
+                            _columns(columns),
+                            _out(out), bool(force),
+                            bool(plots))
     return IdentificationResult(raw)

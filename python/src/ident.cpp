@@ -58,9 +58,10 @@ LogInput log_input(const py::object& obj, const char* what) {
   return in;
 }
 
-LogData read_input(const LogInput& in, const RobotModel& model, const IdentifySettings& s) {
-  return in.table ? identification_log(*in.table, in.name, model, s)
-                  : identification_log(in.path, model, s);
+LogData read_input(const LogInput& in, const RobotModel& model, const IdentifySettings& s,
+                   double lambda_f) {
+  return in.table ? identification_log(*in.table, in.name, model, s, lambda_f)
+                  : identification_log(in.path, model, s, lambda_f);
 }
 
 const std::string& label(const LogInput& in) { return in.table ? in.name : in.path; }
@@ -71,6 +72,7 @@ py::dict prediction_dict(const TorquePrediction& p) {
   d["y"] = to_numpy(p.y);
   d["y_hat"] = to_numpy(p.y_hat);
   d["rms"] = to_numpy(p.rms);
+  d["torque_rms"] = to_numpy(p.torque_rms);
   return d;
 }
 
@@ -92,9 +94,10 @@ py::dict identify_impl(const py::object& log_obj, const py::object& validate_obj
     s.stop_request = stop;  // Ctrl-C: nothing written, KeyboardInterrupt (figures: results kept)
     const Config cfg = load_config(path, sets);
     const Robot robot = make_robot(cfg);
-    const LogData log = read_input(log_in, *robot.controller, s);
+    const double lambda_f = cfg.controller.gains.lambda_f;
+    const LogData log = read_input(log_in, *robot.controller, s, lambda_f);
     std::optional<LogData> second;
-    if (val_in) second = read_input(*val_in, *robot.controller, s);
+    if (val_in) second = read_input(*val_in, *robot.controller, s, lambda_f);
     r = identify_configured(cfg, robot, log, label(log_in), second ? &*second : nullptr,
                             val_in ? label(*val_in) : std::string(), s);
     if (!out.empty()) {  // everything computed: only now is a folder made
@@ -127,7 +130,9 @@ void bind_ident(py::module_& m) {
         [](const py::object& log, const py::object& validate, const std::string& config_path,
            const std::vector<std::string>& sets, bool log_config, const std::string& signals,
            const std::string& velocity, double velocity_cutoff, bool asymmetric, bool feasible,
-           double settle, const std::string& out, bool force, bool plots) {
+           double settle, double lowpass, bool lowpass_torque, double holdout, int max_fill,
+           bool torque_offsets, const std::string& columns, const std::string& out, bool force,
+           bool plots) {
           IdentifySettings s;
           s.signals = signals == "true" ? LogSignals::kTrue : LogSignals::kMeasured;
           s.central_velocity = velocity == "central";
@@ -135,6 +140,12 @@ void bind_ident(py::module_& m) {
           s.asymmetric = asymmetric;
           s.feasible = feasible;
           s.settle = settle;
+          s.lowpass = lowpass;
+          s.lowpass_torque = lowpass_torque;
+          s.holdout = holdout;
+          s.grid.max_fill = max_fill;
+          s.torque_offsets = torque_offsets;
+          if (!columns.empty()) s.columns = parse_column_map(columns);
           return identify_impl(log, validate, config_path, sets, log_config, s, out, force, plots);
         });
   m.def("feasible_available", &feasible_available,

@@ -46,7 +46,8 @@ void check_inputs(const LogData& log, const RobotModel& model, const IdentifyOpt
   const double settle = detail::settle_time(o);
   const double first = std::ceil(settle / log.sample_time - 1e-9);
   const long fitted = std::max<long>(P, 2L * o.batches);
-  if (static_cast<double>(log.num_samples()) < first + static_cast<double>(fitted)) {
+  if (static_cast<double>(log.num_samples()) < first + static_cast<double>(fitted) ||
+      detail::stacked_samples(log, detail::settle_samples(o, log.sample_time)) < fitted) {
     throw LogError(fmt::format(
         "{}: {} samples ({:.4g} s at {:.4g} s); the swapping filter settles in its first {:.4g} "
         "samples ({} = {:.4g} s) and {} unknowns need at least {} samples after that",
@@ -200,6 +201,10 @@ void fill_parameters(IdentificationResult& r, const UnknownLayout& L, const Robo
   r.theta_std = sd.head(L.p);
   r.fv = r.x.segment(L.viscous(0), n);
   r.fv_std = sd.segment(L.viscous(0), n);
+  if (L.offsets) {
+    r.tau_offset = r.x.segment(L.offset(0), n);
+    r.tau_offset_std = sd.segment(L.offset(0), n);
+  }
   if (L.asymmetric) {
     r.fc_pos = r.x.segment(L.coulomb(0), n);
     r.fc_neg = r.x.segment(L.coulomb_neg(0), n);
@@ -224,7 +229,8 @@ void fill_parameters(IdentificationResult& r, const UnknownLayout& L, const Robo
 
 IdentificationResult identify(const LogData& log, const RobotModel& model,
                               const IdentifyOptions& o) {
-  const UnknownLayout L{model.num_joints(), model.num_parameters(), o.asymmetric_coulomb};
+  const UnknownLayout L{model.num_joints(), model.num_parameters(), o.asymmetric_coulomb,
+                        o.torque_offsets};
   const int n = L.n, P = L.size();
   check_inputs(log, model, o, P);
   IdentificationResult r;
@@ -288,7 +294,9 @@ TorquePrediction predict(const LogData& log, const RobotModel& model,
                          const IdentificationResult& result, const IdentifyOptions& o) {
   IdentifyOptions po = o;
   po.asymmetric_coulomb = result.asymmetric_coulomb;
-  const UnknownLayout L{model.num_joints(), model.num_parameters(), po.asymmetric_coulomb};
+  po.torque_offsets = result.tau_offset.size() > 0;
+  const UnknownLayout L{model.num_joints(), model.num_parameters(), po.asymmetric_coulomb,
+                        po.torque_offsets};
   check_inputs(log, model, po, L.size());
   if (result.x.size() != L.size()) {
     throw std::invalid_argument(
@@ -296,17 +304,49 @@ TorquePrediction predict(const LogData& log, const RobotModel& model,
   }
   RegressionStream stream(log, model, po);
   const long first = detail::settle_samples(po, log.sample_time);
-  const long K = log.num_samples() - first;
+  const long K = detail::stacked_samples(log, first);
   TorquePrediction p;
-  p.t = log.t.tail(K);
+  p.t.resize(K);
   p.y.resize(L.n, K);
   p.y_hat.resize(L.n, K);
-  for (long k = 0; k < log.num_samples(); ++k) {
+  long j = 0;
+  const long N = log.num_samples();
+  const Vec theta = result.x.head(L.p);
+  Mat P(L.n, N), H(L.n, N);  // Y_p θ and Y_h θ
+  std::vector<char> used(static_cast<std::size_t>(N), 0);
+  for (long k = 0; k < N; ++k) {
     stream.step(k);
+    P.col(k) = stream.momentum() * theta;
+    H.col(k) = stream.remainder() * theta;
     if (!stream.stacked(k)) continue;
-    p.y.col(k - first) = stream.y();
-    p.y_hat.col(k - first) = stream.rows() * result.x;
+    used[static_cast<std::size_t>(k)] = 1;
+    p.t[j] = log.t[k];
+    p.y.col(j) = stream.y();
+    p.y_hat.col(j) = stream.rows() * result.x;
+    ++j;
   }
+  // The torque itself: τ̂_k = (P_{k+1} − P_{k−1}) / 2T + H_k + friction(q̇_k), at the stacked
+  // samples whose neighbours are in the same segment.
+  p.torque_rms = Vec::Zero(L.n);
+  long used_torque = 0;
+  for (long k = 1; k + 1 < N; ++k) {
+    if (!used[static_cast<std::size_t>(k)] || log.segment_start(k + 1)) continue;
+    Vec tau_hat = (P.col(k + 1) - P.col(k - 1)) / (2.0 * log.sample_time) + H.col(k);
+    for (int i = 0; i < L.n; ++i) {
+      const double v = log.dq(i, k), c = std::tanh(po.tanh_slope * v);
+      tau_hat[i] += result.x[L.viscous(i)] * v;
+      if (L.offsets) tau_hat[i] += result.x[L.offset(i)];
+      if (L.asymmetric) {
+        const double cp = std::tanh(po.tanh_slope * std::max(v, 0.0));
+        tau_hat[i] += result.x[L.coulomb(i)] * cp + result.x[L.coulomb_neg(i)] * (c - cp);
+      } else {
+        tau_hat[i] += result.x[L.coulomb(i)] * c;
+      }
+    }
+    p.torque_rms += (log.tau.col(k) - tau_hat).cwiseAbs2();
+    ++used_torque;
+  }
+  p.torque_rms = (p.torque_rms / static_cast<double>(std::max<long>(used_torque, 1))).cwiseSqrt();
   p.rms = ((p.y - p.y_hat).rowwise().squaredNorm() / static_cast<double>(K)).cwiseSqrt();
   check_finite(log, p.rms.allFinite(), "predicted filtered torque");
   return p;

@@ -5,6 +5,7 @@
 #include <Eigen/Householder>
 #include <Eigen/QR>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 
 namespace cadapt::detail {
@@ -16,6 +17,9 @@ std::vector<std::string> UnknownLayout::names(const RobotModel& model) const {
     for (int i = 1; i <= n; ++i) out.push_back(fmt::format("fc_neg{}", i));
   }
   for (int i = 1; i <= n; ++i) out.push_back(fmt::format("fv{}", i));
+  if (offsets) {
+    for (int i = 1; i <= n; ++i) out.push_back(fmt::format("tau_offset{}", i));
+  }
   return out;
 }
 
@@ -31,12 +35,24 @@ long settle_samples(const IdentifyOptions& options, double dt) {
                                : static_cast<long>(kSettleSamplesCap);
 }
 
+long stacked_samples(const LogData& log, long first) {
+  long n = 0;
+  const long K = log.num_samples();
+  for (std::size_t s = 0; s < log.segment_starts.size(); ++s) {
+    const long b = log.segment_starts[s];
+    const long e = s + 1 < log.segment_starts.size() ? log.segment_starts[s + 1] : K;
+    n += std::max<long>(0, e - b - first);
+  }
+  return n;
+}
+
 RegressionStream::RegressionStream(const LogData& log, const RobotModel& model,
                                    const IdentifyOptions& options)
     : log_(log),
       model_(model),
       data_(model.make_data()),
-      layout_{model.num_joints(), model.num_parameters(), options.asymmetric_coulomb},
+      layout_{model.num_joints(), model.num_parameters(), options.asymmetric_coulomb,
+              options.torque_offsets},
       // The controller's filter, with the log's own spacing (docs/theory.md §4, §6.4).
       filter_(layout_.n, layout_.p, options.lambda_f, options.tanh_slope, log.sample_time),
       first_(settle_samples(options, log.sample_time)),
@@ -58,13 +74,26 @@ void RegressionStream::step(long k) {
   const auto dq = log_.dq.col(k);
   model_.momentum_regressor(*data_, q, dq, Yp_);
   model_.remainder_regressor(*data_, q, dq, Yh_);
+  if (k > 0 && log_.segment_starts.size() > 1 && log_.segment_start(k)) {
+    // A gap before k: the filters start afresh (and settle again).
+    filter_.reset();
+    if (positive_) positive_->reset();
+    segment_begin_ = k;
+  }
+  if (k == 0) segment_begin_ = 0;
   // The torque applied over [t_{k−1}, t_k) is the log's τ of row k − 1.
-  const Vec tau_prev = k > 0 ? Vec(log_.tau.col(k - 1)) : zero_;
+  const Vec tau_prev = k > segment_begin_ ? Vec(log_.tau.col(k - 1)) : zero_;
   // The friction filters take the measured velocity (controller.friction_filter_argument:
   // measured, the choice that keeps the identity exact, docs/theory.md §4.4).
   filter_.update_with_regressors(Yp_, Yh_, dq, tau_prev);
   A_.leftCols(p) = filter_.W();
   for (int i = 0; i < n; ++i) A_(i, layout_.viscous(i)) = filter_.W_v()[i];
+  if (layout_.offsets) {
+    // A constant torque offset b_i, held like τ: F[b] = b (1 − a^j) after j periods.
+    const double a = filter_.pole();
+    offset_column_ = k > segment_begin_ ? a * offset_column_ + (1.0 - a) : 0.0;
+    for (int i = 0; i < n; ++i) A_(i, layout_.offset(i)) = offset_column_;
+  }
   if (!positive_) {
     for (int i = 0; i < n; ++i) A_(i, layout_.coulomb(i)) = filter_.W_C()[i];
     return;

@@ -15,11 +15,14 @@ namespace cadapt::detail {
 struct UnknownLayout {
   int n = 0, p = 0;
   bool asymmetric = false;
-  int size() const { return p + (asymmetric ? 3 : 2) * n; }
+  bool offsets = false;  ///< Per-joint torque offsets (sensor bias) after the viscous ones.
+  int size() const { return p + (asymmetric ? 3 : 2) * n + (offsets ? n : 0); }
   int coulomb(int i) const { return p + i; }          ///< θ_C,i (or θ_C+,i).
   int coulomb_neg(int i) const { return p + n + i; }  ///< θ_C−,i (asymmetric only).
   int viscous(int i) const { return p + (asymmetric ? 2 : 1) * n + i; }
-  /// Names: the model's parameter names, then fc1…, (fc_pos1…, fc_neg1…), fv1….
+  int offset(int i) const { return p + (asymmetric ? 3 : 2) * n + i; }  ///< offsets only.
+  /// Names: the model's parameter names, then fc1…, (fc_pos1…, fc_neg1…), fv1…
+  /// (tau_offset1…).
   std::vector<std::string> names(const RobotModel& model) const;
 };
 
@@ -32,6 +35,9 @@ inline constexpr double kSettleSamplesCap = 1e15;
 /// The settling time of IdentifyOptions in samples of `dt`, at most kSettleSamplesCap.
 long settle_samples(const IdentifyOptions& options, double dt);
 
+/// Samples of `log` stacked with a settling of `first` samples at the start of each segment.
+long stacked_samples(const LogData& log, long first);
+
 /// Runs the log through the swapping filter and gives the n regression rows of each sample:
 /// row i is [W(i,:), W_C(i) or (W_C+(i), W_C−(i)) at the joint's Coulomb columns, W_v(i) at its
 /// viscous column] and y(i).
@@ -41,13 +47,17 @@ class RegressionStream {
   /// Advances the filters to sample k (call with k = 0, 1, … in order). Afterwards rows()
   /// and y() hold sample k.
   void step(long k);
-  /// Whether sample k is stacked (not in the settling time).
-  bool stacked(long k) const { return k >= first_; }
+  /// Whether sample k (the last one stepped) is stacked: not in the settling time of its
+  /// segment (each segment's filters start afresh at its first sample).
+  bool stacked(long k) const { return k - segment_begin_ >= first_; }
   /// The regression rows of the current sample (n × P).
   const Mat& rows() const { return A_; }
   /// The filtered torque of the current sample (n) [N·m].
   const Vec& y() const { return filter_.y(); }
   const UnknownLayout& layout() const { return layout_; }
+  /// Y_p and Y_h of the current sample (n × p).
+  const Mat& momentum() const { return Yp_; }
+  const Mat& remainder() const { return Yh_; }
 
  private:
   const LogData& log_;
@@ -57,9 +67,11 @@ class RegressionStream {
   SwappingFilter filter_;
   std::unique_ptr<SwappingFilter> positive_;  // fed max(q̇, 0): W_C+ (asymmetric only)
   long first_ = 0;
+  long segment_begin_ = 0;                           // first sample of the segment of the last step
   const std::atomic<bool>* stop_request_ = nullptr;  // IdentifyOptions::stop_request
   Mat Yp_, Yh_, A_;
   Vec x_pos_, zero_;
+  double offset_column_ = 0.0;  // F[1] since the segment's start (offsets)
 };
 
 /// The upper-triangular factor R of a tall matrix given row by row, by blocks of Householder

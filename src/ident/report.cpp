@@ -56,8 +56,10 @@ double online_value(const IdentificationReport& r, std::size_t j) {
     v = r.theta_online[static_cast<Eigen::Index>(j)];
   } else if (!x.asymmetric_coulomb && j >= p && j < p + n && r.fc_online.size()) {
     v = r.fc_online[static_cast<Eigen::Index>(j - p)];
-  } else if (j >= x.parameters.size() - n && r.fv_online.size()) {
-    v = r.fv_online[static_cast<Eigen::Index>(j - (x.parameters.size() - n))];
+  } else if (const std::size_t fv0 =
+                 x.parameters.size() - n - static_cast<std::size_t>(x.tau_offset.size());
+             j >= fv0 && j < fv0 + n && r.fv_online.size()) {
+    v = r.fv_online[static_cast<Eigen::Index>(j - fv0)];
   }
   return v;
 }
@@ -150,6 +152,25 @@ std::string identification_json(const IdentificationReport& r) {
   put("asymmetric_coulomb", x.asymmetric_coulomb ? "true" : "false");
   put("samples", std::to_string(x.samples));
   put("sample_time", num(x.sample_time));
+  {
+    const TimeBase& tb = r.time_base;
+    put("time_base",
+        fmt::format("{{\"regular\": {}, \"rows\": {}, \"period\": {}, \"stamp_median\": {}, "
+                    "\"stale_rows\": {}, \"stale_q\": {}, \"stale_dq\": {}, \"stale_tau\": "
+                    "{}, \"slots_from_motion\": {}, \"slot_disagreements\": {}, \"filled\": {}, "
+                    "\"max_fill\": {}, \"gaps\": {}, \"longest_gap\": {}, \"jitter_rms\": {}, "
+                    "\"jitter_max\": {}, \"segments\": {}}}",
+                    tb.regular ? "true" : "false", tb.rows, num(tb.period), num(tb.stamp_median),
+                    tb.stale_rows, tb.stale_q, tb.stale_dq, tb.stale_tau, tb.slots_from_motion,
+                    tb.slot_disagreements, tb.filled, tb.max_fill, tb.gaps, num(tb.longest_gap),
+                    num(tb.jitter_rms), num(tb.jitter_max), r.segments));
+    const LowpassChoice& lp = r.lowpass;
+    put("lowpass",
+        fmt::format("{{\"cutoff\": {}, \"motion_band\": {}, \"noise_rms\": {}, "
+                    "\"noise_to_signal\": {}, \"torque\": {}, \"rule\": {}}}",
+                    num(lp.cutoff), num(lp.motion_band), num(lp.noise_rms), num(lp.noise_to_signal),
+                    r.lowpass_torque ? "true" : "false", quoted(lp.rule)));
+  }
   put("names", array(names));
   put("estimates", array(x.x));
   put("rel_std", array(rel));
@@ -166,6 +187,10 @@ std::string identification_json(const IdentificationReport& r) {
   }
   put("fv", array(x.fv));
   put("fv_std", array(x.fv_std));
+  if (x.tau_offset.size()) {
+    put("tau_offset", array(x.tau_offset));
+    put("tau_offset_std", array(x.tau_offset_std));
+  }
   put("condition_number", num(x.condition_number));
   put("rank", std::to_string(x.rank));
   put("unknowns", std::to_string(x.parameters.size()));
@@ -175,7 +200,9 @@ std::string identification_json(const IdentificationReport& r) {
   if (r.validation) {
     put("validation_log", quoted(r.validation_file));
     put("validation_rms", array(r.validation->rms));
+    put("validation_torque_rms", array(r.validation->torque_rms));
   }
+  put("torque_rms", array(r.fit.torque_rms));
   put("unexcited", array(x.unexcited));
   if (r.feasible) put("feasible", feasible_json(*r.feasible, x.asymmetric_coulomb));
   s += fmt::format("  \"warnings\": {}\n}}\n", array(x.warnings));
@@ -260,7 +287,26 @@ std::string identification_markdown(const IdentificationReport& r) {
     s += fmt::format("| {} | {:.4g} | {:.4g} |{}\n", i + 1, x.joint_sigma[i], x.residual_rms[i],
                      r.validation ? fmt::format(" {:.4g} |", r.validation->rms[i]) : "");
   }
-  if (r.validation) s += fmt::format("\nValidation log: `{}`.\n", r.validation_file);
+  if (r.validation) {
+    s += fmt::format(
+        "\nValidation log: `{}`. RMS of the torque itself (not filtered by F) "
+        "against the inverse dynamics [N m]:",
+        r.validation_file);
+    for (int i = 0; i < x.joints; ++i) s += fmt::format(" {:.4g}", r.validation->torque_rms[i]);
+    s += ".\n";
+  }
+  s += fmt::format("\nVelocity low-pass: {}.\n", r.lowpass.rule);
+  if (!r.time_base.regular) {
+    const TimeBase& tb = r.time_base;
+    s += fmt::format(
+        "\nTime base: {} rows put on a {:.6g} s grid (median stamp spacing {:.6g} s, jitter "
+        "{:.3g} s RMS, {:.3g} s at most); {} stale rows dropped; stale groups repaired by "
+        "interpolation: q {}, dq {}, tau {}; {} missing samples interpolated; {} gaps of more "
+        "than {} missing samples split the log (longest stamp spacing {:.4g} s); {} segments.\n",
+        tb.rows, tb.period, tb.stamp_median, tb.jitter_rms, tb.jitter_max, tb.stale_rows,
+        tb.stale_q, tb.stale_dq, tb.stale_tau, tb.filled, tb.gaps, tb.max_fill, tb.longest_gap,
+        r.segments);
+  }
   if (r.feasible) {
     s += '\n';
     s += feasible_markdown(r);

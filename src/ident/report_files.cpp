@@ -45,7 +45,8 @@ std::string estimates_csv(const IdentificationReport& r) {
     if (!x.asymmetric_coulomb && j >= p && j < p + n && r.fc_online.size()) {
       online = r.fc_online[j - p];
     }
-    if (j >= P - n && r.fv_online.size()) online = r.fv_online[j - (P - n)];
+    const int fv0 = P - n - static_cast<int>(x.tau_offset.size());
+    if (j >= fv0 && j < fv0 + n && r.fv_online.size()) online = r.fv_online[j - fv0];
     const double scale = std::abs(e.value) > 0.0 ? std::abs(e.value) : 1.0;
     auto cell = [](double v) { return std::isfinite(v) ? fmt::format("{}", v) : std::string(); };
     s += fmt::format("{},{},{},{},{}\n", j + 1, e.name, cell(e.value / scale),

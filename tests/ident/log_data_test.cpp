@@ -7,7 +7,11 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <numbers>
+#include <random>
 
 #include "cadapt/io/csv_read.hpp"
 #include "io_support.hpp"
@@ -119,6 +123,139 @@ TEST_F(LogDataTest, NamesTimesThatAreNotIncreasingByOneSpacing) {
   t.replace(t.find("0.005,"), 5, "0.003");
   const std::string e = error_of(t);
   EXPECT_TRUE(has(e, "data row 6 (line 7)") && has(e, "increase")) << e;
+}
+
+// A duplicate stamp and a row out of order stay errors naming the row (stamps that merely
+// jitter are put on a grid, below).
+TEST_F(LogDataTest, RefusesADuplicateStampAndARowOutOfOrder) {
+  std::string t = table(10);
+  t.replace(t.find("0.005,"), 5, "0.004");
+  std::string e = error_of(t);
+  EXPECT_TRUE(has(e, "data row 6 (line 7)") && has(e, "a duplicate stamp")) << e;
+  t = table(10);
+  t.replace(t.find("0.005,"), 5, "0.003");
+  e = error_of(t);
+  EXPECT_TRUE(has(e, "data row 6 (line 7)") && has(e, "a row out of order")) << e;
+}
+
+// A logger's record of a 1 kHz arm: the stamps jitter by up to ±0.3 ms, single samples and runs
+// of up to 3 are missed, one gap of 8 samples, re-read (stale) rows and one stale group each of
+// q, dq and tau. The grid must give back every sample where it was (Δq / q̇ places the rows,
+// the stamps alone could not: their spacing spans 0.4–1.6 periods), the stale rows dropped and
+// counted, the stale groups and the missed samples interpolated, the log split at the gap.
+TEST_F(LogDataTest, PutsAJitteredLogWithStaleRowsAndGapsOnItsGrid) {
+  const double T = 1e-3;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> jitter(-0.3e-3, 0.3e-3), u(0.0, 1.0);
+  const auto q = [](double t, int i) { return i == 0 ? std::sin(3 * t) : 0.5 * std::cos(2 * t); };
+  const auto dq = [](double t, int i) { return i == 0 ? 3 * std::cos(3 * t) : -std::sin(2 * t); };
+  const auto tau = [](double t, int i) { return i == 0 ? 1 + t : 2 - t * t; };
+  std::string s = "t,q1,q2,dq1,dq2,tau1,tau2\n";
+  std::string previous;
+  double previous_stamp = 0;
+  long missed = 0, stale = 0;
+  const int K = 2000;
+  std::vector<int> kept;
+  for (int k = 0; k < K; ++k) {
+    const double t = 0.1 + k * T;
+    if (k > 0 && k < K - 1 && (k % 97 == 0 || (k > 1000 && k < 1004) || (k >= 1500 && k < 1508))) {
+      ++missed;  // 1 or 3 in a row (interpolated), 8 at k = 1500 (a gap: split)
+      continue;
+    }
+    const double stamp = t + jitter(rng);
+    std::string values;
+    for (auto* f : {+q, +dq, +tau}) values += fmt::format(",{:.17g},{:.17g}", f(t, 0), f(t, 1));
+    // (No re-read right after a row whose group is made stale below.)
+    if (!previous.empty() && u(rng) < 0.05 && k != 301 && k != 601 && k != 901) {
+      s += fmt::format("{:.17g}", 0.5 * (previous_stamp + stamp)) + previous + "\n";  // re-read
+      ++stale;
+    }
+    s += fmt::format("{:.17g}", stamp) + values + "\n";
+    previous = values;
+    previous_stamp = stamp;
+    kept.push_back(k);
+  }
+  // One stale group each: row k = 300's q, k = 600's dq, k = 900's tau are the previous row's.
+  const auto replace_group = [&](int k, int group) {
+    const double t = 0.1 + k * T, tp = t - T;
+    std::array<double (*)(double, int), 3> f = {+q, +dq, +tau};
+    const std::string now = fmt::format(",{:.17g},{:.17g}", f[group](t, 0), f[group](t, 1));
+    const std::string before = fmt::format(",{:.17g},{:.17g}", f[group](tp, 0), f[group](tp, 1));
+    const auto at = s.find(now);
+    ASSERT_NE(at, std::string::npos);
+    s.replace(at, now.size(), before);
+  };
+  replace_group(300, 0);
+  replace_group(600, 1);
+  replace_group(900, 2);
+  write_text(dir_ / "log.csv", s);
+  const LogData log = read_log(dir_ / "log.csv", 2, 4);
+  const TimeBase& tb = log.time_base;
+  EXPECT_FALSE(tb.regular);
+  EXPECT_EQ(tb.stale_rows, stale);
+  EXPECT_EQ(tb.stale_q, 1);
+  EXPECT_EQ(tb.stale_dq, 1);
+  EXPECT_EQ(tb.stale_tau, 1);
+  EXPECT_EQ(tb.gaps, 1);
+  EXPECT_EQ(tb.filled, missed - 8);
+  ASSERT_EQ(log.segment_starts.size(), 2u);
+  EXPECT_EQ(log.num_samples(), K - 8);
+  EXPECT_NEAR(tb.period, T, 1e-7);
+  EXPECT_LT(tb.jitter_max, 0.31e-3);
+  EXPECT_NEAR(tb.jitter_rms, 0.3e-3 / std::sqrt(3.0), 0.02e-3);
+  // Every sample back at its time; interpolated ones (missed, stale groups) within the linear
+  // interpolation error of the smooth signals (≤ (4T)² max|f''| / 8 ≈ 1.8e-5 for q1).
+  const long second = log.segment_starts[1];
+  for (long j = 0; j < log.num_samples(); ++j) {
+    const int k = static_cast<int>(j < second ? j : j + 8);
+    const double t = 0.1 + k * T;
+    ASSERT_NEAR(log.t[j] - log.t[0], k * T, 1e-5) << j;  // its slot (the period fitted)
+    const bool exact =
+        std::binary_search(kept.begin(), kept.end(), k) && k != 300 && k != 600 && k != 900;
+    const double tol = exact ? 1e-12 : 3e-5;
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_NEAR(log.q(i, j), q(t, i), tol) << j;
+      EXPECT_NEAR(log.dq(i, j), dq(t, i), exact ? 1e-12 : 2e-4) << j;
+      EXPECT_NEAR(log.tau(i, j), tau(t, i), tol) << j;
+    }
+  }
+  EXPECT_EQ(second, 1500);
+  EXPECT_NEAR(log.t[second] - log.t[second - 1], 9 * T, 1e-6);
+}
+
+// A log read as before when its stamps are one spacing: the same samples, one segment.
+TEST_F(LogDataTest, ARegularLogIsReadAsItIs) {
+  write_text(dir_ / "log.csv", table(50));
+  const LogData log = read_log(dir_ / "log.csv", 2, 4);
+  EXPECT_TRUE(log.time_base.regular);
+  EXPECT_EQ(log.num_samples(), 50);
+  EXPECT_EQ(log.segment_starts, std::vector<long>{0});
+  EXPECT_EQ(log.t[7], 7e-3);
+}
+
+// The zero-phase low-pass: a sine far below the cutoff passes with gain 1 and no delay, one far
+// above is removed; a constant is kept exactly (the filter starts at rest on its first value).
+TEST(ZeroPhaseLowpass, PassesTheBandKeepsThePhaseAndStopsTheRest) {
+  const double T = 1e-3;
+  const long K = 20000;
+  Mat x(3, K);
+  for (long k = 0; k < K; ++k) {
+    const double t = k * T;
+    x(0, k) = std::sin(2 * std::numbers::pi * 1.0 * t);
+    x(1, k) = std::sin(2 * std::numbers::pi * 200.0 * t);
+    x(2, k) = 3.0;
+  }
+  const Mat in = x;
+  zero_phase_lowpass(x, {0}, T, 20.0);
+  double pass = 0, stop = 0;
+  for (long k = 2000; k < K - 2000; ++k) {
+    pass = std::max(pass, std::abs(x(0, k) - in(0, k)));
+    stop = std::max(stop, std::abs(x(1, k)));
+  }
+  EXPECT_LT(pass, 1e-5);  // |H|² = 1/(1 + (f/fc)⁴) at 1/20: 1 − 6e-6
+  EXPECT_LT(stop, 1e-4);  // (20/200)⁴ ≈ 1e-4, ×… below at the bilinear's warped 200 Hz
+  for (long k = 0; k < K; ++k) ASSERT_NEAR(x(2, k), 3.0, 1e-12);
+  EXPECT_THROW(zero_phase_lowpass(x, {0}, T, 600.0), std::invalid_argument);
 }
 
 TEST_F(LogDataTest, RefusesTooFewRowsAndRaggedRows) {

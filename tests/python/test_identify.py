@@ -136,15 +136,15 @@ def bad_logs(runs):
     fields = nan_rows[100].split(",")
     fields[names.index("tau1")] = "nan"
     nan_rows[100] = ",".join(fields)
-    uneven = list(rows)
-    del uneven[50]
+    uneven = list(rows)  # two rows swapped: out of order (a jittered or gappy log is read)
+    uneven[50], uneven[51] = uneven[51], uneven[50]
     three = header + ",q3,dq3,tau3,qm3,dqm3"
     return [
         (write("missing.csv", header.replace(",tau2,", ",tauX,"), rows), "'tau2' is missing"),
         (write("header_only.csv", header, []), "at least 3"),
         (write("short.csv", header, rows[:20]), "the swapping filter settles"),
         (write("nan.csv", header, nan_rows), "data row 101 (line 102), column 'tau1'"),
-        (write("uneven.csv", header, uneven), "the times must increase by one spacing"),
+        (write("uneven.csv", header, uneven), "data row 52 (line 53)"),
         (write("three.csv", three, [r + ",0,0,0,0,0" for r in rows]), "3-joint arm"),
         (str(folder / "nope.csv"), "cannot open"),
         (str(folder), "is a folder"),

@@ -23,13 +23,29 @@ struct IdentifySettings {
   /// or log (false: the log's velocity columns).
   bool central_velocity = true;
   double velocity_cutoff = 100.0;  ///< --velocity-cutoff [Hz] (0: no low-pass).
-  bool asymmetric = false;         ///< --asymmetric.
-  bool feasible = false;           ///< --feasible (needs NLopt, else std::runtime_error).
-  double settle = -1.0;            ///< --settle [s] (< 0: 5/λ_f).
+  /// --lowpass [Hz]: the zero-phase low-pass of the velocity (measured or differentiated;
+  /// zero_phase_lowpass): < 0 chosen from the log's spectrum (choose_lowpass), 0 none.
+  double lowpass = -1.0;
+  /// --lowpass-torque: the same low-pass on the torques too (default: not; the swapping filter
+  /// low-passes them already and a Coulomb step must stay as sharp as its regressor).
+  bool lowpass_torque = false;
+  /// --holdout: the last `holdout` of the log (in time, 0 ≤ holdout < 1) is not fitted but
+  /// predicted (as a --validate log).
+  double holdout = 0.0;
+  TimeBaseOptions grid;         ///< --max-fill.
+  ColumnMap columns;            ///< --columns (inactive: cadapt's own column names).
+  bool asymmetric = false;      ///< --asymmetric.
+  bool torque_offsets = false;  ///< --torque-offsets: per-joint torque sensor offsets.
+  bool feasible = false;        ///< --feasible (needs NLopt, else std::runtime_error).
+  double settle = -1.0;         ///< --settle [s] (< 0: 5/λ_f).
   /// Set (e.g. from a SIGINT handler): the identification ends with StopRequested (the
   /// feasible fit, if asked for, after its optimization).
   const std::atomic<bool>* stop_request = nullptr;
 };
+
+/// The low-pass cutoff the spectrum of a log's velocity asks for (docs/identification.md,
+/// "Signals"; LowpassChoice says the rule).
+LowpassChoice choose_lowpass(const LogData& log, double lambda_f);
 
 /// The configuration a log is identified with when none is given: the `config.yaml` next to
 /// the log (as simulate and run write it), or empty (the built-in defaults).
@@ -37,10 +53,13 @@ std::filesystem::path log_configuration(const std::filesystem::path& log);
 
 /// The log as identification reads it for `model`: read_log (or log_from_columns on `table`),
 /// then the velocity `settings` ask for. Throws LogError / CsvError (bad input).
+/// `lambda_f` [rad/s] is the filter's bandwidth (the automatic low-pass is bounded by it); the
+/// low-pass chosen is the log's `lowpass`.
 LogData identification_log(const std::filesystem::path& path, const RobotModel& model,
-                           const IdentifySettings& settings);
+                           const IdentifySettings& settings, double lambda_f);
 LogData identification_log(const CsvColumns& table, const std::string& source,
-                           const RobotModel& model, const IdentifySettings& settings);
+                           const RobotModel& model, const IdentifySettings& settings,
+                           double lambda_f);
 
 /// Everything `cadapt identify` reports on `log` (and predicts of `validation`), with the
 /// configuration's controller model, filter bandwidth and tanh slope; `log_file` and

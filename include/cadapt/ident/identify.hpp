@@ -28,6 +28,9 @@ struct IdentifyOptions {
   double tanh_slope = 100.0;  ///< Slope k of the friction regressor tanh(k x) [s/rad].
   /// Separate Coulomb levels for positive and negative velocity (θ_C+, θ_C−) instead of one.
   bool asymmetric_coulomb = false;
+  /// Per-joint torque offsets b_i (a torque sensor's bias: τ_logged = τ + b) as n more unknowns,
+  /// after the viscous coefficients ("tau_offset1", …).
+  bool torque_offsets = false;
   /// Samples of the first `settle` seconds run the filter but are not stacked (the filter
   /// forgets a wrong initial state as e^{−λ_f t}). < 0: 5/λ_f.
   double settle = -1.0;
@@ -59,7 +62,8 @@ struct IdentificationResult {
   int base_parameters = 0;  ///< p (the model's parameters).
   bool asymmetric_coulomb = false;
   /// Every unknown: the p base parameters, then the Coulomb levels (n, or n for q̇ ≥ 0 then n for
-  /// q̇ < 0 with `asymmetric_coulomb`), then the viscous coefficients (n).
+  /// q̇ < 0 with `asymmetric_coulomb`), then the viscous coefficients (n), then the torque offsets
+  /// (n, torque_offsets).
   std::vector<ParameterEstimate> parameters;
   Vec x;               ///< The estimates in that order.
   Mat covariance;      ///< Their covariance (NaN rows/columns for unidentifiable ones).
@@ -67,6 +71,8 @@ struct IdentificationResult {
   Vec fc;              ///< Coulomb levels θ_C (n) [N·m]; with asymmetric_coulomb their means.
   Vec fc_pos, fc_neg;  ///< asymmetric_coulomb: θ_C+ and θ_C− (n) [N·m]; empty otherwise.
   Vec fv;              ///< Viscous coefficients θ_v (n) [N·m·s/rad].
+  Vec tau_offset;  ///< Torque offsets (n) [N·m] with IdentifyOptions::torque_offsets; else empty.
+  Vec tau_offset_std;  ///< Their standard deviations.
   /// Standard deviations of theta, fc (of the means with asymmetric_coulomb), fc_pos, fc_neg
   /// and fv (NaN where not identifiable).
   Vec theta_std, fc_std, fc_pos_std, fc_neg_std, fv_std;
@@ -102,6 +108,10 @@ struct TorquePrediction {
   Mat y;      ///< Filtered applied torque y = F[τ] (n × K') [N·m].
   Mat y_hat;  ///< W θ + W_C θ_C + W_v θ_v with the identified values (n × K') [N·m].
   Vec rms;    ///< RMS of y − ŷ per joint [N·m].
+  /// RMS of τ − τ̂ per joint, the torque itself (not filtered by F) against the inverse dynamics
+  /// d(Y_p θ)/dt + Y_h θ + friction, d/dt the central difference, over the same samples but the
+  /// last of each segment [N·m].
+  Vec torque_rms;
 };
 
 /// Runs the swapping filter over `log` and predicts its filtered torque with `result`'s values

@@ -21,6 +21,10 @@ struct IdentificationReport {
   std::string signals;   ///< Which of its columns were read, e.g. "qm, dqm, tau".
   std::string model;     ///< The model's name.
   IdentifyOptions options;
+  TimeBase time_base;           ///< How the log's rows were put on the grid.
+  long segments = 1;            ///< Contiguous segments of the fitted and held-out parts.
+  LowpassChoice lowpass;        ///< The velocity's zero-phase low-pass.
+  bool lowpass_torque = false;  ///< The torque low-passed too.
   IdentificationResult result;
   TorquePrediction fit;         ///< The identified log's filtered torque and its prediction.
   std::string validation_file;  ///< --validate log (empty: none).
