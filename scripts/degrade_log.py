@@ -21,6 +21,7 @@ Every draw comes from one numpy Generator seeded by --seed: the same arguments g
 
 import argparse
 import csv
+import json
 
 import numpy as np
 
@@ -38,7 +39,8 @@ def main():
     ap.add_argument("--velocity-noise", type=float, default=0.007)
     ap.add_argument("--offset", type=float, default=0.5)
     ap.add_argument("--torque-noise", type=float, default=0.05)
-    ap.add_argument("--truth", help="also write each row's sample index (the robot's clock) here")
+    ap.add_argument("--truth", help="also write the truth here (JSON: each row's sample index on "
+                    "the robot's clock, the torque offsets)")
     ap.add_argument("--columns", default="q,dq,tau",
                     help="the log's position, velocity and torque column prefixes")
     a = ap.parse_args()
@@ -59,7 +61,8 @@ def main():
     K = len(t)
     T = (t[-1] - t[0]) / (K - 1)
     dq = dq + a.velocity_noise * rng.standard_normal(dq.shape)
-    tau = tau + rng.uniform(-a.offset, a.offset, n) + a.torque_noise * rng.standard_normal(tau.shape)
+    offsets = rng.uniform(-a.offset, a.offset, n)
+    tau = tau + offsets + a.torque_noise * rng.standard_normal(tau.shape)
     keep = rng.random(K) >= a.skip
     keep[0] = True
     k = 0
@@ -90,7 +93,7 @@ def main():
 
     if a.truth:
         with open(a.truth, "w") as f:
-            f.write("\n".join(str(k) for _, _, k in rows) + "\n")
+            json.dump({"sample": [int(k) for _, _, k in rows], "offsets": offsets.tolist()}, f)
 
 
 if __name__ == "__main__":

@@ -97,13 +97,16 @@ void print_log_notes(const LogData& log) {
   const TimeBase& tb = log.time_base;
   if (!tb.regular) {
     print_notice(fmt::format(
-        "{}: {} rows on a {:.6g} s grid (stamps: median spacing {:.6g} s, jitter {:.3g} s RMS, "
+        "{}: {} rows on a {:.6g} s grid{} (stamps: median spacing {:.6g} s, jitter {:.3g} s RMS, "
         "{:.3g} s at most; {} of the rows placed by dq/dt): {} stale rows dropped; stale "
         "groups repaired: q {}, dq {}, tau {}; {} missing samples interpolated (gaps of up to "
         "{}), {} longer gaps split the log into {} segments (longest stamp spacing {:.4g} s)",
-        log.source, tb.rows, tb.period, tb.stamp_median, tb.jitter_rms, tb.jitter_max,
-        tb.slots_from_motion, tb.stale_rows, tb.stale_q, tb.stale_dq, tb.stale_tau, tb.filled,
-        tb.max_fill, tb.gaps, tb.gaps + 1, tb.longest_gap));
+        log.source, tb.rows, tb.period,
+        tb.snapped ? fmt::format(" (the control period; the stamps give {:.7g} s)", tb.stamp_period)
+                   : std::string(),
+        tb.stamp_median, tb.jitter_rms, tb.jitter_max, tb.slots_from_motion, tb.stale_rows,
+        tb.stale_q, tb.stale_dq, tb.stale_tau, tb.filled, tb.max_fill, tb.gaps, tb.gaps + 1,
+        tb.longest_gap));
   }
   print_notice(fmt::format("{}: velocity low-pass {}", log.source, log.lowpass.rule));
 }
@@ -176,15 +179,20 @@ int cmd_identify(const IdentifyArgs& a) {
   const Config cfg = identification_config(a);
   const Robot robot = make_robot(cfg);
   const double lambda_f = cfg.controller.gains.lambda_f;
+  settings.control_period = cfg.simulation.sample_time;
   const LogData log = identification_log(a.log, *robot.controller, settings, lambda_f);
   std::optional<LogData> second;
   if (!a.validate.empty()) {
     second = identification_log(a.validate, *robot.controller, settings, lambda_f);
   }
-  print_log_notes(log);
-  if (second) print_log_notes(*second);
+
   const IdentificationReport r = identify_configured(
       cfg, robot, log, a.log, second ? &*second : nullptr, a.validate, settings);
+  // Said once everything was read and computed (bad input: the error alone on stderr).
+  if (!a.quiet) {
+    print_log_notes(log);
+    if (second) print_log_notes(*second);
+  }
   // Everything read and computed: only now is a folder made (bad input writes nothing).
   OutputDir dir(a.out, "identify", a.force, print_notice);
   const FiguresResult f =

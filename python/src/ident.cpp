@@ -95,6 +95,7 @@ py::dict identify_impl(const py::object& log_obj, const py::object& validate_obj
     const Config cfg = load_config(path, sets);
     const Robot robot = make_robot(cfg);
     const double lambda_f = cfg.controller.gains.lambda_f;
+    s.control_period = cfg.simulation.sample_time;
     const LogData log = read_input(log_in, *robot.controller, s, lambda_f);
     std::optional<LogData> second;
     if (val_in) second = read_input(*val_in, *robot.controller, s, lambda_f);

@@ -74,6 +74,17 @@ void mark_holdout(LogData& log, double holdout) {
 }
 
 LogData prepared(LogData log, const IdentifySettings& s, double lambda_f) {
+  TimeBase& tb = log.time_base;
+  tb.stamp_period = tb.period;
+  const double Ts = s.control_period;
+  if (!tb.regular && Ts > 0.0 && std::abs(tb.period - Ts) < 0.01 * Ts) {
+    // The samples are on the controller's clock: its period, the times rescaled to it.
+    const double t0 = log.t[0];
+    for (Eigen::Index k = 0; k < log.t.size(); ++k)
+      log.t[k] = t0 + (log.t[k] - t0) * Ts / tb.period;
+    tb.period = log.sample_time = Ts;
+    tb.snapped = true;
+  }
   mark_holdout(log, s.holdout);
   form_signals(log, s, lambda_f);
   return log;
@@ -134,6 +145,11 @@ LowpassChoice choose_lowpass(const LogData& log, double lambda_f) {
     const double error = removed(f) - noise + 2.0 * kept;
     if (error < best) best = error, c.motion_band = f;
   }
+  if (!(signal > 0.0)) {
+    c.cutoff = 0.0;
+    c.rule = "none: the velocity has no signal above its noise estimate (a log without motion?)";
+    return c;
+  }
   if (!(c.noise_to_signal >= kNoiseFloor)) {
     c.cutoff = 0.0;
     c.rule = fmt::format(
@@ -153,9 +169,9 @@ LowpassChoice choose_lowpass(const LogData& log, double lambda_f) {
 
 LogData identification_log(const fs::path& path, const RobotModel& model,
                            const IdentifySettings& settings, double lambda_f) {
-  return prepared(
-      read_log(path, model.num_joints(), model.num_parameters(), settings.signals, settings.grid),
-      settings, lambda_f);
+  return prepared(read_log(path, model.num_joints(), model.num_parameters(), settings.signals,
+                           settings.grid, settings.columns),
+                  settings, lambda_f);
 }
 
 LogData identification_log(const CsvColumns& table, const std::string& source,

@@ -159,11 +159,12 @@ std::string identification_json(const IdentificationReport& r) {
                     "\"stale_rows\": {}, \"stale_q\": {}, \"stale_dq\": {}, \"stale_tau\": "
                     "{}, \"slots_from_motion\": {}, \"slot_disagreements\": {}, \"filled\": {}, "
                     "\"max_fill\": {}, \"gaps\": {}, \"longest_gap\": {}, \"jitter_rms\": {}, "
-                    "\"jitter_max\": {}, \"segments\": {}}}",
+                    "\"jitter_max\": {}, \"stamp_period\": {}, \"snapped\": {}, \"segments\": {}}}",
                     tb.regular ? "true" : "false", tb.rows, num(tb.period), num(tb.stamp_median),
                     tb.stale_rows, tb.stale_q, tb.stale_dq, tb.stale_tau, tb.slots_from_motion,
                     tb.slot_disagreements, tb.filled, tb.max_fill, tb.gaps, num(tb.longest_gap),
-                    num(tb.jitter_rms), num(tb.jitter_max), r.segments));
+                    num(tb.jitter_rms), num(tb.jitter_max), num(tb.stamp_period),
+                    tb.snapped ? "true" : "false", r.segments));
     const LowpassChoice& lp = r.lowpass;
     put("lowpass",
         fmt::format("{{\"cutoff\": {}, \"motion_band\": {}, \"noise_rms\": {}, "

@@ -32,8 +32,12 @@ struct IdentifySettings {
   /// --holdout: the last `holdout` of the log (in time, 0 ≤ holdout < 1) is not fitted but
   /// predicted (as a --validate log).
   double holdout = 0.0;
-  TimeBaseOptions grid;         ///< --max-fill.
-  ColumnMap columns;            ///< --columns (inactive: cadapt's own column names).
+  TimeBaseOptions grid;  ///< --max-fill.
+  ColumnMap columns;     ///< --columns (inactive: cadapt's own column names).
+  /// The configuration's control period [s] (0: unknown): an irregular log's grid, when its
+  /// period (measured by the logger's clock) is within 1 % of it, takes it (the samples are on
+  /// the controller's clock; the logger's differs by its drift).
+  double control_period = 0.0;
   bool asymmetric = false;      ///< --asymmetric.
   bool torque_offsets = false;  ///< --torque-offsets: per-joint torque sensor offsets.
   bool feasible = false;        ///< --feasible (needs NLopt, else std::runtime_error).

@@ -56,9 +56,12 @@ struct TimeBase {
   long filled = 0;              ///< Grid samples missing within short gaps, interpolated linearly.
   long gaps = 0;             ///< Gaps longer than `max_fill` missing samples: the log split there.
   double longest_gap = 0.0;  ///< The longest spacing between consecutive samples kept [s].
-  long dropped_samples = 0;  ///< Samples of segments too short to settle in, not used.
   double jitter_rms = 0.0, jitter_max = 0.0;  ///< Stamp minus grid time, RMS and largest [s].
   int max_fill = 0;  ///< The largest number of missing samples interpolated.
+  /// The grid's period as the stamps measure it [s]; `period` is the control period instead
+  /// when within 1 % of it (`snapped`, identification_log).
+  double stamp_period = 0.0;
+  bool snapped = false;
 };
 
 /// The zero-phase low-pass of a log's velocity and how its cutoff was chosen
