@@ -183,7 +183,8 @@ int cmd_identify(const IdentifyArgs& a) {
   const LogData log = identification_log(a.log, *robot.controller, settings, lambda_f);
   std::optional<LogData> second;
   if (!a.validate.empty()) {
-    second = identification_log(a.validate, *robot.controller, settings, lambda_f);
+    second = identification_log(a.validate, *robot.controller, validation_settings(settings, log),
+                                lambda_f);
   }
 
   const IdentificationReport r = identify_configured(

@@ -98,7 +98,8 @@ py::dict identify_impl(const py::object& log_obj, const py::object& validate_obj
     s.control_period = cfg.simulation.sample_time;
     const LogData log = read_input(log_in, *robot.controller, s, lambda_f);
     std::optional<LogData> second;
-    if (val_in) second = read_input(*val_in, *robot.controller, s, lambda_f);
+    if (val_in)
+      second = read_input(*val_in, *robot.controller, validation_settings(s, log), lambda_f);
     r = identify_configured(cfg, robot, log, label(log_in), second ? &*second : nullptr,
                             val_in ? label(*val_in) : std::string(), s);
     if (!out.empty()) {  // everything computed: only now is a folder made

@@ -43,8 +43,12 @@ void form_signals(LogData& log, const IdentifySettings& s, double lambda_f) {
   } else {
     log.lowpass = LowpassChoice{};
     log.lowpass.cutoff = s.lowpass;
-    log.lowpass.rule = s.lowpass > 0.0 ? fmt::format("{:g} Hz (--lowpass)", s.lowpass)
-                                       : std::string("none (--lowpass 0)");
+    log.lowpass.rule =
+        s.lowpass_from_fit
+            ? (s.lowpass > 0.0 ? fmt::format("{:g} Hz, the identified log's", s.lowpass)
+                               : std::string("none, as the identified log's"))
+        : s.lowpass > 0.0 ? fmt::format("{:g} Hz (--lowpass)", s.lowpass)
+                          : std::string("none (--lowpass 0)");
   }
   zero_phase_lowpass(log.dq, log.segment_starts, log.sample_time, log.lowpass.cutoff);
   if (s.lowpass_torque) {
@@ -99,6 +103,15 @@ fs::path log_configuration(const fs::path& log) {
   const fs::path beside = log.parent_path() / "config.yaml";
   std::error_code ec;
   return fs::is_regular_file(beside, ec) ? beside : fs::path();
+}
+
+IdentifySettings validation_settings(const IdentifySettings& settings, const LogData& identified) {
+  IdentifySettings v = settings;
+  if (settings.lowpass < 0.0) {
+    v.lowpass = identified.lowpass.cutoff;
+    v.lowpass_from_fit = true;
+  }
+  return v;
 }
 
 LowpassChoice choose_lowpass(const LogData& log, double lambda_f) {

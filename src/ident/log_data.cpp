@@ -208,8 +208,8 @@ void place_on_grid(const std::string& file, LogData& log, const TimeBaseOptions&
   tb.stale_rows = K - static_cast<long>(kept.size());
   std::vector<double> spacing;
   for (std::size_t j = 1; j < kept.size(); ++j) spacing.push_back(s[kept[j]] - s[kept[j - 1]]);
-  // The nominal period: the mean of the spacings within half a period of their median (the
-  // rows one period apart; jitter averages out, a missed sample does not bias it).
+  // A first period: the mean of the spacings within half a period of their median (refined
+  // below from the rows the motion places).
   const double spacing_median = median(spacing);
   double T0 = 0.0;
   long one_period = 0;
@@ -264,6 +264,41 @@ void place_on_grid(const std::string& file, LogData& log, const TimeBaseOptions&
       noise[i] = median(d2) / (0.6745 * std::sqrt(6.0));
     }
   }
+  // The periods from row j − 1 to row j as the motion gives them (0: not decisive): Δq = m T
+  // (q̇_a + q̇_b)/2 (trapezoidal), the median over the joints fast enough for it to be within a
+  // few % despite the velocity's noise and the positions' resolution, within 0.25 of a whole m.
+  const auto motion_periods = [&](long j) -> long {
+    if (sq[static_cast<std::size_t>(j)] || sq[static_cast<std::size_t>(j - 1)]) return 0;
+    const Eigen::Index a = kept[static_cast<std::size_t>(j - 1)],
+                       b = kept[static_cast<std::size_t>(j)];
+    const Vec v = 0.5 * (log.dq.col(a) + log.dq.col(b));
+    const double fastest = v.cwiseAbs().maxCoeff();
+    if (!(fastest * T0 > std::max(20.0 * resolution, 1e-9))) return 0;
+    std::vector<double> ratio;
+    for (Eigen::Index i = 0; i < v.size(); ++i) {
+      if (std::abs(v[i]) >= 0.25 * fastest && std::abs(v[i]) >= 10.0 * noise[i] &&
+          std::abs(v[i]) * T0 >= 20.0 * resolution) {
+        ratio.push_back((log.q(i, b) - log.q(i, a)) / (v[i] * T0));
+      }
+    }
+    if (ratio.empty()) return 0;
+    const double r = median(ratio);
+    const long mr = std::lround(r);
+    return mr >= 1 && std::abs(r - static_cast<double>(mr)) <= 0.25 ? mr : 0;
+  };
+  // The period from the rows the motion places (Σ Δt / Σ m: unbiased by missed samples, which a
+  // mean of the stamps' spacings is not), then the motion's m again with it.
+  {
+    double sum_dt = 0.0;
+    long sum_m = 0;
+    for (long j = 1; j < J; ++j) {
+      const long mr = motion_periods(j);
+      if (mr == 0) continue;
+      sum_dt += s[kept[static_cast<std::size_t>(j)]] - s[kept[static_cast<std::size_t>(j - 1)]];
+      sum_m += mr;
+    }
+    if (sum_m > J / 4) T0 = sum_dt / static_cast<double>(sum_m);
+  }
   std::vector<long> slot(static_cast<std::size_t>(J), 0), segment_of(slot);
   long segment = 0;
   constexpr std::size_t kWindow = 256;
@@ -280,28 +315,11 @@ void place_on_grid(const std::string& file, LogData& log, const TimeBaseOptions&
         (s[b] - anchor) / T0 - static_cast<double>(slot[static_cast<std::size_t>(j - 1)]);
     const long m_stamp = std::max<long>(1, std::lround(stamp_periods));
     long m = m_stamp;
-    if (!sq[static_cast<std::size_t>(j)] && !sq[static_cast<std::size_t>(j - 1)]) {
-      const Vec v = 0.5 * (log.dq.col(a) + log.dq.col(b));
-      const double fastest = v.cwiseAbs().maxCoeff();
-      if (fastest * T0 > std::max(20.0 * resolution, 1e-9)) {
-        std::vector<double> ratio;
-        for (Eigen::Index i = 0; i < v.size(); ++i) {
-          // Fast enough for Δq / q̇ to be within a few % despite the velocity's noise and
-          // the positions' resolution.
-          if (std::abs(v[i]) >= 0.25 * fastest && std::abs(v[i]) >= 10.0 * noise[i] &&
-              std::abs(v[i]) * T0 >= 20.0 * resolution) {
-            ratio.push_back((log.q(i, b) - log.q(i, a)) / (v[i] * T0));
-          }
-        }
-        const double r = ratio.empty() ? 0.0 : median(ratio);
-        const long mr = std::lround(r);
-        if (!ratio.empty() && mr >= 1 && std::abs(r - static_cast<double>(mr)) <= 0.25 &&
-            std::abs(static_cast<double>(mr) - stamp_periods) < 0.75) {
-          m = mr;
-          ++tb.slots_from_motion;
-          if (mr != m_stamp) ++tb.slot_disagreements;
-        }
-      }
+    const long mr = motion_periods(j);
+    if (mr > 0 && std::abs(static_cast<double>(mr) - stamp_periods) < 0.75) {
+      m = mr;
+      ++tb.slots_from_motion;
+      if (mr != m_stamp) ++tb.slot_disagreements;
     }
     tb.longest_gap = std::max(tb.longest_gap, dt);
     if (m - 1 > opt.max_fill) {

@@ -63,19 +63,19 @@ def test_the_degraded_log_gives_the_clean_logs_parameters(logs, tmp_path):
     std_real = numbers(real["rel_std"]) * np.abs(est_real)
     rel_clean = numbers(clean["rel_std"])
     # The parameters the clean log determines (relative std < 2 %): the degraded log's within
-    # 4 of its own standard deviations of the truth (measured: 1.5 at most), the clean log's
+    # 4 of its own standard deviations of the truth (measured: 1.9 at most), the clean log's
     # within 4 of its (2.1).
     good = np.flatnonzero(rel_clean[:p] < 0.02)
     assert len(good) >= 20
     z_real = np.abs(est_real[good] - theta_true[good]) / std_real[good]
     z_clean = np.abs(est_clean[good] - theta_true[good]) / (rel_clean[good] * np.abs(est_clean[good]))
     assert np.max(z_real) < 4.0 and np.max(z_clean) < 4.0, (z_real, z_clean)
-    # The whole vector within 1.5 % of the truth (clean: 0.18 %, degraded: 0.79 % measured).
+    # The whole vector within 1.5 % of the truth (clean: 0.18 %, degraded: 0.75 % measured).
     err = np.linalg.norm(est_real[:p] - theta_true) / np.linalg.norm(theta_true)
     assert err < 0.015
     # Friction within 1 % of the clean fit's; the offsets within 4 of their standard deviations of
-    # those added (on joints 2 and 4 a constant is nearly a gravity term over this motion: their
-    # std is 0.04-0.05 N m, the others' 0.002-0.02).
+    # those added (on joint 2 a constant is nearly a gravity term over this motion: its std is
+    # 0.25 N m, the others' 0.002-0.03).
     for key in ("fc_pos", "fc_neg", "fv"):
         a, b = numbers(real[key]), numbers(clean[key])
         assert np.all(np.abs(a - b) <= 0.01 * np.abs(b) + 0.002), (key, a, b)
@@ -86,7 +86,7 @@ def test_the_degraded_log_gives_the_clean_logs_parameters(logs, tmp_path):
 
 def test_holdout_and_columns_on_the_degraded_log(logs, tmp_path):
     """--holdout 0.4 on the degraded log predicts its last 40 % within twice the clean log's
-    error (measured: 1.3-1.9 times on joints 1-4; the torque noise and the velocity from
+    error (measured: 1.2-1.4 times on joints 1-4; the torque noise and the velocity from
     interpolated positions are the difference), and --columns reads the same file under other
     names, in degrees, to the same estimates."""
     clean = identify(logs / "run" / "log.csv", tmp_path / "clean", "--holdout", "0.4")
@@ -96,6 +96,22 @@ def test_holdout_and_columns_on_the_degraded_log(logs, tmp_path):
         assert len(r["validation_rms"]) == len(r["validation_torque_rms"]) == 7
     vr, vc = numbers(real["validation_rms"]), numbers(clean["validation_rms"])
     assert np.all(vr < 2.0 * vc + 0.015), (vr, vc)
+    # The raw file cut in two at 60 % of its rows, the second given as --validate (as a user
+    # with two files would): read on its own grid, low-passed as the first, predicted as well as
+    # the held-out part is.
+    with open(logs / "real.csv") as f:
+        lines = f.read().splitlines()
+    cut = 1 + int(0.6 * (len(lines) - 1))
+    (tmp_path / "a.csv").write_text("\n".join(lines[:cut]) + "\n")
+    (tmp_path / "b.csv").write_text("\n".join(lines[:1] + lines[cut:]) + "\n")
+    r = run_cli("identify", str(tmp_path / "a.csv"), PANDA, "--out", str(tmp_path / "ab"),
+                "--no-plots", "--asymmetric", "--torque-offsets", "--validate",
+                str(tmp_path / "b.csv"))
+    assert "b.csv: velocity low-pass" in r.stderr and "the identified log's" in r.stderr
+    with open(tmp_path / "ab" / "identified.json") as f:
+        ab = json.load(f)
+    assert np.allclose(numbers(ab["validation_rms"]), vr, rtol=0.1, atol=0.005), (
+        ab["validation_rms"], vr)
     # The same file with ROS-like names and positions and velocities in degrees.
     with open(logs / "real.csv") as f:
         header, rest = f.read().split("\n", 1)

@@ -29,6 +29,7 @@ struct IdentifySettings {
   /// --lowpass-torque: the same low-pass on the torques too (default: not; the swapping filter
   /// low-passes them already and a Coulomb step must stay as sharp as its regressor).
   bool lowpass_torque = false;
+  bool lowpass_from_fit = false;  ///< `lowpass` is the identified log's choice (validation).
   /// --holdout: the last `holdout` of the log (in time, 0 ≤ holdout < 1) is not fitted but
   /// predicted (as a --validate log).
   double holdout = 0.0;
@@ -46,6 +47,10 @@ struct IdentifySettings {
   /// feasible fit, if asked for, after its optimization).
   const std::atomic<bool>* stop_request = nullptr;
 };
+
+/// The settings a validation log is read with after `identified` was: the same, the automatic
+/// low-pass replaced by the cutoff chosen on `identified` (both logs filtered alike).
+IdentifySettings validation_settings(const IdentifySettings& settings, const LogData& identified);
 
 /// The low-pass cutoff the spectrum of a log's velocity asks for (docs/identification.md,
 /// "Signals"; LowpassChoice says the rule).
