@@ -5,7 +5,8 @@ set -euo pipefail
 packages=(build-essential cmake pkg-config libeigen3-dev libyaml-cpp-dev libcli11-dev libfmt-dev
           libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox libmujoco-dev libcomedi-dev
           clang libclang-rt-14-dev clang-format ccache liburdfdom-dev liborocos-kdl-dev libnlopt-dev
-          pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib)
+          pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
+          libjs-dygraphs libjs-three chromium)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -35,3 +35,18 @@ endforeach()
 if(CADAPT_HAS_PYTHON)
   add_subdirectory(python)
 endif()
+
+# report.html in a real browser (headless Chromium; tests/browser/report_browser_test.py): in
+# the main build only — the sanitized and the stub builds write the same pages, and a browser
+# run is the slowest test per page (about 20 s on a loaded 2-core machine). Skipped (exit 77)
+# without chromium; .ci/run installs it (scripts/install-deps.sh).
+if(NOT CADAPT_SANITIZE AND CADAPT_WITH_MUJOCO)
+  find_program(CADAPT_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(CADAPT_PYTHON3)
+    add_test(NAME report_browser
+             COMMAND ${CADAPT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/browser/report_browser_test.py
+                     $<TARGET_FILE:cadapt_cli> ${PROJECT_SOURCE_DIR}
+                     ${CMAKE_CURRENT_BINARY_DIR}/browser)
+    set_tests_properties(report_browser PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
+  endif()
+endif()

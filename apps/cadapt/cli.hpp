@@ -38,6 +38,7 @@ Subcommand add_plant_server(CLI::App& app);
 Subcommand add_compare(CLI::App& app);
 Subcommand add_identify(CLI::App& app);
 Subcommand add_excite(CLI::App& app);
+Subcommand add_preview(CLI::App& app);
 
 /// Prints what the library did unasked (a NoticeFn): "cadapt: <notice>" on stderr.
 void print_notice(const std::string& notice);

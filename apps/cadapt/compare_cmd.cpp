@@ -78,6 +78,7 @@ int cmd_compare(CompareArgs& a) {
                a.no_plots ? ", figures skipped: --no-plots" : (res.figures_ok ? ", figures/" : ""));
   }
   if (!res.figures_ok) fmt::print(stderr, "warning: {}\n", res.figures_message);
+  if (!res.report_notice.empty()) print_notice(res.report_notice);
   if (res.interrupted) {
     fmt::print(stderr,
                "cadapt compare: interrupted; the runs in progress stopped, {} not run "

@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "cadapt/experiment/excitation.hpp"
+#include "cadapt/experiment/html_reports.hpp"
 #include "cadapt/io/output_dir.hpp"
 #include "cli.hpp"
 #include "signals.hpp"
@@ -73,9 +74,14 @@ int cmd_excite(const ExciteArgs& a) {
   const Excitation e = excite_configured(cfg, robot, s);
   const ExciteResult& r = e.result;
   OutputDir dir(a.out, "excite", a.force, print_notice);
-  const FiguresResult f =
-      dir.writing([&] { return write_excitation(dir.staging(), e, !a.no_plots); });
+  std::string report_notice;
+  const FiguresResult f = dir.writing([&] {
+    const FiguresResult figures = write_excitation(dir.staging(), e, !a.no_plots);
+    report_notice = write_excitation_report(dir.staging(), e, cfg).notice;
+    return figures;
+  });
   dir.commit();
+  if (!report_notice.empty()) print_notice(report_notice);
   if (!a.quiet) {
     fmt::print(
         "cadapt excite: optimized {}: condition number {:.4g} -> {:.4g}, log det {:.4g} -> {:.4g} "

@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 
+#include "cadapt/experiment/html_reports.hpp"
 #include "cadapt/experiment/identification.hpp"
 #include "cadapt/io/output_dir.hpp"
 #include "cli.hpp"
@@ -114,9 +115,14 @@ int cmd_identify(const IdentifyArgs& a) {
       cfg, robot, log, a.log, second ? &*second : nullptr, a.validate, settings);
   // Everything read and computed: only now is a folder made (bad input writes nothing).
   OutputDir dir(a.out, "identify", a.force, print_notice);
-  const FiguresResult f =
-      dir.writing([&] { return write_identification(dir.staging(), r, !a.no_plots); });
+  std::string report_notice;
+  const FiguresResult f = dir.writing([&] {
+    const FiguresResult figures = write_identification(dir.staging(), r, !a.no_plots);
+    report_notice = write_identification_report(dir.staging(), r).notice;
+    return figures;
+  });
   dir.commit();
+  if (!report_notice.empty()) print_notice(report_notice);
   for (const auto& w : r.result.warnings) fmt::print(stderr, "warning: {}\n", w);
   if (!a.quiet) print_result(r, dir.final_path(), f, a.no_plots);
   if (!f.ok) fmt::print(stderr, "warning: {}\n", f.message);

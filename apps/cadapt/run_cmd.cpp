@@ -11,6 +11,7 @@
 
 #include "cadapt/config/config.hpp"
 #include "cadapt/config/factory.hpp"
+#include "cadapt/experiment/html_reports.hpp"
 #include "cadapt/experiment/run_folder.hpp"
 #include "cadapt/io/json.hpp"
 #include "cadapt/io/metrics_json.hpp"
@@ -190,6 +191,13 @@ HardwareRunResult run_into_dir(OutputDir& dir, Scenario& sc, const Config& cfg, 
   attempt([&] { write_text_file(stage / "metrics.json", to_json(r.metrics)); });
   attempt([&] { write_text_file(stage / "timing.json", timing_json(r, h, ro)); });
   if (!failed.empty()) dir.writing([&] { throw OutputError(failed); });
+  // The interactive report (docs/report.md); a log it cannot read leaves it out, with a notice.
+  try {
+    const std::string notice = write_run_report(cfg, stage, r.metrics).notice;
+    if (!notice.empty()) print_notice(notice);
+  } catch (const std::exception& e) {
+    print_notice(std::string("report.html not written: ") + e.what());
+  }
   return r;
 }
 

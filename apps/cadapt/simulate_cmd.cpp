@@ -137,6 +137,7 @@ int cmd_simulate(const SimulateArgs& a) {
   const RunResult run = run_to_folder(cfg, o);
   if (!a.quiet) print_summary(cfg, run, a.no_plots);
   if (!run.figures_ok) fmt::print(stderr, "warning: {}\n", run.figures_message);
+  if (!run.report_notice.empty()) print_notice(run.report_notice);
   if (run.outcome != RunOutcome::kCompleted) {
     fmt::print(stderr,
                "cadapt: run stopped at t = {:.3f} s: {} (results up to the stop are kept)\n",

@@ -9,6 +9,7 @@
 
 #include "cadapt/config/config.hpp"
 #include "cadapt/config/factory.hpp"
+#include "cadapt/experiment/html_reports.hpp"
 #include "cadapt/experiment/run_folder.hpp"
 #include "cadapt/io/checked_write.hpp"
 
@@ -150,6 +151,7 @@ CompareResult compare(const CompareOptions& opt) {
       res.figures_ok = f.ok;
       res.figures_message = f.message;
     }
+    res.report_notice = write_compare_report(base, stage, res.runs, res.frictions).notice;
   });
   dir.commit();
   res.folder = dir.final_path();

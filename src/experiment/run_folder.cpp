@@ -3,6 +3,7 @@
 #include <functional>
 
 #include "cadapt/config/factory.hpp"
+#include "cadapt/experiment/html_reports.hpp"
 #include "cadapt/io/checked_write.hpp"
 #include "cadapt/io/figures.hpp"
 #include "cadapt/io/metrics_json.hpp"
@@ -77,6 +78,14 @@ RunResult run_into(const Config& config, Scenario& scenario, const std::filesyst
         stop_request);
     r.figures_ok = f.ok;
     r.figures_message = f.message;
+  }
+  // The interactive report, from the files just written (docs/report.md).
+  try {
+    r.report_notice = write_run_report(config, dir, r.metrics).notice;
+  } catch (const OutputError&) {
+    throw;
+  } catch (const std::exception& e) {  // e.g. a log cut short: the run's results stand
+    r.report_notice = std::string("report.html not written: ") + e.what();
   }
   return r;
 }

@@ -7,4 +7,5 @@ cadapt_library(input input_file.cpp PRIVATE_DEPS fmt::fmt)
 # figures (gnuplot, run without a shell) and the report of a comparison; reading a CSV back.
 cadapt_library(io csv_log.cpp json.cpp metrics_json.cpp checked_write.cpp output_dir.cpp process.cpp
                figures.cpp figures_joints.cpp summary.cpp run_report.cpp csv_read.cpp
+               html_report.cpp html_report_script.cpp
                DEPS cadapt_sim cadapt_input PRIVATE_DEPS fmt::fmt)

@@ -253,7 +253,7 @@ TEST_F(CliOutput, EveryFormOfOutFolderWorksOrIsRefusedUpFront) {
     o.cwd = cwd;
     return run(a, o);
   };
-  const std::vector<std::string> results{"config.yaml", "log.csv", "metrics.json"};
+  const std::vector<std::string> results{"config.yaml", "log.csv", "metrics.json", "report.html"};
 
   const CliResult slash = simulate("newdir/", dir_);
   ASSERT_EQ(slash.status, 0) << slash.err;

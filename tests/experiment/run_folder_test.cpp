@@ -41,7 +41,7 @@ TEST_F(RunFolder, WritesConfigLogAndMetricsWithTheNumbersOfTheRunInMemory) {
   EXPECT_EQ(r.folder, dir_ / "run");
   EXPECT_TRUE(r.figures_ok);
   EXPECT_EQ(names(dir_ / "run"),
-            (std::vector<std::string>{"config.yaml", "log.csv", "metrics.json"}));
+            (std::vector<std::string>{"config.yaml", "log.csv", "metrics.json", "report.html"}));
   // Writing the run changes none of its numbers.
   EXPECT_EQ(to_json(r.metrics), to_json(simulate(cfg_)));
   EXPECT_EQ(read_text(dir_ / "run" / "metrics.json"), to_json(r.metrics));
@@ -125,7 +125,7 @@ TEST_F(RunFolder, RunIntoWritesIntoAnExistingFolder) {
   const RunResult r = run_into(cfg_, dir_ / "plain", false);
   EXPECT_EQ(r.folder, dir_ / "plain");
   EXPECT_EQ(names(dir_ / "plain"),
-            (std::vector<std::string>{"config.yaml", "log.csv", "metrics.json"}));
+            (std::vector<std::string>{"config.yaml", "log.csv", "metrics.json", "report.html"}));
   EXPECT_THROW(run_into(cfg_, dir_ / "missing", false), OutputError);
 }
 

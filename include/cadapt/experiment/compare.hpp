@@ -47,7 +47,9 @@ struct CompareResult {
   std::filesystem::path folder;  ///< Where the results are.
   bool figures_ok = true;        ///< False if the overlays were asked for and not rendered.
   std::string figures_message;   ///< Why not (empty otherwise).
-  bool interrupted = false;      ///< `*stop_request` was set by the end.
+  /// Empty, or what report.html lacks and why (a JavaScript library not installed): one line.
+  std::string report_notice;
+  bool interrupted = false;  ///< `*stop_request` was set by the end.
 };
 
 /// The controllers compared by default, in table order: the paper's scheme first, then its

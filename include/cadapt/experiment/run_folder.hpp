@@ -41,13 +41,15 @@ struct RunResult {
   std::filesystem::path folder;  ///< Where the results are.
   bool figures_ok = true;        ///< False if the figures were asked for and not rendered.
   std::string figures_message;   ///< Why not, and how to render them later (empty otherwise).
+  /// Empty, or what report.html lacks and why (e.g. libjs-dygraphs not installed): one line.
+  std::string report_notice;
 };
 
-/// Runs `config` and writes `dir`/config.yaml, log.csv, metrics.json and, with `figures`,
-/// figures/. `dir` must exist; nothing makes it atomic (run_to_folder does). The run ends early
-/// (results kept) when `*stop_request` becomes true. Throws ConfigError / std::invalid_argument
-/// on bad settings, and OutputError if a file could not be written (after writing what it could:
-/// metrics.json even when log.csv failed).
+/// Runs `config` and writes `dir`/config.yaml, log.csv, metrics.json, report.html and, with
+/// `figures`, figures/. `dir` must exist; nothing makes it atomic (run_to_folder does). The run
+/// ends early (results kept) when `*stop_request` becomes true. Throws ConfigError /
+/// std::invalid_argument on bad settings, and OutputError if a file could not be written (after
+/// writing what it could: metrics.json even when log.csv failed).
 RunResult run_into(const Config& config, const std::filesystem::path& dir, bool figures,
                    const ProgressFn& progress = {},
                    const std::atomic<bool>* stop_request = nullptr);
