@@ -8,6 +8,7 @@
 
 #include "cadapt/experiment/compare.hpp"
 #include "cli.hpp"
+#include "progress.hpp"
 #include "signals.hpp"
 
 namespace cadapt::app {
@@ -65,6 +66,11 @@ int cmd_compare(CompareArgs& a) {
   // the table and figures are then made from what ran (exit status 3).
   const StopOnSignals stop_on_signals;
   o.stop_request = StopOnSignals::flag();
+  if (auto bar = command_progress("compare: runs", a.quiet)) {
+    o.progress = [bar](std::size_t done, std::size_t total) {
+      bar(static_cast<double>(done) / static_cast<double>(total));
+    };
+  }
   const CompareResult res = compare(o);
 
   int status = compare_status(res);

@@ -13,6 +13,7 @@
 #include "cadapt/experiment/html_reports.hpp"
 #include "cadapt/io/output_dir.hpp"
 #include "cli.hpp"
+#include "progress.hpp"
 #include "signals.hpp"
 
 namespace fs = std::filesystem;
@@ -71,6 +72,7 @@ int cmd_excite(const ExciteArgs& a) {
   if (!a.config.empty()) s.config_paths = {a.config};
   s.overrides = a.sets;
   s.stop_request = StopOnSignals::flag();
+  s.progress = command_progress("excite: optimizing", a.quiet);
   const Excitation e = excite_configured(cfg, robot, s);
   const ExciteResult& r = e.result;
   OutputDir dir(a.out, "excite", a.force, print_notice);

@@ -14,6 +14,7 @@
 #include "arrays.hpp"
 #include "bindings.hpp"
 #include "cadapt/experiment/excitation.hpp"
+#include "cadapt/experiment/html_reports.hpp"
 #include "cadapt/io/output_dir.hpp"
 #include "interruptible.hpp"
 #include "yaml_object.hpp"
@@ -53,7 +54,11 @@ py::dict excite_impl(const std::string& config_path, const std::vector<std::stri
     e = excite_configured(cfg, robot, s);
     if (!out.empty()) {
       OutputDir dir(out, "excite", force);
-      figures = dir.writing([&] { return write_excitation(dir.staging(), e, plots); });
+      figures = dir.writing([&] {
+        const FiguresResult f = write_excitation(dir.staging(), e, plots);
+        write_excitation_report(dir.staging(), e, cfg);  // as the command line (docs/report.md)
+        return f;
+      });
       dir.commit();
       folder = dir.final_path().string();
     }

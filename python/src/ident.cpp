@@ -12,6 +12,7 @@
 
 #include "arrays.hpp"
 #include "bindings.hpp"
+#include "cadapt/experiment/html_reports.hpp"
 #include "cadapt/experiment/identification.hpp"
 #include "cadapt/ident/feasible.hpp"
 #include "cadapt/io/output_dir.hpp"
@@ -99,7 +100,11 @@ py::dict identify_impl(const py::object& log_obj, const py::object& validate_obj
                             val_in ? label(*val_in) : std::string(), s);
     if (!out.empty()) {  // everything computed: only now is a folder made
       OutputDir dir(out, "identify", force);
-      figures = dir.writing([&] { return write_identification(dir.staging(), r, plots); });
+      figures = dir.writing([&] {
+        const FiguresResult f = write_identification(dir.staging(), r, plots);
+        write_identification_report(dir.staging(), r);  // as the command line (docs/report.md)
+        return f;
+      });
       dir.commit();
       folder = dir.final_path().string();
     }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <exception>
+#include <mutex>
 #include <thread>
 #include <utility>
 
@@ -93,13 +94,21 @@ void run_job(Job& j, bool run_figures, const std::atomic<bool>* stop) {
 // Runs every job, in parallel (one Scenario per run: build_scenario makes independent objects).
 // Returns the number of worker threads.
 std::size_t run_jobs(std::vector<Job>& jobs, bool run_figures, const std::atomic<bool>* stop,
-                     int requested) {
+                     int requested, const std::function<void(std::size_t, std::size_t)>& progress) {
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   const auto workers = std::min<std::size_t>(
       requested > 0 ? static_cast<std::size_t>(requested) : cores, jobs.size());
   std::atomic<std::size_t> next{0};
+  std::size_t done = 0;
+  std::mutex told;
   auto work = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < jobs.size();) run_job(jobs[i], run_figures, stop);
+    for (std::size_t i; (i = next.fetch_add(1)) < jobs.size();) {
+      run_job(jobs[i], run_figures, stop);
+      if (progress) {
+        const std::lock_guard<std::mutex> lock(told);
+        progress(++done, jobs.size());
+      }
+    }
   };
   std::vector<std::thread> pool;
   for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(work);
@@ -134,7 +143,7 @@ CompareResult compare(const CompareOptions& opt) {
       j.run.folder = stage / "runs" / j.run.friction / j.run.controller;
       create_folder(j.run.folder);
     }
-    res.workers = run_jobs(jobs, opt.run_figures, stop, opt.jobs);
+    res.workers = run_jobs(jobs, opt.run_figures, stop, opt.jobs, opt.progress);
     for (auto& j : jobs) res.runs.push_back(j.run);
     res.summary = summary_tables(res.runs, res.frictions, joints, base.simulation.duration, layout);
     write_text_file(stage / "summary.csv", res.summary.csv);

@@ -202,6 +202,7 @@ Excitation excite_configured(const Config& cfg, const Robot& robot, const Excite
   e.options.tanh_slope = cfg.controller.tanh_slope;
   e.options.max_evaluations = s.max_evaluations;
   e.options.stop_request = s.stop_request;
+  e.options.progress = s.progress;
   e.options.criterion = s.criterion;
   const SmoothMultisineParameters start = configured_multisine(cfg);
   e.limits = limits_of(cfg, s, trajectory_bounds(start));

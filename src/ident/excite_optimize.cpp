@@ -114,6 +114,10 @@ double objective(unsigned, const double* x, double*, void* data) {
     return 1e3;
   }
   ++pr.evaluations;
+  if (pr.options.progress) {
+    pr.options.progress(std::min(
+        1.0, static_cast<double>(pr.evaluations) / std::max(1, pr.options.max_evaluations)));
+  }
   const ExcitationScores e =
       excitation_scores(pr.model, SmoothMultisineTrajectory(pr.feasible_at(x)), pr.options);
   // Minimized: log cond ≥ 0, or −logdet; 1e3 (worse than any finite value met) when singular.

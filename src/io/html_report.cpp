@@ -300,9 +300,12 @@ const ReportLibraries& report_libraries() {
   static const ReportLibraries libs = [] {
     ReportLibraries l;
     std::vector<fs::path> dirs;
-    if (const char* env = std::getenv("CADAPT_JAVASCRIPT_DIR"); env && *env) dirs.emplace_back(env);
-    dirs.emplace_back("/usr/share/javascript");
-    dirs.emplace_back("/usr/local/share/javascript");
+    if (const char* env = std::getenv("CADAPT_JAVASCRIPT_DIR"); env && *env) {
+      dirs.emplace_back(env);  // set: only there
+    } else {
+      dirs.emplace_back("/usr/share/javascript");
+      dirs.emplace_back("/usr/local/share/javascript");
+    }
     l.searched = dirs;
     for (const fs::path& d : dirs) {
       if (l.dygraphs_js.empty()) {
@@ -412,9 +415,12 @@ HtmlReportResult write_html_report(const fs::path& file, const HtmlReport& repor
   }
   if (!missing.empty()) {
     res.notice = fmt::format(
-        "{} written without interactive {} ({} not found under $CADAPT_JAVASCRIPT_DIR, "
-        "/usr/share/javascript): apt-get install libjs-dygraphs libjs-three",
-        file.filename().string(), res.interactive ? "3-D replay" : "plots", missing);
+        "{} written without interactive {} ({} not found in {}): apt-get install libjs-dygraphs "
+        "libjs-three",
+        file.filename().string(), res.interactive ? "3-D replay" : "plots", missing,
+        std::getenv("CADAPT_JAVASCRIPT_DIR") && *std::getenv("CADAPT_JAVASCRIPT_DIR")
+            ? "$CADAPT_JAVASCRIPT_DIR"
+            : "/usr/share/javascript");
   }
   write_text_file(file, render_html_report(report, libs));
   return res;

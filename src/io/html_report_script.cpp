@@ -311,15 +311,19 @@ const char* const kReportScript = R"JS(
     sc.add(grid);
     sc.add(new THREE.AxesHelper(size * 0.25));
     var unitY = new THREE.Vector3(0, 1, 0);
-    function links(colour, opacity) {
-      var mat = new THREE.MeshPhongMaterial({ color: colour, transparent: opacity < 1, opacity: opacity, depthWrite: opacity >= 1 });
-      var geo = new THREE.CylinderGeometry(radius, radius, 1, 20);
+    function links(colour, ghost) {
+      // The ghost: a wider translucent wireframe around the arm, so it does not tint it.
+      var mat = ghost
+        ? new THREE.MeshBasicMaterial({ color: colour, wireframe: true, transparent: true, opacity: 0.45 })
+        : new THREE.MeshPhongMaterial({ color: colour });
+      var r = ghost ? radius * 1.6 : radius;
+      var geo = new THREE.CylinderGeometry(r, r, 1, ghost ? 10 : 20, 1, ghost);
       var out = [];
       for (var i = 0; i < m - 1; ++i) { var c = new THREE.Mesh(geo, mat); sc.add(c); out.push(c); }
       return out;
     }
-    var actualLinks = links(0x4e79a7, 1.0);
-    var ghostLinks = S.desired.length ? links(0xe15759, 0.28) : [];
+    var actualLinks = links(0x4e79a7, false);
+    var ghostLinks = S.desired.length ? links(0xe15759, true) : [];
     var sphere = new THREE.SphereGeometry(radius * 1.55, 20, 14);
     var joints = [];
     for (var j = 0; j < n; ++j) {
@@ -368,7 +372,7 @@ const char* const kReportScript = R"JS(
         '; closest to a limit: joint ' + (wj + 1) + ' ' + S.joint_names[wj] + ' (' + (100 * worst).toFixed(0) + ' % of its range)');
     }
     // Orbit: drag to turn, wheel to zoom.
-    var az = -Math.PI / 2 + 0.6, el_ = 0.35, dist = size * 2.4;
+    var az = -Math.PI / 2 + 0.6, el_ = 0.35, dist = size * 1.8;
     function aim() {
       camera.position.set(target.x + dist * Math.cos(el_) * Math.cos(az),
                           target.y + dist * Math.cos(el_) * Math.sin(az),
@@ -401,7 +405,7 @@ const char* const kReportScript = R"JS(
     host.appendChild(bar);
     var legend = el('div', 'scene-legend');
     legend.appendChild(document.createTextNode(S.desired.length
-      ? 'Blue: the arm as it moved; translucent red: the desired motion (ghost). Joints:'
+      ? 'Blue: the arm as it moved; red wireframe: the desired motion (ghost). Joints:'
       : 'Blue: the desired motion (nothing was run to draw it). Joints:'));
     [['#59a14f', 'clear of its limits'], ['#ff9f1c', 'within 15 % of its range of a limit'], ['#d62728', 'within 5 %'], ['#9a9a9a', 'no limits']].forEach(function (p) {
       var i = el('i'); i.style.background = p[0]; legend.appendChild(i); legend.appendChild(document.createTextNode(p[1]));

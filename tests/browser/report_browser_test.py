@@ -31,14 +31,26 @@ def run(cmd, **kw):
 
 def main():
     cadapt, source, work = sys.argv[1], sys.argv[2], sys.argv[3]
-    browser = shutil.which("chromium") or shutil.which("chromium-browser")
-    if not browser:
-        print("SKIPPED: chromium is not installed (apt-get install chromium; .ci/run installs it)")
-        return 77
     if os.path.isdir(work):
         shutil.rmtree(work)
     os.makedirs(os.path.join(work, "screenshots"))
     out = lambda name: os.path.join(work, name)
+    # Without the libraries (CADAPT_JAVASCRIPT_DIR names an empty folder): the command still
+    # works, the page is the plain one, and one line says what to install.
+    os.makedirs(out("nolibs"), exist_ok=True)
+    plain = subprocess.run([cadapt, "simulate", "-q", "--no-plots", "-o", out("nolibs/run"),
+                            "--set", "simulation.duration=1"], capture_output=True, text=True,
+                           env=dict(os.environ, CADAPT_JAVASCRIPT_DIR=out("nolibs")))
+    notices = [l for l in plain.stderr.splitlines() if "report.html" in l]
+    page = open(out("nolibs/run/report.html")).read()
+    if plain.returncode != 0 or len(notices) != 1 or "apt-get install libjs-dygraphs" not in \
+            notices[0] or "cadapt-data" in page or "<table>" not in page:
+        print("FAILED: without the libraries: exit %d, stderr %r" % (plain.returncode, plain.stderr))
+        return 1
+    browser = shutil.which("chromium") or shutil.which("chromium-browser")
+    if not browser:
+        print("SKIPPED: chromium is not installed (apt-get install chromium; .ci/run installs it)")
+        return 77
     panda = os.path.join(source, "configs", "panda.yaml")
     # The folders: each command as a user types it (short runs: the page is what is tested).
     run([cadapt, "simulate", "-q", "--no-plots", "-o", out("twin"),

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,9 @@ struct CompareOptions {
   /// started are skipped (kNotRun); the table and figures are made from what ran. Null: never.
   const std::atomic<bool>* stop_request = nullptr;
   NoticeFn notice;  ///< Told of staging folders of killed runs removed.
+  /// Told (runs finished, runs in all) after each run, from the worker threads one call at a
+  /// time (may be empty).
+  std::function<void(std::size_t done, std::size_t total)> progress;
 };
 
 /// What a comparison produced.

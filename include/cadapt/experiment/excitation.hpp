@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,8 @@ struct ExciteSettings {
   std::vector<std::string> config_paths, overrides;
   /// Set (e.g. from a SIGINT handler): the optimization ends with StopRequested.
   const std::atomic<bool>* stop_request = nullptr;
+  /// Told the optimization's fraction done after each evaluation (may be empty).
+  std::function<void(double fraction)> progress;
 };
 
 /// The trackability check: the configured controller, plant and supervisor (`cadapt simulate`'s

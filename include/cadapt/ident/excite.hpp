@@ -8,6 +8,7 @@
 /// (`excite_available()`).
 
 #include <atomic>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <string>
@@ -63,6 +64,8 @@ struct ExciteOptions {
   /// Set (e.g. from a SIGINT handler): excite() throws StopRequested at the next evaluation.
   /// nullptr: never.
   const std::atomic<bool>* stop_request = nullptr;
+  /// Told evaluations done / max_evaluations (at most 1) after each evaluation (may be empty).
+  std::function<void(double fraction)> progress;
 };
 
 /// The extremes of a trajectory over [0, duration] at the samples (n each): the same four

@@ -96,9 +96,9 @@ struct ReportLibraries {
   std::vector<std::filesystem::path> searched;  ///< Where they were looked for.
 };
 
-/// Looks for dygraph.min.js / dygraph.min.css and three.min.js in $CADAPT_JAVASCRIPT_DIR (if
-/// set), then /usr/share/javascript and /usr/local/share/javascript (each in
-/// <dir>/dygraphs/ and <dir>/three/); reads them once per process.
+/// Looks for dygraph.min.js / dygraph.min.css and three.min.js in <dir>/dygraphs/ and
+/// <dir>/three/ of $CADAPT_JAVASCRIPT_DIR when it is set (only there), else of
+/// /usr/share/javascript, then /usr/local/share/javascript; reads them once per process.
 const ReportLibraries& report_libraries();
 
 /// The page, with `libs` inlined (libraries with empty text are left out, and so is what needs
