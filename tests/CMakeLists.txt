@@ -47,6 +47,6 @@ if(NOT CADAPT_SANITIZE AND CADAPT_WITH_MUJOCO)
              COMMAND ${CADAPT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/browser/report_browser_test.py
                      $<TARGET_FILE:cadapt_cli> ${PROJECT_SOURCE_DIR}
                      ${CMAKE_CURRENT_BINARY_DIR}/browser)
-    set_tests_properties(report_browser PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
+    set_tests_properties(report_browser PROPERTIES TIMEOUT 1500 SKIP_RETURN_CODE 77)
   endif()
 endif()

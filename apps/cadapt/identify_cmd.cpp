@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -205,8 +206,33 @@ int cmd_identify(const IdentifyArgs& a) {
   });
   dir.commit();
   if (!report_notice.empty()) print_notice(report_notice);
-  for (const auto& w : r.result.warnings) fmt::print(stderr, "warning: {}\n", w);
   if (!a.quiet) print_result(r, dir.final_path(), f, a.no_plots);
+  std::fflush(stdout);  // the table first, also when both streams go to one terminal
+  // After the table: the poorly excited unknowns in one line (report.md lists each with its
+  // value and std), every other warning in full.
+  std::vector<std::string> poorly;
+  for (std::size_t j = 0; j < r.result.parameters.size(); ++j) {
+    const ParameterEstimate& p = r.result.parameters[j];
+    if (r.result.warnings.empty()) break;
+    for (const auto& w : r.result.warnings) {
+      if (w.rfind("poorly excited: " + p.name + " = ", 0) == 0) {
+        poorly.push_back(parameter_label(r.result, j));
+        break;
+      }
+    }
+  }
+  for (const auto& w : r.result.warnings) {
+    if (w.rfind("poorly excited: ", 0) != 0) fmt::print(stderr, "warning: {}\n", w);
+  }
+  if (!poorly.empty()) {
+    std::string list;
+    for (std::size_t i = 0; i < poorly.size(); ++i) list += (i ? ", " : "") + poorly[i];
+    fmt::print(stderr,
+               "warning: {} of {} unknowns poorly excited by this log (relative std above {:g} %): "
+               "{} (each with its value and std in {})\n",
+               poorly.size(), r.result.parameters.size(), 100.0 * r.options.poorly_excited, list,
+               (dir.final_path() / "report.md").string());
+  }
   if (!f.ok) fmt::print(stderr, "warning: {}\n", f.message);
   return status_after_writing(dir.final_path());
 }

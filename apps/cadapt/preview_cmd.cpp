@@ -32,6 +32,12 @@ int cmd_preview(const PreviewArgs& a) {
         fmt::format("--sample-time {}: expected a finite time > 0 [s]", a.sample_time));
   }
   const Config cfg = load_config(a.config_paths, a.sets);
+  // The samples are held in memory for the page: bounded before anything is sized by them.
+  if (cfg.simulation.duration / a.sample_time > 1e6) {
+    throw UsageError(fmt::format(
+        "--sample-time {}: {} s of motion would be more than 10^6 samples; at least {:g} s",
+        a.sample_time, cfg.simulation.duration, cfg.simulation.duration / 1e6));
+  }
   for (const std::string& w : robot_warnings(cfg)) fmt::print(stderr, "warning: {}\n", w);
   OutputDir dir(a.out, cfg.scenario.name + "-preview", a.force, print_notice);
   const HtmlReportResult r = dir.writing([&] {

@@ -160,7 +160,15 @@ CompareResult compare(const CompareOptions& opt) {
       res.figures_ok = f.ok;
       res.figures_message = f.message;
     }
-    res.report_notice = write_compare_report(base, stage, res.runs, res.frictions).notice;
+    // The page is a view of the results: its failure (but a failed write) is a notice, the
+    // comparison stands (as in run_into).
+    try {
+      res.report_notice = write_compare_report(base, stage, res.runs, res.frictions).notice;
+    } catch (const OutputError&) {
+      throw;
+    } catch (const std::exception& e) {
+      res.report_notice = std::string("report.html not written: ") + e.what();
+    }
   });
   dir.commit();
   res.folder = dir.final_path();

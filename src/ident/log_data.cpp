@@ -206,6 +206,12 @@ void place_on_grid(const std::string& file, LogData& log, const TimeBaseOptions&
     if (!full[static_cast<std::size_t>(k)]) kept.push_back(k);
   }
   tb.stale_rows = K - static_cast<long>(kept.size());
+  if (kept.size() < 3) {  // an arm at rest all along, or a hostile file: no time base to find
+    throw LogError(fmt::format(
+        "{}: {} of {} rows repeat the previous row in every value; {} left, at least 3 are "
+        "needed to find the sample time",
+        file, tb.stale_rows, K, kept.size()));
+  }
   std::vector<double> spacing;
   for (std::size_t j = 1; j < kept.size(); ++j) spacing.push_back(s[kept[j]] - s[kept[j - 1]]);
   // A first period: the mean of the spacings within half a period of their median (refined
@@ -398,7 +404,6 @@ void place_on_grid(const std::string& file, LogData& log, const TimeBaseOptions&
     ++k;
   }
   log.sample_time = T;
-  (void)file;
 }
 
 // The regular case as before: one spacing to 1e-4 relative and nothing stale; otherwise the grid.

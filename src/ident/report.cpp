@@ -207,6 +207,16 @@ std::string identification_yaml(const IdentificationReport& r) {
   return s;
 }
 
+std::string parameter_label(const IdentificationResult& x, std::size_t j) {
+  const auto p = static_cast<std::size_t>(x.base_parameters);
+  if (j >= x.parameters.size()) return "";
+  if (j >= p) return x.parameters[j].name;
+  for (std::size_t k = 0; k < p && k < x.parameters.size(); ++k) {
+    if (x.parameters[k].name.size() > 12) return fmt::format("k{}", j + 1);
+  }
+  return x.parameters[j].name;
+}
+
 std::string estimates_table(const IdentificationReport& r) {
   const bool online = r.theta_online.size() || r.fc_online.size() || r.fv_online.size();
   const bool feas = r.feasible.has_value();
@@ -217,11 +227,17 @@ std::string estimates_table(const IdentificationReport& r) {
     const ParameterEstimate& p = r.result.parameters[j];
     const double v = online_value(r, j);
     s += fmt::format(
-        "  {:<10} {:>13.6g} {:>11} {:>9}{}{}{}\n", p.name, p.value, fmt_or_dash(p.std, "{:.3g}"),
-        fmt_or_dash(100.0 * p.rel_std, "{:.3g} %"),
+        "  {:<10} {:>13.6g} {:>11} {:>9}{}{}{}\n", parameter_label(r.result, j), p.value,
+        fmt_or_dash(p.std, "{:.3g}"), fmt_or_dash(100.0 * p.rel_std, "{:.3g} %"),
         feas ? fmt::format(" {:>13.6g}", r.feasible->x[static_cast<Eigen::Index>(j)]) : "",
         online ? fmt::format("  {:>13}", fmt_or_dash(v, "{:.6g}")) : "",
         p.excited ? "" : "  (not excited)");
+  }
+  if (parameter_label(r.result, 0) !=
+      (r.result.parameters.empty() ? "" : r.result.parameters[0].name)) {
+    s += fmt::format(
+        "  k1…k{}: the base parameters; their expressions are in estimates.csv and report.md\n",
+        r.result.base_parameters);
   }
   return s;
 }

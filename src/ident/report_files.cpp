@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "cadapt/ident/report.hpp"
@@ -37,7 +38,7 @@ std::string estimates_csv(const IdentificationReport& r) {
   const IdentificationResult& x = r.result;
   const int p = x.base_parameters, n = x.joints;
   const auto P = static_cast<int>(x.parameters.size());
-  std::string s = "index,name,ratio,two_sigma,online\n";
+  std::string s = "index,name,ratio,two_sigma,online,label\n";
   for (int j = 0; j < P; ++j) {
     const ParameterEstimate& e = x.parameters[static_cast<std::size_t>(j)];
     double online = std::nan("");
@@ -49,8 +50,9 @@ std::string estimates_csv(const IdentificationReport& r) {
     if (j >= fv0 && j < fv0 + n && r.fv_online.size()) online = r.fv_online[j - fv0];
     const double scale = std::abs(e.value) > 0.0 ? std::abs(e.value) : 1.0;
     auto cell = [](double v) { return std::isfinite(v) ? fmt::format("{}", v) : std::string(); };
-    s += fmt::format("{},{},{},{},{}\n", j + 1, e.name, cell(e.value / scale),
-                     cell(2.0 * e.std / scale), cell(online / scale));
+    s += fmt::format("{},{},{},{},{},{}\n", j + 1, e.name, cell(e.value / scale),
+                     cell(2.0 * e.std / scale), cell(online / scale),
+                     parameter_label(x, static_cast<std::size_t>(j)));
   }
   return s;
 }
@@ -94,14 +96,30 @@ std::string figure_script(const IdentificationReport& r) {
           "lw 1 title 'joint {1}'",
           i > 1 ? ", " : "", i);
     }
+    // One tick per unknown, its short label upright; wide enough for 16 px a tick. The y range
+    // is that of the identified values ±2σ (an online estimate far off is drawn at the edge).
+    const std::size_t P = r.result.parameters.size();
+    const int width = std::max<int>(1000, static_cast<int>(16 * P) + 160);
+    gp += '\n';
+    if (std::string(ext) == "png") {
+      gp +=
+          fmt::format("set terminal pngcairo size {},520 enhanced font 'DejaVu Sans,11'\n", width);
+    } else {
+      gp += fmt::format("set terminal svg size {},520 enhanced dynamic font 'DejaVu Sans,11'\n",
+                        width);
+    }
     gp += fmt::format(
-        "\nset output 'estimates.{}'\nset title 'Identified values ±2σ (1 = the estimate) and "
-        "the online estimates of the log'\nset xlabel ''\nset ylabel 'value / |estimate|'\n"
-        "set xtics rotate by -45 noenhanced\nset xrange [0.5:{}.5]\n"
-        "plot '../estimates.csv' using 'index':'ratio':'two_sigma':xtic(2) with yerrorbars "
-        "pt 7 lc rgb '#1f77b4' title 'identified ±2σ', '' using 'index':'online' with points "
-        "pt 5 ps 1.2 lc rgb '#d62728' title 'online (last row of the log)'\nset xrange [*:*]\n",
-        ext, r.result.parameters.size());
+        "set output 'estimates.{}'\nset title 'Identified values ±2σ (1 = the estimate) and "
+        "the online estimates of the log, k1… as in estimates.csv' noenhanced\nset xlabel ''\n"
+        "set ylabel 'value / |estimate|'\nset xtics rotate by 90 right noenhanced font ',9'\n"
+        "set xrange [0.5:{}.5]\nset yrange [-3:3]\nset key below horizontal\n"
+        "plot '../estimates.csv' using 'index':'ratio':'two_sigma':xtic(stringcolumn('label')) "
+        "with yerrorbars pt 7 lc rgb '#1f77b4' title 'identified ±2σ', '' using "
+        "'index':(column('online') > 3 ? 3 : column('online') < -3 ? -3 : column('online')) with "
+        "points pt 5 ps 1.2 lc rgb '#d62728' title 'online (last row of the log; at the edge: "
+        "beyond ±3)'\nset xrange [*:*]\nset yrange [*:*]\nset xtics norotate font ',11'\nset key "
+        "default\nset key top right box opaque\n",
+        ext, P);
   }
   return gp;
 }

@@ -98,6 +98,11 @@ const char* const kReportScript = R"JS(
   }
   // The visible series of a chart as dygraphs rows on the union of their time stamps: a value a
   // series does not have at a time is null (connected over), a NaN of its own is a gap.
+  // Text for dygraphs' axis labels, which it writes as HTML.
+  function esc(s) {
+    return String(s).replace(/&/g, '&amp;').replace(/</g, '&lt;').replace(/>/g, '&gt;')
+        .replace(/"/g, '&quot;');
+  }
   function table(chart) {
     var shown = [];
     chart.series.forEach(function (s, k) { if (visible(s)) shown.push([s, k]); });
@@ -168,8 +173,8 @@ const char* const kReportScript = R"JS(
     if (!t.count) return;
     var linked = entry.chart.linked;
     var options = {
-      labels: t.labels, series: t.series, colors: t.colors, ylabel: entry.chart.ylabel,
-      xlabel: entry.chart.xlabel, labelsDiv: entry.legend, legend: 'always',
+      labels: t.labels, series: t.series, colors: t.colors, ylabel: esc(entry.chart.ylabel),
+      xlabel: esc(entry.chart.xlabel), labelsDiv: entry.legend, legend: 'always',
       labelsSeparateLines: false, connectSeparatedPoints: true, logscale: entry.chart.logy,
       animatedZooms: false, axisLabelFontSize: 11, xLabelHeight: 14, yLabelWidth: 14,
       digitsAfterDecimal: 4,

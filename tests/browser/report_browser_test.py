@@ -16,6 +16,7 @@ import sys
 
 CHROMIUM_FLAGS = [
     "--headless=new", "--no-sandbox",  # root (CI) needs --no-sandbox
+    "--disable-dev-shm-usage",  # a container's 64 MB /dev/shm crashes or blanks the renderer
     "--use-angle=swiftshader", "--enable-unsafe-swiftshader",  # WebGL without a GPU
     "--no-first-run", "--disable-extensions", "--disable-background-networking",
     "--disable-component-update", "--disable-sync", "--hide-scrollbars",
@@ -77,10 +78,14 @@ def main():
         page = out(name + "/report.html")
         shot = out("screenshots/" + name + ".png")
         profile = out("profile-" + name)
-        proc = subprocess.run(
-            [browser] + CHROMIUM_FLAGS + ["--user-data-dir=" + profile, "--screenshot=" + shot,
-                                          "--dump-dom", "file://" + page],
-            capture_output=True, text=True, timeout=240)
+        try:
+            proc = subprocess.run(
+                [browser] + CHROMIUM_FLAGS + ["--user-data-dir=" + profile, "--screenshot=" + shot,
+                                              "--dump-dom", "file://" + page],
+                capture_output=True, text=True, timeout=240)
+        except subprocess.TimeoutExpired:
+            failures.append("%s: chromium did not finish within 240 s" % name)
+            continue
         dom = proc.stdout
         m = re.search(r'<pre id="cadapt-status"[^>]*>([^<]*)</pre>', dom)
         problems = []

@@ -271,5 +271,31 @@ TEST_F(IdentifyCli, ExciteOnThePandaWritesATrajectoryItsRunAccepts) {
   EXPECT_EQ(s.status, 0) << s.err;
 }
 
+// On a URDF arm the terminal table names the base parameters k1…kr (their expressions, up to
+// ~200 characters, are in estimates.csv and report.md), and the poorly excited unknowns are one
+// warning after the table, not one line each before it.
+TEST_F(IdentifyCli, AUrdfArmsTableUsesShortLabelsAndSummarisesTheWarnings) {
+  const std::string panda = std::string(CADAPT_SOURCE_DIR) + "/configs/panda.yaml";
+  ASSERT_EQ(run({"simulate", panda, "--out", "run", "--no-plots", "--quiet", "--set",
+                 "simulation.duration=3"})
+                .status,
+            0);
+  const auto r = run({"identify", "run/log.csv", panda, "--out", "id", "--no-plots"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("\n  k1 "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("k1…k48: the base parameters"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("panda_link2.Izz - "), std::string::npos) << r.out;
+  EXPECT_EQ(r.err.find("warning: poorly excited: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(" of 62 unknowns poorly excited by this log"), std::string::npos) << r.err;
+  // estimates.csv keeps the expressions and gains the labels.
+  std::ifstream csv(dir_ / "id" / "estimates.csv");
+  std::string header, first;
+  std::getline(csv, header);
+  std::getline(csv, first);
+  EXPECT_EQ(header, "index,name,ratio,two_sigma,online,label");
+  EXPECT_EQ(first.rfind("1,panda_link1.Izz", 0), 0u) << first;
+  EXPECT_TRUE(first.ends_with(",k1")) << first;
+}
+
 }  // namespace
 }  // namespace cadapt

@@ -138,6 +138,15 @@ TEST_F(LogDataTest, RefusesADuplicateStampAndARowOutOfOrder) {
   EXPECT_TRUE(has(e, "data row 6 (line 7)") && has(e, "a row out of order")) << e;
 }
 
+// A log whose rows all repeat the first (an arm at rest with constant readings, or a hostile
+// file) has no time base to find: an error saying so, not a NaN sample time.
+TEST_F(LogDataTest, ALogOfOneRepeatedRowIsRefused) {
+  std::string t = "t,q1,q2,dq1,dq2,tau1,tau2,theta1,theta2,theta3,theta4,fc1,fc2,fv1,fv2,V\n";
+  for (int k = 0; k < 50; ++k) t += fmt::format("{},0.1,0.2,0,0,1,2,1,2,3,4,5,6,7,8,0\n", 1e-3 * k);
+  const std::string e = error_of(t);
+  EXPECT_TRUE(has(e, "49 of 50 rows repeat the previous row") && has(e, "at least 3")) << e;
+}
+
 // A logger's record of a 1 kHz arm: the stamps jitter by up to ±0.3 ms, single samples and runs
 // of up to 3 are missed, one gap of 8 samples, re-read (stale) rows and one stale group each of
 // q, dq and tau. The grid must give back every sample where it was (Δq / q̇ places the rows,

@@ -56,7 +56,14 @@ std::string identification_yaml(const IdentificationReport& r);
 /// residual and validation RMS.
 std::string identification_markdown(const IdentificationReport& r);
 
-/// The table of estimates for a terminal (name, value, std, relative std, online estimate).
+/// The short label of unknown j for tables and figures: "k<j+1>" for a base parameter when any
+/// base parameter's name is longer than 12 characters (a URDF arm's names are expressions of up
+/// to ~200 characters: "panda_link2.Izz - panda_link2.Ixx + …"), else its name (the twin's
+/// theta1…theta4, the friction's fc1, fv2, …). estimates.csv, report.md and report.html give the
+/// expression beside the label.
+std::string parameter_label(const IdentificationResult& x, std::size_t j);
+
+/// The table of estimates for a terminal (label, value, std, relative std, online estimate).
 std::string estimates_table(const IdentificationReport& r);
 
 /// Writes identified.json, identified.yaml, report.md, fit.csv (t, y_i, ŷ_i; at most
