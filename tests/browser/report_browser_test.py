@@ -11,6 +11,7 @@ import json
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 
@@ -23,6 +24,24 @@ CHROMIUM_FLAGS = [
     "--enable-logging=stderr", "--v=0", "--window-size=1280,2600",
     "--virtual-time-budget=4000",
 ]
+
+
+def run_chromium(cmd, timeout):
+    """The finished process (returncode, stdout, stderr), or None if it did not finish within
+    `timeout` seconds: then its process group (the browser and its renderer, GPU and utility
+    children) is killed, so that nothing is left running."""
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         start_new_session=True)
+    try:
+        out, err = p.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        try:
+            os.killpg(p.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+        p.communicate()
+        return None
+    return subprocess.CompletedProcess(cmd, p.returncode, out, err)
 
 
 def run(cmd, **kw):
@@ -78,13 +97,21 @@ def main():
         page = out(name + "/report.html")
         shot = out("screenshots/" + name + ".png")
         profile = out("profile-" + name)
-        try:
-            proc = subprocess.run(
-                [browser] + CHROMIUM_FLAGS + ["--user-data-dir=" + profile, "--screenshot=" + shot,
-                                              "--dump-dom", "file://" + page],
-                capture_output=True, text=True, timeout=240)
-        except subprocess.TimeoutExpired:
-            failures.append("%s: chromium did not finish within 240 s" % name)
+        # A headless Chromium may never exit on a saturated machine (seen once here, on the
+        # identify page, with two busy loops beside `ctest -j2`): its whole process group is
+        # killed after 240 s and the page opened once more with a fresh profile; a second
+        # timeout fails the test.
+        proc = None
+        for attempt in (1, 2):
+            proc = run_chromium([browser] + CHROMIUM_FLAGS + [
+                "--user-data-dir=%s-%d" % (profile, attempt), "--screenshot=" + shot,
+                "--dump-dom", "file://" + page], 240)
+            if proc is not None:
+                break
+            print("%s: chromium did not finish within 240 s (attempt %d of 2)" % (name, attempt),
+                  flush=True)
+        if proc is None:
+            failures.append("%s: chromium did not finish within 240 s, twice" % name)
             continue
         dom = proc.stdout
         m = re.search(r'<pre id="cadapt-status"[^>]*>([^<]*)</pre>', dom)
