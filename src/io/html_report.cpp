@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "cadapt/io/checked_write.hpp"
+#include "cadapt/io/json.hpp"
 #include "io/html_report_internal.hpp"
 
 namespace fs = std::filesystem;
@@ -51,61 +52,12 @@ std::string html(const std::string& s) {
   return out;
 }
 
-// Length of the well-formed UTF-8 sequence at s[i] (1–4), or 0.
-std::size_t utf8_length(const std::string& s, std::size_t i) {
-  const auto b = [&](std::size_t k) { return static_cast<unsigned char>(s[i + k]); };
-  const unsigned char c = b(0);
-  const std::size_t len = c < 0x80           ? 1
-                          : (c >> 5) == 0x6  ? 2
-                          : (c >> 4) == 0xE  ? 3
-                          : (c >> 3) == 0x1E ? 4
-                                             : 0;
-  if (len == 0 || i + len > s.size()) return 0;
-  for (std::size_t k = 1; k < len; ++k) {
-    if ((b(k) & 0xC0) != 0x80) return 0;
-  }
-  if (len == 2 && c < 0xC2) return 0;
-  if (len == 3 && c == 0xE0 && b(1) < 0xA0) return 0;
-  if (len == 3 && c == 0xED && b(1) >= 0xA0) return 0;
-  if (len == 4 && (c > 0xF4 || (c == 0xF0 && b(1) < 0x90) || (c == 0xF4 && b(1) >= 0x90))) {
-    return 0;
-  }
-  return len;
-}
-
 }  // namespace
 
 namespace detail {
 
-// A JSON string that is safe inside a <script> element: quotes, backslashes and control
-// characters escaped, '<', '>' and '&' as \u escapes (so neither "</script>" nor "<!--" can
-// appear), U+2028/U+2029 escaped, bytes that are not UTF-8 as U+FFFD.
-std::string script_json_string(const std::string& v) {
-  std::string s = "\"";
-  for (std::size_t i = 0; i < v.size();) {
-    const auto c = static_cast<unsigned char>(v[i]);
-    const std::size_t len = utf8_length(v, i);
-    if (len == 0) {
-      s += "\\ufffd";
-      ++i;
-      continue;
-    }
-    if (c == '"' || c == '\\') {
-      s += '\\';
-      s += v[i];
-    } else if (c < 0x20 || c == 0x7f || c == '<' || c == '>' || c == '&') {
-      s += fmt::format("\\u{:04x}", c);
-    } else if (len == 3 && c == 0xE2 && static_cast<unsigned char>(v[i + 1]) == 0x80 &&
-               (static_cast<unsigned char>(v[i + 2]) == 0xA8 ||
-                static_cast<unsigned char>(v[i + 2]) == 0xA9)) {
-      s += static_cast<unsigned char>(v[i + 2]) == 0xA8 ? "\\u2028" : "\\u2029";
-    } else {
-      s.append(v, i, len);
-    }
-    i += len;
-  }
-  return s + '"';
-}
+// A JSON string that is safe inside a <script> element (cadapt/io/json.hpp).
+std::string script_json_string(const std::string& v) { return json_script_string(v); }
 
 // A library's text made safe to inline in a <script> or <style> element: "</" followed by
 // "script" or "style" (any case) becomes "<\/", "<!--" becomes "<\!--" (both mean the same in

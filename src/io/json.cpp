@@ -36,9 +36,11 @@ std::string json_number(double v) {
   if (!std::isfinite(v)) return "null";
   return fmt::format("{}", v);
 }
+namespace {
 // A JSON string: names come from URDF files, so every quote, backslash and control character is
-// escaped and any byte that is not well-formed UTF-8 becomes U+FFFD.
-std::string json_string(const std::string& v) {
+// escaped and any byte that is not well-formed UTF-8 becomes U+FFFD; for a <script> element also
+// '<', '>', '&' (so neither "</script>" nor "<!--" can appear) and U+2028/U+2029.
+std::string escaped(const std::string& v, bool script) {
   std::string s = "\"";
   for (std::size_t i = 0; i < v.size();) {
     const auto c = static_cast<unsigned char>(v[i]);
@@ -48,11 +50,17 @@ std::string json_string(const std::string& v) {
       ++i;
       continue;
     }
+    const bool separator = script && len == 3 && c == 0xE2 &&
+                           static_cast<unsigned char>(v[i + 1]) == 0x80 &&
+                           (static_cast<unsigned char>(v[i + 2]) == 0xA8 ||
+                            static_cast<unsigned char>(v[i + 2]) == 0xA9);
     if (c == '"' || c == '\\') {
       s += '\\';
       s += v[i];
-    } else if (c < 0x20 || c == 0x7f) {
+    } else if (c < 0x20 || c == 0x7f || (script && (c == '<' || c == '>' || c == '&'))) {
       s += fmt::format("\\u{:04x}", c);
+    } else if (separator) {
+      s += static_cast<unsigned char>(v[i + 2]) == 0xA8 ? "\\u2028" : "\\u2029";
     } else {
       s.append(v, i, len);
     }
@@ -60,6 +68,10 @@ std::string json_string(const std::string& v) {
   }
   return s + '"';
 }
+}  // namespace
+
+std::string json_string(const std::string& v) { return escaped(v, false); }
+std::string json_script_string(const std::string& v) { return escaped(v, true); }
 std::string json_array(const std::vector<std::string>& v) {
   std::string s = "[";
   for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + json_string(v[i]);

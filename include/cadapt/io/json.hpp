@@ -16,6 +16,9 @@ std::string json_number(double v);
 /// A quoted string: quotes, backslashes and control characters escaped, every byte that is not
 /// well-formed UTF-8 replaced by U+FFFD (names come from URDF files and configurations).
 std::string json_string(const std::string& v);
+/// json_string made safe inside an HTML <script> element (report.html): also '<', '>' and '&'
+/// as \u escapes, and U+2028/U+2029.
+std::string json_script_string(const std::string& v);
 /// A list of numbers, each as json_number.
 std::string json_array(std::span<const double> v);
 inline std::string json_array(const std::vector<double>& v) {
