@@ -71,6 +71,7 @@ int cmd_compare(CompareArgs& a) {
       bar(static_cast<double>(done) / static_cast<double>(total));
     };
   }
+  o.figures_progress = command_progress("compare: figures", a.quiet);
   const CompareResult res = compare(o);
 
   int status = compare_status(res);

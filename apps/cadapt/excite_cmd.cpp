@@ -78,7 +78,8 @@ int cmd_excite(const ExciteArgs& a) {
   OutputDir dir(a.out, "excite", a.force, print_notice);
   std::string report_notice;
   const FiguresResult f = dir.writing([&] {
-    const FiguresResult figures = write_excitation(dir.staging(), e, !a.no_plots);
+    const FiguresResult figures = write_excitation(dir.staging(), e, !a.no_plots,
+                                                   command_progress("rendering figures", a.quiet));
     report_notice = write_excitation_report(dir.staging(), e, cfg).notice;
     return figures;
   });

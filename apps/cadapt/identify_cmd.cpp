@@ -13,6 +13,7 @@
 #include "cadapt/experiment/identification.hpp"
 #include "cadapt/io/output_dir.hpp"
 #include "cli.hpp"
+#include "progress.hpp"
 #include "signals.hpp"
 
 namespace fs = std::filesystem;
@@ -200,7 +201,8 @@ int cmd_identify(const IdentifyArgs& a) {
   OutputDir dir(a.out, "identify", a.force, print_notice);
   std::string report_notice;
   const FiguresResult f = dir.writing([&] {
-    const FiguresResult figures = write_identification(dir.staging(), r, !a.no_plots);
+    const FiguresResult figures = write_identification(
+        dir.staging(), r, !a.no_plots, kFitCsvRows, command_progress("rendering figures", a.quiet));
     report_notice = write_identification_report(dir.staging(), r).notice;
     return figures;
   });

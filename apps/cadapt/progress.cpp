@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -26,41 +27,69 @@ std::string time_left(double elapsed, double fraction) {
   return buf;
 }
 
+std::string bar_text(const std::string& label, double fraction, const std::string& left) {
+  const int width = 30;
+  const int filled = static_cast<int>(std::clamp(fraction, 0.0, 1.0) * width);
+  char pct[16];
+  std::snprintf(pct, sizeof pct, "%3.0f%%", 100.0 * fraction);
+  std::string s = "\r" + label + " [" + std::string(static_cast<std::size_t>(filled), '#') +
+                  std::string(static_cast<std::size_t>(width - filled), '.') + "] " + pct + "  ";
+  s += left;
+  if (left.size() < 20) s += std::string(20 - left.size(), ' ');  // clears a longer old text
+  if (fraction >= 1.0) s += "\n";
+  return s;
+}
+
+std::string line_text(const std::string& label, double fraction, const std::string& left,
+                      double elapsed) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%3.0f%% (", 100.0 * fraction);
+  std::string s = label + ": " + buf + left + (left.empty() ? "" : ", ");
+  std::snprintf(buf, sizeof buf, "%.0f s so far)\n", elapsed);
+  return s + buf;
+}
+
 }  // namespace
 
-std::function<void(double)> command_progress(const std::string& label, bool quiet) {
-  if (quiet) return {};
+std::function<void(double)> make_progress(const std::string& label, bool terminal,
+                                          std::function<double()> now,
+                                          std::function<void(const std::string&)> write) {
   struct State {
-    std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
     double last_line = 0.0;
     bool shown = false, done = false;
   };
-  const bool terminal = ::isatty(STDERR_FILENO) != 0;
   auto st = std::make_shared<State>();
-  return [st, label, terminal](double fraction) {
+  return [st, label, terminal, now = std::move(now), write = std::move(write)](double fraction) {
     if (st->done) return;
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - st->start).count();
-    if (elapsed < kQuietStart && fraction < 1.0) return;
-    if (elapsed < kQuietStart && !st->shown) return;  // finished within the first second
+    const double elapsed = now();
+    // Nothing within the first second, not even the end of a command that finished in it.
+    if (elapsed < kQuietStart && !st->shown) return;
     const std::string left = fraction < 1.0 ? time_left(elapsed, fraction) : "done";
     if (terminal) {
-      const int width = 30;
-      const int filled = static_cast<int>(std::min(1.0, fraction) * width);
-      std::fprintf(stderr, "\r%s [%s%s] %3.0f%%  %-20s", label.c_str(),
-                   std::string(static_cast<std::size_t>(filled), '#').c_str(),
-                   std::string(static_cast<std::size_t>(width - filled), '.').c_str(),
-                   100.0 * fraction, left.c_str());
-      if (fraction >= 1.0) std::fprintf(stderr, "\n");
+      write(bar_text(label, fraction, left));
     } else if (fraction >= 1.0 || elapsed - st->last_line >= kLineEvery || !st->shown) {
-      std::fprintf(stderr, "%s: %3.0f%% (%s, %.0f s so far)\n", label.c_str(), 100.0 * fraction,
-                   left.c_str(), elapsed);
+      write(line_text(label, fraction, left, elapsed));
       st->last_line = elapsed;
+    } else {
+      return;
     }
-    std::fflush(stderr);
     st->shown = true;
     if (fraction >= 1.0) st->done = true;
   };
+}
+
+std::function<void(double)> command_progress(const std::string& label, bool quiet) {
+  if (quiet) return {};
+  const auto start = std::chrono::steady_clock::now();
+  return make_progress(
+      label, ::isatty(STDERR_FILENO) != 0,
+      [start] {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      },
+      [](const std::string& text) {
+        std::fputs(text.c_str(), stderr);
+        std::fflush(stderr);
+      });
 }
 
 }  // namespace cadapt::app

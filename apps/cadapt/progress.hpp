@@ -11,4 +11,10 @@ namespace cadapt::app {
 /// A function to tell the fraction done (0 … 1); empty when `quiet`. `label` starts each line.
 std::function<void(double fraction)> command_progress(const std::string& label, bool quiet);
 
+/// What command_progress does, on any clock and output (the tests' fakes): `now` gives the seconds
+/// since some start, `write` takes each piece of text, `terminal` chooses the bar over lines.
+std::function<void(double fraction)> make_progress(const std::string& label, bool terminal,
+                                                   std::function<double()> now,
+                                                   std::function<void(const std::string&)> write);
+
 }  // namespace cadapt::app

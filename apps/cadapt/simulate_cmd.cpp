@@ -2,11 +2,8 @@
 // summary on the terminal.
 
 #include <fmt/format.h>
-#include <unistd.h>
 
-#include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <memory>
 
 #include "cadapt/config/config.hpp"
@@ -14,6 +11,7 @@
 #include "cadapt/experiment/run_folder.hpp"
 #include "cadapt/io/run_report.hpp"
 #include "cli.hpp"
+#include "progress.hpp"
 #include "signals.hpp"
 
 namespace cadapt::app {
@@ -43,24 +41,6 @@ std::string tail_window(const Metrics& m) {
     return fmt::format("t >= {:.4g} s: none, the run stopped before it", m.tail_start);
   }
   return fmt::format("{:.4g} s <= t <= {:.4g} s, up to the stop", m.tail_start, m.stop_time);
-}
-
-// Progress on a terminal for runs longer than a second.
-ProgressFn terminal_progress(const std::string& label) {
-  if (!::isatty(STDERR_FILENO)) return {};
-  const auto start = std::chrono::steady_clock::now();
-  return [start, label, shown = false](double fraction) mutable {
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (elapsed < 1.0 && !shown) return;
-    shown = true;
-    const int width = 30;
-    const int filled = static_cast<int>(fraction * width);
-    std::fprintf(stderr, "\r%s [%s%s] %3.0f%%", label.c_str(), std::string(filled, '#').c_str(),
-                 std::string(width - filled, '.').c_str(), 100.0 * fraction);
-    if (fraction >= 1.0) std::fprintf(stderr, "\n");
-    std::fflush(stderr);
-  };
 }
 
 void print_results_line(const RunResult& run, bool no_plots) {
@@ -131,7 +111,8 @@ int cmd_simulate(const SimulateArgs& a) {
   o.out = a.out;
   o.force = a.force;
   o.figures = !a.no_plots;
-  if (!a.quiet) o.progress = terminal_progress("simulating");
+  o.progress = command_progress("simulating", a.quiet);
+  o.figures_progress = command_progress("rendering figures", a.quiet);
   o.stop_request = StopOnSignals::flag();
   o.notice = print_notice;
   const RunResult run = run_to_folder(cfg, o);

@@ -155,8 +155,8 @@ CompareResult compare(const CompareOptions& opt) {
       }
     }
     if (opt.figures) {
-      const FiguresResult f =
-          render_overlay_figures(stage, res.runs, res.frictions, joints, layout, stop);
+      const FiguresResult f = render_overlay_figures(stage, res.runs, res.frictions, joints, layout,
+                                                     stop, opt.figures_progress);
       res.figures_ok = f.ok;
       res.figures_message = f.message;
     }

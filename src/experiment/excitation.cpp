@@ -92,7 +92,8 @@ std::string motion_csv(const Excitation& e, double dt) {
 // (with the nominal model) torque, the configured motion in grey, the optimized one in blue, each
 // limit the excitation kept as a red dashed line — the motion and its margins, before it runs.
 FiguresResult motion_figures(const fs::path& dir, const Excitation& e,
-                             const std::atomic<bool>* stop_request) {
+                             const std::atomic<bool>* stop_request,
+                             const std::function<void(double)>& progress) {
   const fs::path fig = dir / "figures";
   create_folder(fig);
   const ExcitationLimits& l = e.limits;
@@ -158,7 +159,7 @@ FiguresResult motion_figures(const fs::path& dir, const Excitation& e,
     }
   }
   write_text_file(fig / "figures.gp", gp);
-  return run_gnuplot(fig, "figures.gp", stop_request);
+  return run_gnuplot(fig, "figures.gp", stop_request, progress);
 }
 
 // The samples the condition number stacks must see the motion it scores: at least 4 per period
@@ -391,12 +392,14 @@ std::string excitation_json(const Excitation& x) {
                  json_array(m.saturation_time), json_array(m.max_abs_tau), to_json(m));
 }
 
-FiguresResult write_excitation(const fs::path& dir, const Excitation& e, bool figures) {
+FiguresResult write_excitation(const fs::path& dir, const Excitation& e, bool figures,
+                               const std::function<void(double)>& figures_progress) {
   write_text_file(dir / "excitation.yaml", excitation_yaml(e.result));
   write_text_file(dir / "excitation.json", excitation_json(e));
   write_text_file(dir / "report.md", excitation_markdown(e));
   write_text_file(dir / "motion.csv", motion_csv(e, 0.02));
-  return figures ? motion_figures(dir, e, e.options.stop_request) : FiguresResult{};
+  return figures ? motion_figures(dir, e, e.options.stop_request, figures_progress)
+                 : FiguresResult{};
 }
 
 }  // namespace cadapt

@@ -40,14 +40,15 @@ class TeeLog final : public LogSink {
 }  // namespace
 
 RunResult run_into(const Config& config, const std::filesystem::path& dir, bool figures,
-                   const ProgressFn& progress, const std::atomic<bool>* stop_request) {
+                   const ProgressFn& progress, const std::atomic<bool>* stop_request,
+                   const ProgressFn& figures_progress) {
   Scenario sc = build_scenario(config);
-  return run_into(config, sc, dir, figures, nullptr, progress, stop_request);
+  return run_into(config, sc, dir, figures, nullptr, progress, stop_request, figures_progress);
 }
 
 RunResult run_into(const Config& config, Scenario& scenario, const std::filesystem::path& dir,
                    bool figures, LogSink* also_log, const ProgressFn& progress,
-                   const std::atomic<bool>* stop_request) {
+                   const std::atomic<bool>* stop_request, const ProgressFn& figures_progress) {
   write_text_file(dir / "config.yaml", to_yaml(config));
   RunResult r;
   r.folder = dir;
@@ -75,7 +76,7 @@ RunResult run_into(const Config& config, Scenario& scenario, const std::filesyst
   if (figures) {
     const FiguresResult f = render_run_figures(
         dir, r.metrics, uses_paper_layout(config) ? FigureLayout::kPaper : FigureLayout::kJoints,
-        stop_request);
+        stop_request, figures_progress);
     r.figures_ok = f.ok;
     r.figures_message = f.message;
   }
@@ -93,7 +94,8 @@ RunResult run_into(const Config& config, Scenario& scenario, const std::filesyst
 RunResult run_to_folder(const Config& config, const RunOptions& options) {
   OutputDir dir(options.out, config.scenario.name, options.force, options.notice);
   RunResult r = dir.writing([&] {
-    return run_into(config, dir.staging(), options.figures, options.progress, options.stop_request);
+    return run_into(config, dir.staging(), options.figures, options.progress, options.stop_request,
+                    options.figures_progress);
   });
   dir.commit();
   r.folder = dir.final_path();

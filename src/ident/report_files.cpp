@@ -127,7 +127,8 @@ std::string figure_script(const IdentificationReport& r) {
 }  // namespace
 
 FiguresResult write_identification(const fs::path& dir, const IdentificationReport& r, bool figures,
-                                   long max_rows) {
+                                   long max_rows,
+                                   const std::function<void(double)>& figures_progress) {
   write_text_file(dir / "identified.json", identification_json(r));
   write_text_file(dir / "identified.yaml", identification_yaml(r));
   write_text_file(dir / "report.md", identification_markdown(r));
@@ -139,7 +140,7 @@ FiguresResult write_identification(const fs::path& dir, const IdentificationRepo
   const fs::path fig_dir = dir / "figures";
   create_folder(fig_dir);
   write_text_file(fig_dir / "figures.gp", figure_script(r));
-  FiguresResult f = run_gnuplot(fig_dir, "figures.gp", r.options.stop_request);
+  FiguresResult f = run_gnuplot(fig_dir, "figures.gp", r.options.stop_request, figures_progress);
   if (f.ok) {
     std::error_code ec;
     fs::remove(fig_dir / "gnuplot.log", ec);

@@ -160,7 +160,8 @@ std::string name_list(const std::vector<std::string>& names) {
 }  // namespace
 
 FiguresResult run_gnuplot(const fs::path& fig_dir, const std::string& script,
-                          const std::atomic<bool>* stop_request) {
+                          const std::atomic<bool>* stop_request,
+                          const std::function<void(double)>& progress) {
   const std::string redo = "cd figures && gnuplot " + script + " in the results folder";
   if (find_program("gnuplot").empty()) {
     return {false,
@@ -168,9 +169,23 @@ FiguresResult run_gnuplot(const fs::path& fig_dir, const std::string& script,
             "then " +
                 redo + ")"};
   }
-  const ProgramResult r = run_program({"gnuplot", script}, fig_dir, stop_request);
+  const std::vector<std::string> requested = requested_figures(fig_dir, script);
+  std::function<void()> tick;
+  if (progress && !requested.empty()) {
+    // gnuplot opens a figure's file when it starts on it: the figures begun, less the one it
+    // is on, are done (the folder is new or emptied, so no file is left from before).
+    tick = [&] {
+      std::size_t begun = 0;
+      std::error_code ec;
+      for (const auto& f : requested) begun += fs::exists(fig_dir / f, ec) ? 1 : 0;
+      progress(static_cast<double>(begun > 0 ? begun - 1 : 0) /
+               static_cast<double>(requested.size()));
+    };
+  }
+  const ProgramResult r = run_program({"gnuplot", script}, fig_dir, stop_request, tick);
+  if (progress && r.ok()) progress(1.0);
   std::vector<std::string> incomplete;
-  for (const auto& f : requested_figures(fig_dir, script)) {
+  for (const auto& f : requested) {
     if (!figure_complete(fig_dir / f)) incomplete.push_back(f);
   }
   if (r.ok() && incomplete.empty()) return {};
@@ -214,12 +229,13 @@ std::string joint_layout_script(const fs::path& dir, const fs::path& fig_dir, co
 }  // namespace
 
 FiguresResult render_run_figures(const fs::path& dir, const Metrics& metrics, FigureLayout layout,
-                                 const std::atomic<bool>* stop_request) {
+                                 const std::atomic<bool>* stop_request,
+                                 const std::function<void(double)>& progress) {
   const fs::path fig_dir = dir / "figures";
   create_folder(fig_dir);
   if (layout == FigureLayout::kJoints) {
     write_text_file(fig_dir / "figures.gp", joint_layout_script(dir, fig_dir, metrics));
-    FiguresResult r = run_gnuplot(fig_dir, "figures.gp", stop_request);
+    FiguresResult r = run_gnuplot(fig_dir, "figures.gp", stop_request, progress);
     if (!r.ok) return r;
     std::error_code ec;
     fs::remove(fig_dir / "gnuplot.log", ec);
@@ -276,7 +292,7 @@ FiguresResult render_run_figures(const fs::path& dir, const Metrics& metrics, Fi
   }
   gp += "set output\n";
   write_text_file(fig_dir / "figures.gp", gp);
-  FiguresResult r = run_gnuplot(fig_dir, "figures.gp", stop_request);
+  FiguresResult r = run_gnuplot(fig_dir, "figures.gp", stop_request, progress);
   if (!r.ok) return r;
   std::error_code ec;
   fs::remove(fig_dir / "gnuplot.log", ec);

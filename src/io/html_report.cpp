@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <sstream>
 
@@ -118,6 +119,16 @@ std::string strings(const std::vector<std::string>& v) {
   return s + ']';
 }
 
+// Significant digits of a series' times: 7 up to 1000 s, one more per decade beyond, so that
+// every time keeps four decimals (samples a millisecond apart stay apart in long runs).
+int time_digits(const std::vector<double>& t) {
+  double top = 0.0;
+  for (const double x : t) {
+    if (std::isfinite(x)) top = std::max(top, std::abs(x));
+  }
+  return top < 1000.0 ? 7 : std::min(17, 4 + 1 + static_cast<int>(std::floor(std::log10(top))));
+}
+
 std::string chart_json(const ReportChart& c) {
   std::string s = fmt::format(
       "{{\"title\":{},\"ylabel\":{},\"xlabel\":{},\"logy\":{},\"linked\":{},\"points\":{},"
@@ -130,7 +141,7 @@ std::string chart_json(const ReportChart& c) {
         "{}{{\"name\":{},\"joint\":{},\"parameter\":{},\"run\":{},\"dashed\":{},\"t\":{},"
         "\"y\":{}}}",
         k ? "," : "", script_json_string(r.name), r.joint, r.parameter, script_json_string(r.run),
-        r.dashed ? "true" : "false", numbers(r.t, 7), numbers(r.y, 5));
+        r.dashed ? "true" : "false", numbers(r.t, time_digits(r.t)), numbers(r.y, 5));
   }
   return s + "]}";
 }
@@ -140,8 +151,8 @@ std::string scene_json(const ReportScene& sc) {
       "{{\"joints\":{},\"joint_names\":{},\"lower\":{},\"upper\":{},\"t\":{},\"actual\":{},"
       "\"desired\":{},\"q\":{},\"qd\":{}}}",
       sc.joints, strings(sc.joint_names), numbers(sc.lower, 7), numbers(sc.upper, 7),
-      numbers(sc.t, 6), numbers(sc.actual, 4), numbers(sc.desired, 4), numbers(sc.q, 4),
-      numbers(sc.qd, 4));
+      numbers(sc.t, time_digits(sc.t) - 1), numbers(sc.actual, 4), numbers(sc.desired, 4),
+      numbers(sc.q, 4), numbers(sc.qd, 4));
 }
 
 std::string data_json(const HtmlReport& r, bool with_scene) {
@@ -248,31 +259,44 @@ ReportSeries thinned_series(std::string name, const std::vector<double>& t,
   return s;
 }
 
-const ReportLibraries& report_libraries() {
-  static const ReportLibraries libs = [] {
-    ReportLibraries l;
-    std::vector<fs::path> dirs;
-    if (const char* env = std::getenv("CADAPT_JAVASCRIPT_DIR"); env && *env) {
-      dirs.emplace_back(env);  // set: only there
-    } else {
-      dirs.emplace_back("/usr/share/javascript");
-      dirs.emplace_back("/usr/local/share/javascript");
-    }
-    l.searched = dirs;
-    for (const fs::path& d : dirs) {
-      if (l.dygraphs_js.empty()) {
-        std::string js = read_file(d / "dygraphs" / "dygraph.min.js");
-        if (!js.empty()) {
-          l.dygraphs_js = detail::inline_safe(js);
-          l.dygraphs_css = detail::inline_safe(read_file(d / "dygraphs" / "dygraph.min.css"));
-        }
+namespace {
+ReportLibraries load_libraries(const std::string& env_dir) {
+  ReportLibraries l;
+  std::vector<fs::path> dirs;
+  if (!env_dir.empty()) {
+    dirs.emplace_back(env_dir);  // set: only there
+  } else {
+    dirs.emplace_back("/usr/share/javascript");
+    dirs.emplace_back("/usr/local/share/javascript");
+  }
+  l.searched = dirs;
+  for (const fs::path& d : dirs) {
+    if (l.dygraphs_js.empty()) {
+      std::string js = read_file(d / "dygraphs" / "dygraph.min.js");
+      if (!js.empty()) {
+        l.dygraphs_js = detail::inline_safe(js);
+        l.dygraphs_css = detail::inline_safe(read_file(d / "dygraphs" / "dygraph.min.css"));
       }
-      if (l.three_js.empty())
-        l.three_js = detail::inline_safe(read_file(d / "three" / "three.min.js"));
     }
-    return l;
-  }();
-  return libs;
+    if (l.three_js.empty())
+      l.three_js = detail::inline_safe(read_file(d / "three" / "three.min.js"));
+  }
+  return l;
+}
+}  // namespace
+
+const ReportLibraries& report_libraries() {
+  // Read once per value of $CADAPT_JAVASCRIPT_DIR (a process may change it, as Python's tests
+  // do), kept for the process: the references handed out stay valid. Reports are written from
+  // several threads at once (compare), hence the lock; this is not real-time code.
+  static std::mutex lock;
+  static std::map<std::string, ReportLibraries> loaded;
+  const char* env = std::getenv("CADAPT_JAVASCRIPT_DIR");
+  const std::string key = env ? env : "";
+  const std::lock_guard<std::mutex> hold(lock);
+  auto it = loaded.find(key);
+  if (it == loaded.end()) it = loaded.emplace(key, load_libraries(key)).first;
+  return it->second;
 }
 
 std::string render_html_report(const HtmlReport& r, const ReportLibraries& libs) {
@@ -313,7 +337,11 @@ std::string render_html_report(const HtmlReport& r, const ReportLibraries& libs)
     s += "<ul class=\"links\">\n";
     for (const auto& [text, href] : r.links) {
       // Relative paths only: anything with a scheme (javascript:, http:) is shown as text.
-      const bool relative = href.find(':') == std::string::npos;
+      // A leading "//" (or a backslash, which browsers read as a slash) names another host.
+      const auto slash = [&](std::size_t i) {
+        return href.size() > i && (href[i] == '/' || href[i] == '\\');
+      };
+      const bool relative = href.find(':') == std::string::npos && !(slash(0) && slash(1));
       s += relative ? "<li><a href=\"" + html(href) + "\">" + html(text) + "</a></li>\n"
                     : "<li>" + html(text) + "</li>\n";
     }

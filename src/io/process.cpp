@@ -85,9 +85,11 @@ std::string find_program(const std::string& name) {
 }
 
 ProgramResult run_program(const std::vector<std::string>& argv, const std::filesystem::path& cwd,
-                          const std::atomic<bool>* stop_request) {
+                          const std::atomic<bool>* stop_request,
+                          const std::function<void()>& tick) {
   // Only a stop asked for while the program runs ends it (false: none to watch).
-  const bool watch = stop_request != nullptr && !stop_request->load();
+  const bool stoppable = stop_request != nullptr && !stop_request->load();
+  const bool watch = stoppable || static_cast<bool>(tick);
   ProgramResult r;
   if (argv.empty()) {
     r.error = "no program given";
@@ -128,7 +130,8 @@ ProgramResult run_program(const std::vector<std::string>& argv, const std::files
       pollfd p{out[0], POLLIN, 0};
       const int ready = ::poll(&p, 1, 50);
       if (ready < 0 && errno != EINTR) break;
-      if (!terminated && stop_request->load()) {
+      if (tick) tick();
+      if (stoppable && !terminated && stop_request->load()) {
         ::kill(pid, SIGTERM);
         terminated = true;
       }

@@ -363,7 +363,8 @@ SummaryTables summary_tables(const std::vector<ComparedRun>& runs,
 
 FiguresResult render_overlay_figures(const fs::path& root, const std::vector<ComparedRun>& runs,
                                      const std::vector<std::string>& frictions, int joints,
-                                     FigureLayout layout, const std::atomic<bool>* stop_request) {
+                                     FigureLayout layout, const std::atomic<bool>* stop_request,
+                                     const std::function<void(double)>& progress) {
   const fs::path fig = root / "figures";
   create_folder(fig);
   std::string gp =
@@ -385,7 +386,7 @@ FiguresResult render_overlay_figures(const fs::path& root, const std::vector<Com
   for (const auto& f : frictions) gp += tail_rms_bars(fig, runs, f, joints);
   gp += "set output\n";
   write_text_file(fig / "compare.gp", gp);
-  FiguresResult r = run_gnuplot(fig, "compare.gp", stop_request);
+  FiguresResult r = run_gnuplot(fig, "compare.gp", stop_request, progress);
   if (!r.ok) return r;
   std::error_code ec;
   fs::remove(fig / "gnuplot.log", ec);

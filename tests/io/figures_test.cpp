@@ -8,6 +8,8 @@
 #include <sys/stat.h>
 
 #include <cmath>
+#include <fstream>
+#include <vector>
 
 #include "cadapt/io/checked_write.hpp"
 #include "io_support.hpp"
@@ -159,6 +161,33 @@ TEST_F(Figures, AnInterruptedGnuplotNamesTheFiguresItDidNotMake) {
 TEST_F(Figures, AScriptThatCannotBeWrittenIsAnOutputError) {
   test::write_text(dir_ / "figures", "a file where the folder goes");
   EXPECT_THROW(render_run_figures(dir_, Metrics{}), OutputError);
+}
+
+// The progress of the figures: gnuplot (the stand-in) draws a figure and waits until the test's
+// progress callback has seen it, so every step is told, in order, and the end once, as 1.
+TEST_F(Figures, ProgressTellsTheFiguresDoneInOrderAndTheEnd) {
+  const std::string wait_for_ack =
+      R"(i=0; while [ ! -e "ack.$f" ] && [ $i -lt 3000000 ]; do i=$((i+1)); done)";
+  const fs::path bin = fake_gnuplot(test::for_each_figure(test::kDrawFigure + "; " + wait_for_ack));
+  const test::ScopedPath path(bin.string());
+  const fs::path fig = dir_ / "figures";
+  std::vector<double> told;
+  const auto progress = [&](double fraction) {
+    if (told.empty() || told.back() != fraction) told.push_back(fraction);
+    for (const auto& e : fs::directory_iterator(fig)) {
+      const std::string name = e.path().filename().string();
+      if (!name.starts_with("ack.") && (name.ends_with(".png") || name.ends_with(".svg"))) {
+        std::ofstream(fig / ("ack." + name)) << "";
+      }
+    }
+  };
+  Metrics m;
+  m.theta_true = {0.85, 0.18, 0.0358, 2.379};
+  const FiguresResult r = render_run_figures(dir_, m, FigureLayout::kPaper, nullptr, progress);
+  EXPECT_TRUE(r.ok) << r.message;
+  ASSERT_EQ(told.size(), 25u);  // 0/24 … 23/24 while it draws, then 1
+  for (std::size_t k = 0; k < 24; ++k) EXPECT_DOUBLE_EQ(told[k], static_cast<double>(k) / 24.0);
+  EXPECT_EQ(told.back(), 1.0);
 }
 
 }  // namespace

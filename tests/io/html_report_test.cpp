@@ -102,7 +102,11 @@ HtmlReport hostile_report() {
   r.charts.push_back(c);
   r.joint_names = {"</script>"};
   r.configuration = "name: </pre></script><script>alert(1)</script>";
-  r.links = {{"run </a>", "runs/a/report.html"}, {"bad", "javascript:alert(1)"}};
+  r.links = {{"run </a>", "runs/a/report.html"},
+             {"bad", "javascript:alert(1)"},
+             {"network", "//evil.example/x"},
+             {"backslashes", "\\\\evil.example\\x"},
+             {"mixed", "/\\evil.example/x"}};
   return r;
 }
 
@@ -116,9 +120,25 @@ TEST(HtmlReport, HostileNamesStayText) {
   EXPECT_EQ(page.find("<img src=x"), std::string::npos);
   EXPECT_EQ(page.find("<b>"), std::string::npos);
   EXPECT_EQ(page.find("javascript:alert"), std::string::npos);
+  EXPECT_EQ(page.find("evil.example"), std::string::npos);  // another host: text, no link
+  EXPECT_NE(page.find(">network<"), std::string::npos);
   EXPECT_NE(page.find("href=\"runs/a/report.html\""), std::string::npos);
   EXPECT_NE(page.find("&lt;/pre&gt;&lt;/script&gt;"), std::string::npos);
   EXPECT_NE(page.find("/*dygraphs*/"), std::string::npos);
+}
+
+TEST(HtmlReport, TimesKeepFourDecimalsInLongRuns) {
+  HtmlReport r;
+  r.title = "long";
+  ReportChart c{"c", "y", {}, false};
+  c.series.push_back(thinned_series("a", {12345.001, 12345.002, 12345.004}, {1, 2, 3}));
+  c.series.push_back(thinned_series("b", {0.5, 1.25}, {1, 2}));
+  r.charts.push_back(c);
+  ReportLibraries libs;
+  libs.dygraphs_js = "/*dygraphs*/";
+  const std::string page = render_html_report(r, libs);
+  EXPECT_NE(page.find("[12345.001,12345.002,12345.004]"), std::string::npos);
+  EXPECT_NE(page.find("[0.5,1.25]"), std::string::npos);
 }
 
 TEST(HtmlReport, WithoutTheLibrariesAPlainPageAndNoScripts) {

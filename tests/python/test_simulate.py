@@ -2,6 +2,7 @@
 
 import json
 import os
+import shutil
 import threading
 
 import numpy as np
@@ -236,6 +237,7 @@ def test_table_from_csv():
         cadapt.Table.from_csv("a,b\n1,2\n3\n")
 
 
+@pytest.mark.skipif(shutil.which("gnuplot") is None, reason="gnuplot not installed")
 def test_python_writes_the_folder_the_cli_writes(tmp_path):
     """One pipeline: simulate(out=..., plots=True) on a URDF arm writes the files `cadapt
     simulate` writes, figures in the layout for any arm (not the twin's Figures 4-15), and the

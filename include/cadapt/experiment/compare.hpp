@@ -37,6 +37,8 @@ struct CompareOptions {
   /// Told (runs finished, runs in all) after each run, from the worker threads one call at a
   /// time (may be empty).
   std::function<void(std::size_t done, std::size_t total)> progress;
+  /// Told the fraction of the overlay figures rendered while gnuplot runs (may be empty).
+  std::function<void(double fraction)> figures_progress;
 };
 
 /// What a comparison produced.

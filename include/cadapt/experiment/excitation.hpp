@@ -102,6 +102,8 @@ std::string excitation_json(const Excitation& e);
 /// Writes excitation.yaml, excitation.json, report.md, motion.csv (t, q, dq, ddq of both
 /// trajectories every 0.02 s) and, when `figures`, figures/ into `dir`. Throws OutputError if a
 /// file cannot be written; a missing or failing gnuplot is the FiguresResult.
-FiguresResult write_excitation(const std::filesystem::path& dir, const Excitation& e, bool figures);
+/// `figures_progress` is told the fraction of the figures rendered while gnuplot runs.
+FiguresResult write_excitation(const std::filesystem::path& dir, const Excitation& e, bool figures,
+                               const std::function<void(double)>& figures_progress = {});
 
 }  // namespace cadapt

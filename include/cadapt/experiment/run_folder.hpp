@@ -25,9 +25,10 @@ struct RunOptions {
   /// folder) with a `latest` link beside it; otherwise a missing or an empty folder, or a
   /// non-empty one with `force` (its contents are replaced).
   std::string out;
-  bool force = false;   ///< Replace the contents of a non-empty `out`.
-  bool figures = true;  ///< Render figures/ with gnuplot (the paper's Figures 4–15).
-  ProgressFn progress;  ///< Told the fraction of the run done, now and then (may be empty).
+  bool force = false;           ///< Replace the contents of a non-empty `out`.
+  bool figures = true;          ///< Render figures/ with gnuplot (the paper's Figures 4–15).
+  ProgressFn progress;          ///< Told the fraction of the run done, now and then (may be empty).
+  ProgressFn figures_progress;  ///< Told the fraction of the figures rendered (may be empty).
   /// The run stops at its next period, keeping its results (status "stopped"), once this is
   /// true (e.g. set from a signal handler); null: never.
   const std::atomic<bool>* stop_request = nullptr;
@@ -50,9 +51,10 @@ struct RunResult {
 /// ends early (results kept) when `*stop_request` becomes true. Throws ConfigError /
 /// std::invalid_argument on bad settings, and OutputError if a file could not be written (after
 /// writing what it could: metrics.json even when log.csv failed).
+/// `figures_progress` is told the fraction of the figures rendered while gnuplot runs.
 RunResult run_into(const Config& config, const std::filesystem::path& dir, bool figures,
-                   const ProgressFn& progress = {},
-                   const std::atomic<bool>* stop_request = nullptr);
+                   const ProgressFn& progress = {}, const std::atomic<bool>* stop_request = nullptr,
+                   const ProgressFn& figures_progress = {});
 
 /// The same on a scenario already built from `config` (build_scenario; a front end may have
 /// replaced its trajectory, as Python's simulate(trajectory=...) does), the log also going to
@@ -60,7 +62,8 @@ RunResult run_into(const Config& config, const std::filesystem::path& dir, bool 
 /// folder through this one function, figures in the layout the robot calls for included.
 RunResult run_into(const Config& config, Scenario& scenario, const std::filesystem::path& dir,
                    bool figures, LogSink* also_log, const ProgressFn& progress = {},
-                   const std::atomic<bool>* stop_request = nullptr);
+                   const std::atomic<bool>* stop_request = nullptr,
+                   const ProgressFn& figures_progress = {});
 
 /// `cadapt simulate`: runs `config` into the results folder `options.out` (OutputDir: written
 /// under a hidden name, moved into place at the end, never overwriting results but with

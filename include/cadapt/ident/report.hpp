@@ -5,6 +5,7 @@
 /// as CSV, and figures rendered by gnuplot.
 
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -71,7 +72,10 @@ std::string estimates_table(const IdentificationReport& r);
 /// figures/ (gnuplot script and its PNG and SVG: torque per joint, residuals, the estimates
 /// with ±2σ next to the online ones, the validation torque) into `dir`. Throws OutputError if a
 /// file cannot be written; a missing or failing gnuplot is the FiguresResult.
+/// `figures_progress` is told the fraction of the figures rendered while gnuplot runs.
+inline constexpr long kFitCsvRows = 20000;  ///< write_identification's default `max_rows`.
 FiguresResult write_identification(const std::filesystem::path& dir, const IdentificationReport& r,
-                                   bool figures, long max_rows = 20000);
+                                   bool figures, long max_rows = kFitCsvRows,
+                                   const std::function<void(double)>& figures_progress = {});
 
 }  // namespace cadapt

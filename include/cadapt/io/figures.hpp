@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <filesystem>
+#include <functional>
 #include <string>
 
 #include "cadapt/sim/metrics.hpp"
@@ -36,7 +37,8 @@ enum class FigureLayout {
 /// A stop asked for through `stop_request` while gnuplot runs ends it (run_gnuplot).
 FiguresResult render_run_figures(const std::filesystem::path& dir, const Metrics& metrics,
                                  FigureLayout layout = FigureLayout::kPaper,
-                                 const std::atomic<bool>* stop_request = nullptr);
+                                 const std::atomic<bool>* stop_request = nullptr,
+                                 const std::function<void(double)>& progress = {});
 
 /// Runs `gnuplot <script>` in `fig_dir` (no shell: any folder name works), then checks every
 /// file the script's `set output '<name>'` lines ask for: present, not empty, and complete (a
@@ -46,7 +48,9 @@ FiguresResult render_run_figures(const std::filesystem::path& dir, const Metrics
 /// cut short (gnuplot exits 0 when its writes fail, e.g. on a full disk), throws OutputError
 /// naming them. If `*stop_request` becomes true while gnuplot runs, gnuplot is ended (SIGTERM,
 /// run_program) and the figures it did not make are named as for a failing gnuplot.
+/// `progress`, when not empty, is told the fraction of the figures done while gnuplot runs.
 FiguresResult run_gnuplot(const std::filesystem::path& fig_dir, const std::string& script,
-                          const std::atomic<bool>* stop_request = nullptr);
+                          const std::atomic<bool>* stop_request = nullptr,
+                          const std::function<void(double)>& progress = {});
 
 }  // namespace cadapt

@@ -98,7 +98,8 @@ struct ReportLibraries {
 
 /// Looks for dygraph.min.js / dygraph.min.css and three.min.js in <dir>/dygraphs/ and
 /// <dir>/three/ of $CADAPT_JAVASCRIPT_DIR when it is set (only there), else of
-/// /usr/share/javascript, then /usr/local/share/javascript; reads them once per process.
+/// /usr/share/javascript, then /usr/local/share/javascript; reads them once per process and value
+/// of $CADAPT_JAVASCRIPT_DIR (thread-safe).
 const ReportLibraries& report_libraries();
 
 /// The page, with `libs` inlined (libraries with empty text are left out, and so is what needs

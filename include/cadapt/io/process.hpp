@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -28,8 +29,10 @@ std::string find_program(const std::string& name);
 /// /dev/null, and waits for it. Never involves a shell; no descriptor of this process but the
 /// output pipe reaches the program. If `*stop_request` becomes true while the program runs (it
 /// was false when it started: a stop asked for before is not this program's), the program gets
-/// SIGTERM (checked every 50 ms) and the result says it was killed by it.
+/// SIGTERM (checked every 50 ms) and the result says it was killed by it. `tick`, when not empty,
+/// is called about every 50 ms while the program runs (e.g. to show its progress).
 ProgramResult run_program(const std::vector<std::string>& argv, const std::filesystem::path& cwd,
-                          const std::atomic<bool>* stop_request = nullptr);
+                          const std::atomic<bool>* stop_request = nullptr,
+                          const std::function<void()>& tick = {});
 
 }  // namespace cadapt

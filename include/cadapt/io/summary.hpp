@@ -4,6 +4,7 @@
 /// the summary table as CSV and Markdown, the overlay figures of every controller.
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -66,6 +67,7 @@ FiguresResult render_overlay_figures(const std::filesystem::path& root,
                                      const std::vector<ComparedRun>& runs,
                                      const std::vector<std::string>& frictions, int joints,
                                      FigureLayout layout = FigureLayout::kPaper,
-                                     const std::atomic<bool>* stop_request = nullptr);
+                                     const std::atomic<bool>* stop_request = nullptr,
+                                     const std::function<void(double)>& progress = {});
 
 }  // namespace cadapt
