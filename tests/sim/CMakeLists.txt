@@ -1,6 +1,7 @@
 # Tests of plants and the closed loop (src/sim/): one line per test (tests/CMakeLists.txt defines cadapt_test).
 cadapt_test(lugre_test)
 cadapt_test(plant_test)
+cadapt_test(excitation_report_test)
 cadapt_test(simulation_test)
 cadapt_test(mujoco_test CLI)
 if(CADAPT_HAS_MUJOCO)  # the frame-convention test reads MuJoCo's kinematics directly
