@@ -11,6 +11,9 @@
 //
 // Run pinned and repeated: taskset -c 0 build/bench/model_bench --benchmark_repetitions=9
 //   --benchmark_report_aggregates_only=true
+// Another arm: --urdf FILE [--tip LINK] (the chain from the URDF's root to LINK, default the
+// loader's rule; MuJoCo loads the same file, its prismatic joints fixed, and is skipped if its
+// model then has another number of degrees of freedom than the chain).
 
 #include <benchmark/benchmark.h>
 #include <unistd.h>
@@ -22,6 +25,7 @@
 #include <random>
 #include <regex>
 #include <sstream>
+#include <string>
 #include <vector>
 
 #include "cadapt/control/controller.hpp"
@@ -45,8 +49,19 @@ using Eigen::VectorXd;
 
 constexpr int kStates = 64;
 
+// The arm: --urdf FILE --tip LINK (default: the Panda, the loader's tip rule). The "Panda/"
+// benchmarks below run on whichever arm is loaded.
+std::string g_urdf = std::string(CADAPT_SOURCE_DIR) + "/models/panda.urdf";
+std::string g_tip;
+
+ChainModel load_arm() {
+  UrdfOptions o;
+  o.tip_link = g_tip;
+  return load_urdf_file(g_urdf, o);
+}
+
 struct Arm {
-  ChainModel model = load_urdf_file(std::string(CADAPT_SOURCE_DIR) + "/models/panda.urdf");
+  ChainModel model = load_arm();
   std::vector<VectorXd> q, dq, v, a;
   Arm() {
     std::mt19937_64 rng(20250237u);
@@ -183,7 +198,7 @@ struct Mujoco {
   mjModel* m = nullptr;
   mjData* d = nullptr;
   Mujoco() {
-    std::ifstream in(std::string(CADAPT_SOURCE_DIR) + "/models/panda.urdf");
+    std::ifstream in(g_urdf);
     std::stringstream text;
     text << in.rdbuf();
     std::string xml = text.str();
@@ -201,14 +216,20 @@ struct Mujoco {
     m = mj_loadXML(path.c_str(), nullptr, error, sizeof error);
     std::remove(path.c_str());
     if (!m || m->nv != arm().model.num_joints()) {
-      std::fprintf(stderr, "model_bench: mj_loadXML: %s\n", m ? "wrong number of dofs" : error);
-      std::exit(1);
+      problem = m ? "MuJoCo's model of this URDF has another number of dofs than the chain"
+                  : std::string("mj_loadXML: ") + error;
+      if (g_urdf.ends_with("/models/panda.urdf")) {  // the default arm must load
+        std::fprintf(stderr, "model_bench: %s\n", problem.c_str());
+        std::exit(1);
+      }
+      return;
     }
     d = mj_makeData(m);
   }
+  std::string problem;  // not empty: skip the MuJoCo benchmarks with it
   ~Mujoco() {
-    mj_deleteData(d);
-    mj_deleteModel(m);
+    if (d) mj_deleteData(d);
+    if (m) mj_deleteModel(m);
   }
   void set(const Arm& A, int s) {
     for (int i = 0; i < m->nv; ++i) {
@@ -236,6 +257,7 @@ void check_mujoco(Mujoco& mj, const Arm& A) {
 
 void BM_MujocoRne(benchmark::State& state) {
   Mujoco mj;
+  if (!mj.problem.empty()) return state.SkipWithError(mj.problem.c_str());
   const Arm& A = arm();
   check_mujoco(mj, A);
   std::vector<mjtNum> tau(static_cast<std::size_t>(mj.m->nv));
@@ -250,6 +272,7 @@ BENCHMARK(BM_MujocoRne)->Name("MuJoCo/rne");
 
 void BM_MujocoInverseDynamics(benchmark::State& state) {
   Mujoco mj;
+  if (!mj.problem.empty()) return state.SkipWithError(mj.problem.c_str());
   const Arm& A = arm();
   check_mujoco(mj, A);
   std::vector<mjtNum> tau(static_cast<std::size_t>(mj.m->nv));
@@ -325,4 +348,36 @@ void BM_PlantSubstep(benchmark::State& state) {
 }
 BENCHMARK(BM_PlantSubstep)->Name("Panda/plant_substep");
 
-BENCHMARK_MAIN();
+// Google Benchmark's main, after taking --urdf FILE and --tip LINK off the command line.
+int main(int argc, char** argv) {
+  std::vector<char*> rest{argv[0]};
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if ((a == "--urdf" || a == "--tip") && i + 1 < argc) {
+      (a == "--urdf" ? g_urdf : g_tip) = argv[++i];
+    } else if (a.starts_with("--urdf=")) {
+      g_urdf = a.substr(7);
+    } else if (a.starts_with("--tip=")) {
+      g_tip = a.substr(6);
+    } else if (a == "--urdf" || a == "--tip") {
+      std::fprintf(stderr, "model_bench: %s needs a value\n", a.c_str());
+      return 2;
+    } else {
+      rest.push_back(argv[i]);
+    }
+  }
+  try {
+    const ChainModel& m = arm().model;  // load it now: a bad file is reported before timing
+    std::fprintf(stderr, "model_bench: %s, %d joints, %s to %s\n", m.spec().name.c_str(),
+                 m.num_joints(), m.spec().base_link.c_str(), m.spec().tip_link.c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "model_bench: %s\n", e.what());
+    return 2;
+  }
+  int rc = static_cast<int>(rest.size());
+  benchmark::Initialize(&rc, rest.data());
+  if (benchmark::ReportUnrecognizedArguments(rc, rest.data())) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
