@@ -147,7 +147,8 @@ target_link_libraries(cadapt INTERFACE ${CADAPT_LAYERS})
 add_executable(cadapt_cli apps/cadapt/main.cpp apps/cadapt/signals.cpp
   apps/cadapt/simulate_cmd.cpp apps/cadapt/inspect_cmd.cpp apps/cadapt/compare_cmd.cpp
   apps/cadapt/run_cmd.cpp apps/cadapt/model_cmd.cpp apps/cadapt/identify_cmd.cpp
-  apps/cadapt/excite_cmd.cpp apps/cadapt/preview_cmd.cpp apps/cadapt/progress.cpp)
+  apps/cadapt/excite_cmd.cpp apps/cadapt/preview_cmd.cpp apps/cadapt/progress.cpp
+  apps/cadapt/sweep_cmd.cpp)
 set_target_properties(cadapt_cli PROPERTIES OUTPUT_NAME cadapt)
 target_link_libraries(cadapt_cli PRIVATE cadapt fmt::fmt CLI11::CLI11 cadapt_warnings)
 target_compile_definitions(cadapt_cli PRIVATE

@@ -39,6 +39,7 @@ Subcommand add_compare(CLI::App& app);
 Subcommand add_identify(CLI::App& app);
 Subcommand add_excite(CLI::App& app);
 Subcommand add_preview(CLI::App& app);
+Subcommand add_sweep(CLI::App& app);
 
 /// Prints what the library did unasked (a NoticeFn): "cadapt: <notice>" on stderr.
 void print_notice(const std::string& notice);

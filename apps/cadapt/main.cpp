@@ -101,7 +101,7 @@ int run_cli(int argc, char** argv) {
   const std::vector<Subcommand> commands = {
       add_simulate(app), add_model(app),        add_config(app),  add_bench(app),
       add_run(app),      add_plant_server(app), add_compare(app), add_identify(app),
-      add_excite(app),   add_preview(app)};
+      add_excite(app),   add_preview(app),      add_sweep(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

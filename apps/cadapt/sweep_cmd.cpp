@@ -1,0 +1,178 @@
+// `cadapt sweep`: a study over grids, random draws, seeds and controllers (docs/sweep.md), on
+// local worker threads, or through a Dask scheduler (--scheduler: `python3 -m cadapt sweep`).
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <memory>
+
+#include "cadapt/config/config.hpp"
+#include "cadapt/experiment/sweep.hpp"
+#include "cadapt/io/input_file.hpp"
+#include "cli.hpp"
+#include "progress.hpp"
+#include "signals.hpp"
+
+namespace fs = std::filesystem;
+
+namespace cadapt::app {
+namespace {
+
+struct SweepArgs {
+  std::vector<std::string> config_paths, sets, grids, randoms;
+  std::string controllers, out, scheduler, seed_key = "controller.initial.nominal_seed";
+  int samples = 0, seeds = 0, workers = 0;
+  std::uint64_t random_seed = 1;
+  bool resume = false, keep_runs = false, force = false, no_plots = false, quiet = false;
+  std::vector<std::string> argv;  // for --scheduler
+};
+
+std::vector<std::string> split_names(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t pos = 0;
+  while (!text.empty()) {
+    const std::size_t comma = text.find(',', pos);
+    out.push_back(text.substr(pos, comma == std::string::npos ? comma : comma - pos));
+    if (out.back().empty()) throw UsageError("--controllers: an empty name in '" + text + "'");
+    if (comma == std::string::npos) break;
+    pos = comma + 1;
+  }
+  return out;
+}
+
+SweepDefinition definition_of(const SweepArgs& a) {
+  SweepDefinition d;
+  for (const auto& p : a.config_paths) d.config_paths.push_back(fs::absolute(p).string());
+  d.overrides = a.sets;
+  for (const auto& g : a.grids) d.grids.push_back(parse_sweep_grid(g));
+  for (const auto& r : a.randoms) d.randoms.push_back(parse_sweep_random(r));
+  d.samples = a.samples;
+  d.random_seed = a.random_seed;
+  d.seeds = a.seeds;
+  d.seed_key = a.seed_key;
+  d.controllers = split_names(a.controllers);
+  d.keep_runs = a.keep_runs;
+  return d;
+}
+
+// --resume: the study is sweep.json's; options that would define another are refused.
+SweepDefinition resumed_definition(const SweepArgs& a) {
+  if (a.out.empty()) throw UsageError("--resume: name the study's folder with --out");
+  if (!a.config_paths.empty() || !a.sets.empty() || !a.grids.empty() || !a.randoms.empty() ||
+      a.samples || a.seeds || !a.controllers.empty() || a.keep_runs) {
+    throw UsageError("--resume: the study is the one in " + a.out +
+                     "/sweep.json; give only --out, --workers and --quiet");
+  }
+  const fs::path json = fs::path(a.out) / "sweep.json";
+  std::error_code ec;
+  if (!fs::exists(json, ec)) throw UsageError("--resume: " + json.string() + " not found");
+  return parse_sweep_json(read_input_file(json, "sweep.json", std::uintmax_t{64} << 20));
+}
+
+int cmd_sweep(const SweepArgs& a) {
+  if (!a.scheduler.empty()) {  // the Dask front end, with the same arguments
+    std::vector<char*> argv;
+    std::vector<std::string> args{"python3", "-m", "cadapt", "sweep"};
+    args.insert(args.end(), a.argv.begin(), a.argv.end());
+    for (auto& s : args) argv.push_back(s.data());
+    argv.push_back(nullptr);
+    std::fflush(stdout);
+    ::execvp("python3", argv.data());
+    throw UsageError("--scheduler: cannot start python3 -m cadapt");
+  }
+  const StopOnSignals stop_on_signals;
+  SweepOptions o;
+  o.definition = a.resume ? resumed_definition(a) : definition_of(a);
+  if (!a.resume) prepare_sweep(o.definition, a.force, StopOnSignals::flag());
+  if (StopOnSignals::flag()->load()) return kExitStopped;
+  o.out = a.out;
+  o.resume = a.resume;
+  o.workers = a.workers;
+  o.figures = !a.no_plots;
+  o.stop_request = StopOnSignals::flag();
+  if (auto bar = command_progress("sweep: points", a.quiet)) {
+    o.progress = [bar](std::size_t done, std::size_t total) {
+      bar(static_cast<double>(done) / static_cast<double>(total));
+    };
+  }
+  const SweepResult r = run_sweep(o);
+  if (!a.quiet) {
+    fmt::print("cadapt sweep: {} point(s), {} run now on {} worker thread(s){}; {} stopped early\n",
+               r.points, r.ran, r.workers,
+               r.already ? fmt::format(", {} found done", r.already) : "", r.stopped);
+    fmt::print("results: {} (sweep.csv, sweep.json{}{})\n", r.folder.string(),
+               o.definition.keep_runs ? ", runs/" : "",
+               r.interrupted || a.no_plots ? "" : (r.figures_ok ? ", figures/" : ""));
+  }
+  if (!r.figures_ok) fmt::print(stderr, "warning: {}\n", r.figures_message);
+  if (r.interrupted) {
+    fmt::print(stderr,
+               "cadapt sweep: interrupted; {} of {} points done (in sweep.csv); continue with: "
+               "cadapt sweep --resume --out {}\n",
+               r.already + r.ran, r.points, r.folder.string());
+    return kExitStopped;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Subcommand add_sweep(CLI::App& app) {
+  auto a = std::make_shared<SweepArgs>();
+  auto* cmd = app.add_subcommand(
+      "sweep",
+      "Run a study: the Cartesian product of --grid values, --random draws, --seeds and "
+      "--controllers, each point a `cadapt simulate` run; one row per point in sweep.csv "
+      "(docs/sweep.md)");
+  cmd->add_option("config", a->config_paths, "YAML configuration(s), as for simulate")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--grid,-g", a->grids,
+                  "KEY=V1,V2,...: the values of a configuration key (repeatable; the product "
+                  "of the grids is run)");
+  cmd->add_option("--random,-r", a->randoms,
+                  "KEY=uniform(a,b) | normal(mean,stddev) | log_uniform(a,b): drawn --samples "
+                  "times (repeatable)");
+  cmd->add_option("--samples,-n", a->samples, "Draws of the --random keys");
+  cmd->add_option("--random-seed", a->random_seed, "Seed of the draws (default 1)");
+  cmd->add_option("--seeds", a->seeds, "Run each point with seeds 1..N of --seed-key");
+  cmd->add_option("--seed-key", a->seed_key,
+                  "The key the seeds set (default controller.initial.nominal_seed)");
+  cmd->add_option("--controllers,-c", a->controllers,
+                  "Comma-separated controller.type values (or type+law, as compare)");
+  cmd->add_option("--set,-s", a->sets, "Override one key for every point (repeatable)")
+      ->allow_extra_args(false);
+  cmd->add_option("--workers,-j", a->workers, "Worker threads (default: the number of cores)");
+  cmd->add_option("--out,-o", a->out, "The study's folder (default: out/<scenario>-sweep/<date>)");
+  cmd->add_flag("--resume", a->resume, "Continue the study in --out, skipping finished points");
+  cmd->add_flag("--keep-runs", a->keep_runs, "Keep each point's run folder in runs/<point>/");
+  cmd->add_flag("--force", a->force, "Run a study of more than 10^6 points");
+  cmd->add_flag("--no-plots", a->no_plots, "Do not render the summary figures");
+  cmd->add_flag("--quiet,-q", a->quiet, "Print nothing but warnings and errors");
+  cmd->add_option("--scheduler", a->scheduler,
+                  "tcp://HOST:PORT of a Dask scheduler: run the points on its workers "
+                  "(python3 -m cadapt sweep)");
+  cmd->allow_extras(false);
+  return {cmd, [a, cmd] {
+            // The arguments again for python3 -m cadapt sweep.
+            for (const CLI::Option* opt : cmd->get_options()) {
+              if (opt->count() == 0 || opt->get_name() == "--help") continue;
+              const std::string name = opt->get_name();
+              if (opt->get_type_size() == 0) {
+                a->argv.push_back(name);
+                continue;
+              }
+              for (const auto& v : opt->results()) {
+                if (!name.starts_with("-")) {
+                  a->argv.push_back(v);
+                } else {
+                  a->argv.push_back(name);
+                  a->argv.push_back(v);
+                }
+              }
+            }
+            return cmd_sweep(*a);
+          }};
+}
+
+}  // namespace cadapt::app

@@ -1,0 +1,159 @@
+#pragma once
+/// @file sweep.hpp
+/// `cadapt sweep` (docs/sweep.md): a study of many runs of one configuration — the Cartesian
+/// product of grids over configuration keys, random draws of others, seeds and controllers —
+/// each point an ordinary run of `cadapt simulate`'s pipeline, one row of sweep.csv.
+///
+/// The study is a SweepDefinition (sweep.json holds it); a point is an index into it, its
+/// configuration `load_config(config_paths, overrides + point_overrides(index))`, exactly what
+/// `cadapt simulate CONFIG --set …` reads. run_sweep runs the points on local worker threads;
+/// run_sweep_point runs one (what a Dask task calls, python/cadapt/_sweep.py).
+
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "cadapt/io/figures.hpp"
+#include "cadapt/io/output_dir.hpp"
+
+namespace cadapt {
+
+/// One grid: `key` takes each of `values` (YAML values, as after `--set key=`).
+struct SweepGrid {
+  std::string key;
+  std::vector<std::string> values;
+};
+
+/// One random key: `samples` draws of `distribution` (uniform(a, b), normal(a = mean, b =
+/// standard deviation), log_uniform(a, b), a > 0), every random key drawn once per sample.
+struct SweepRandom {
+  std::string key;
+  std::string distribution;  ///< uniform | normal | log_uniform.
+  double a = 0.0, b = 0.0;
+};
+
+/// A study: what `cadapt sweep` was asked, and the draws made for it (so that a resumed or a
+/// distributed study runs exactly the same points whatever the machine's random library).
+struct SweepDefinition {
+  std::vector<std::string> config_paths;  ///< Absolute; empty: the built-in configuration.
+  std::vector<std::string> overrides;     ///< --set key=value, for every point.
+  std::vector<SweepGrid> grids;
+  std::vector<SweepRandom> randoms;
+  int samples = 0;                ///< Draws of the random keys (0 when there are none).
+  std::uint64_t random_seed = 1;  ///< Seed of the draws.
+  /// draws[s][r]: sample s of randoms[r], in shortest round-trip form.
+  std::vector<std::vector<std::string>> draws;
+  int seeds = 0;         ///< Values 1 … seeds of `seed_key` (0: the key is not swept).
+  std::string seed_key;  ///< The configuration key the seed sets.
+  /// controller.type of each point, or `type+law` (as compare's rows); empty: the
+  /// configuration's controller, no controller column swept.
+  std::vector<std::string> controllers;
+  bool keep_runs = false;  ///< Each point's run folder kept in runs/<point>/.
+};
+
+/// The bound on a study's points without `force` (kSweepMaxPoints).
+constexpr std::size_t kSweepMaxPoints = 1000000;
+
+/// "KEY=LIST" (`--grid`): LIST is a comma-separated list of YAML values; commas inside [ ] or
+/// quotes belong to the value (`--grid plant.initial_q=[0,0],[0.1,0]`). Throws ConfigError
+/// naming the key for an empty list or item.
+SweepGrid parse_sweep_grid(const std::string& text);
+/// "KEY=DIST(a,b)" (`--random`): uniform(a,b) with a < b, normal(mean,stddev) with stddev > 0,
+/// log_uniform(a,b) with 0 < a < b, finite numbers. Throws ConfigError naming the key.
+SweepRandom parse_sweep_random(const std::string& text);
+
+/// Completes and checks a definition: draws the samples (random_seed; a portable generator and
+/// transforms), checks the counts (samples ≥ 1 with random keys, seeds ≥ 0, a key swept
+/// twice), the number of points against kSweepMaxPoints unless `force`, and loads the
+/// configuration of every point (load_config: an unknown key or a bad value is a ConfigError
+/// naming the point's overrides) — before anything runs. Throws ConfigError.
+void prepare_sweep(SweepDefinition& def, bool force, const std::atomic<bool>* stop = nullptr);
+
+/// Number of points: the product of the grid sizes, samples, seeds and controllers (each at
+/// least 1).
+std::size_t sweep_points(const SweepDefinition& def);
+/// The overrides of point `index` (after def.overrides): grid keys (first grid slowest), the
+/// sample's random keys, the seed, the controller (fastest).
+std::vector<std::string> point_overrides(const SweepDefinition& def, std::size_t index);
+
+/// sweep.json: the definition.
+std::string sweep_json(const SweepDefinition& def);
+/// The definition sweep.json holds. Throws ConfigError (key "sweep.json") if it is malformed.
+SweepDefinition parse_sweep_json(const std::string& text);
+
+/// sweep.csv's header line (no newline): point, the swept keys, sample, seed, controller,
+/// status, stop_reason, stop_time, wall_time, then the metrics (per joint j = 1 … n:
+/// rms_error_tail_j, max_abs_error_tail_j, rms_error_j, max_abs_error_j, rms_tau_j,
+/// max_abs_tau_j, settle_time_j, saturation_time_j; then theta_error_norm_final,
+/// theta_rel_error_final, theta_learn_time_10pct, theta_learn_time_5pct, pe_min_eig,
+/// safety_reason, safety_joint, safety_time). `joints` is n.
+std::string sweep_csv_header(const SweepDefinition& def, int joints);
+/// The number of joints of the study's arm.
+int sweep_joints(const SweepDefinition& def);
+
+/// Runs point `index` (its configuration as prepare_sweep loaded it) and returns its row of
+/// sweep.csv (no newline). With `run_dir` not empty, the run is written there as run_into does
+/// (config.yaml, log.csv, metrics.json, report.html; no figures); otherwise nothing is written.
+/// A run that stops (supervisor, divergence) is a row with its status; one that throws is a row
+/// with status "failed" and the message as stop_reason. `interrupted` (may be null) is set
+/// true when the run was ended by `stop` (its row is then not a result).
+std::string run_sweep_point(const SweepDefinition& def, std::size_t index,
+                            const std::filesystem::path& run_dir = {},
+                            const std::atomic<bool>* stop = nullptr, bool* interrupted = nullptr);
+
+/// How run_sweep runs a study.
+struct SweepOptions {
+  SweepDefinition definition;  ///< Prepared (prepare_sweep), or read back with `resume`.
+  std::filesystem::path out;   ///< The study's folder (empty: out/<scenario>-sweep/<date-time>).
+  bool resume = false;  ///< `out` holds a study stopped before its end: run what is missing.
+  int workers = 0;      ///< Worker threads, one point each at a time (0: the number of cores).
+  bool figures = true;  ///< Render the summary figures at the end.
+  /// Once true, the points in progress are abandoned (not written: a resume runs them again)
+  /// and no other starts. Null: never.
+  const std::atomic<bool>* stop_request = nullptr;
+  /// Told (points finished, points in all) after each point, one call at a time.
+  std::function<void(std::size_t done, std::size_t total)> progress;
+};
+
+/// What run_sweep did.
+struct SweepResult {
+  std::filesystem::path folder;
+  std::size_t points = 0;       ///< In the study.
+  std::size_t already = 0;      ///< Found finished in sweep.csv (resume).
+  std::size_t ran = 0;          ///< Run now.
+  std::size_t stopped = 0;      ///< Rows whose status is not "completed".
+  std::size_t workers = 0;      ///< Threads used.
+  bool interrupted = false;     ///< Stopped before every point was run.
+  bool figures_ok = true;       ///< False if figures were asked for and not rendered.
+  std::string figures_message;  ///< Why not.
+};
+
+/// Runs a study into `options.out`: sweep.json first, then a row of sweep.csv as each point
+/// finishes (appended, flushed), at the end sweep.csv sorted by point and the summary figures.
+/// A new study refuses a non-empty folder (OutputFolderError); `resume` reads sweep.json and
+/// sweep.csv there (a torn last line dropped) and runs only the points without a row. Throws
+/// OutputError if a row cannot be written.
+SweepResult run_sweep(const SweepOptions& options);
+
+/// The rows of a sweep.csv `text` whose header is `header`, by point: `rows[i]` is point i's
+/// line or empty. A line cut short (no newline) is dropped; a row of a point outside the study,
+/// or a point twice, is a ConfigError (key "sweep.csv").
+std::vector<std::string> sweep_rows(const std::string& text, const std::string& header,
+                                    std::size_t points);
+
+/// Writes `folder`/sweep.csv from `rows` (every point's row, point order): written beside and
+/// renamed over the streamed file.
+void write_sorted_sweep_csv(const std::filesystem::path& folder, const std::string& header,
+                            const std::vector<std::string>& rows);
+
+/// The summary figures of a finished study in `folder` (figures/: a heatmap of the first
+/// metric over the first two grid keys, box plots over the seeds per controller, the metric
+/// against the first grid key), rendered with gnuplot.
+FiguresResult render_sweep_figures(const std::filesystem::path& folder,
+                                   const SweepDefinition& def, int joints);
+
+}  // namespace cadapt

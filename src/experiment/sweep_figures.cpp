@@ -1,0 +1,210 @@
+// The summary figures of a finished sweep (sweep.hpp, docs/sweep.md): the worst joint's tail
+// RMS error of every completed point, as box plots per controller, against the first grid key
+// (median per value and controller), and as a heatmap over the first two grid keys (median per
+// cell, one per controller). Data files in figures/data/, one gnuplot script, figures/sweep.gp.
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "cadapt/experiment/sweep.hpp"
+#include "cadapt/io/checked_write.hpp"
+#include "cadapt/io/input_file.hpp"
+
+namespace fs = std::filesystem;
+
+namespace cadapt {
+namespace {
+
+std::vector<std::string> csv_cells(const std::string& line) {
+  std::vector<std::string> out(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        out.back() += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        out.back() += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      out.emplace_back();
+    } else {
+      out.back() += c;
+    }
+  }
+  return out;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const std::size_t h = v.size() / 2;
+  return v.size() % 2 ? v[h] : 0.5 * (v[h - 1] + v[h]);
+}
+
+// A name safe in a file name and in a gnuplot string.
+std::string plain(const std::string& s) {
+  std::string p;
+  for (const char c : s) p += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  return p;
+}
+std::string label(const std::string& s) {
+  std::string p;
+  for (const char c : s) {
+    if (c == '\'' || c == '\\') continue;
+    p += (c == '_') ? std::string("\\\\_") : std::string(1, c);
+  }
+  return p;
+}
+
+struct Point {
+  std::vector<std::size_t> grid;  // index of each grid key's value
+  std::string controller;
+  double metric;  // worst joint's tail RMS [mrad]
+};
+
+}  // namespace
+
+FiguresResult render_sweep_figures(const fs::path& folder, const SweepDefinition& def,
+                                   int joints) {
+  const std::string text = read_input_file(folder / "sweep.csv", "sweep.csv", std::uintmax_t{1}
+                                                                                 << 34);
+  std::vector<std::string> lines;
+  for (std::size_t pos = 0, nl; (nl = text.find('\n', pos)) != std::string::npos; pos = nl + 1) {
+    lines.push_back(text.substr(pos, nl - pos));
+  }
+  if (lines.size() < 2) return {};
+  const auto header = csv_cells(lines[0]);
+  const auto col = [&header](const std::string& name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) -
+                                    header.begin());
+  };
+  const std::size_t c_ctrl = col("controller"), c_status = col("status");
+  std::vector<Point> points;
+  std::vector<std::string> controllers;
+  for (std::size_t l = 1; l < lines.size(); ++l) {
+    const auto cells = csv_cells(lines[l]);
+    if (cells.size() != header.size() || cells[c_status] != "completed") continue;
+    Point p;
+    p.controller = cells[c_ctrl];
+    p.metric = 0.0;
+    for (int j = 1; j <= joints; ++j) {
+      const std::string& v = cells[col(fmt::format("rms_error_tail_{}", j))];
+      p.metric = std::max(p.metric, v.empty() ? std::nan("") : 1e3 * std::stod(v));
+    }
+    for (const auto& g : def.grids) {
+      const auto& values = g.values;
+      std::string cell = cells[col(g.key)];
+      p.grid.push_back(static_cast<std::size_t>(
+          std::find(values.begin(), values.end(), cell) - values.begin()));
+    }
+    if (std::find(controllers.begin(), controllers.end(), p.controller) == controllers.end()) {
+      controllers.push_back(p.controller);
+    }
+    points.push_back(std::move(p));
+  }
+  if (points.empty()) return {false, "no completed point: no summary figures"};
+  const fs::path fig = folder / "figures";
+  create_folder(fig / "data");
+  const std::string metric = "worst joint's tail RMS error [mrad]";
+  std::string gp =
+      "set terminal pngcairo size 900,600 enhanced font 'DejaVu Sans,11'\nset grid\n"
+      "set datafile missing NaN\n";
+  // Box plots per controller, over every completed point of it (the seeds, samples, grids).
+  {
+    std::string data;
+    for (std::size_t c = 0; c < controllers.size(); ++c) {
+      for (const auto& p : points) {
+        if (p.controller == controllers[c]) data += fmt::format("{} {}\n", c + 1, p.metric);
+      }
+    }
+    write_text_file(fig / "data" / "box.dat", data);
+    std::string tics;
+    for (std::size_t c = 0; c < controllers.size(); ++c) {
+      tics += fmt::format("{}'{}' {}", c ? ", " : "", label(controllers[c]), c + 1);
+    }
+    gp += fmt::format(
+        "set output 'box_controllers.png'\nset title 'Every completed point per controller'\n"
+        "set ylabel \"{}\"\nset xtics ({}) rotate by -20\nset style fill solid 0.3\n"
+        "set xrange [0.5:{}.5]\nset logscale y\n"
+        "plot 'data/box.dat' using 1:2:(0.5):1 with boxplot notitle\n"
+        "unset logscale y\nset xtics norotate\nset autoscale x\n",
+        metric, tics, controllers.size());
+  }
+  // The metric against the first grid key: the median per value and controller.
+  if (!def.grids.empty()) {
+    const auto& g = def.grids[0];
+    std::string plot = "plot ";
+    for (std::size_t c = 0; c < controllers.size(); ++c) {
+      std::string data;
+      for (std::size_t v = 0; v < g.values.size(); ++v) {
+        std::vector<double> m;
+        for (const auto& p : points) {
+          if (p.controller == controllers[c] && p.grid[0] == v) m.push_back(p.metric);
+        }
+        data += fmt::format("{} {}\n", v, median(m));
+      }
+      const std::string file = fmt::format("data/vs_{}.dat", c);
+      write_text_file(fig / file, data);
+      plot += fmt::format("{}'{}' using 1:2 with linespoints lw 2 title '{}'",
+                          c ? ", " : "", file, label(controllers[c]));
+    }
+    std::string tics;
+    for (std::size_t v = 0; v < g.values.size(); ++v) {
+      tics += fmt::format("{}'{}' {}", v ? ", " : "", label(g.values[v]), v);
+    }
+    gp += fmt::format(
+        "set output 'metric_vs_{}.png'\nset title 'Median over the other axes'\n"
+        "set xlabel '{}'\nset ylabel \"{}\"\nset xtics ({})\nset logscale y\n{}\n"
+        "unset logscale y\nset xtics autofreq\n",
+        plain(g.key), label(g.key), metric, tics, plot);
+  }
+  // Heatmaps over the first two grid keys, one per controller.
+  if (def.grids.size() >= 2) {
+    const auto &gx = def.grids[0], &gy = def.grids[1];
+    std::string xt, yt;
+    for (std::size_t v = 0; v < gx.values.size(); ++v) {
+      xt += fmt::format("{}'{}' {}", v ? ", " : "", label(gx.values[v]), v);
+    }
+    for (std::size_t v = 0; v < gy.values.size(); ++v) {
+      yt += fmt::format("{}'{}' {}", v ? ", " : "", label(gy.values[v]), v);
+    }
+    for (std::size_t c = 0; c < controllers.size(); ++c) {
+      std::string data;
+      for (std::size_t y = 0; y < gy.values.size(); ++y) {
+        for (std::size_t x = 0; x < gx.values.size(); ++x) {
+          std::vector<double> m;
+          for (const auto& p : points) {
+            if (p.controller == controllers[c] && p.grid[0] == x && p.grid[1] == y) {
+              m.push_back(p.metric);
+            }
+          }
+          data += fmt::format("{} {} {}\n", x, y, median(m));
+        }
+        data += "\n";
+      }
+      const std::string file = fmt::format("data/heat_{}.dat", c);
+      write_text_file(fig / file, data);
+      gp += fmt::format(
+          "set output 'heatmap_{}.png'\nset title \"{}: median {}\"\nset xlabel '{}'\n"
+          "set ylabel '{}'\nset xtics ({})\nset ytics ({})\nset xrange [-0.5:{}.5]\n"
+          "set yrange [-0.5:{}.5]\nset palette rgb 33,13,10\nset logscale cb\n"
+          "plot '{}' using 1:2:3 with image notitle, '{}' using 1:2:(sprintf('%.3g', $3)) "
+          "with labels notitle\nunset logscale cb\nset autoscale\n",
+          plain(controllers[c]), label(controllers[c]), metric, label(gx.key), label(gy.key), xt,
+          yt, gx.values.size() - 1, gy.values.size() - 1, file, file);
+    }
+  }
+  write_text_file(fig / "sweep.gp", gp);
+  return run_gnuplot(fig, "sweep.gp");
+}
+
+}  // namespace cadapt
