@@ -1,6 +1,8 @@
 // A sweep run (sweep.hpp): one point as a row of sweep.csv, the rows streamed as points finish
 // on worker threads, resumed from what a stopped study left.
 
+#include "cadapt/experiment/sweep.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -14,7 +16,6 @@
 #include "cadapt/config/config.hpp"
 #include "cadapt/config/factory.hpp"
 #include "cadapt/experiment/run_folder.hpp"
-#include "cadapt/experiment/sweep.hpp"
 #include "cadapt/io/checked_write.hpp"
 #include "cadapt/io/input_file.hpp"
 #include "cadapt/sim/closed_loop.hpp"
@@ -42,15 +43,15 @@ std::string text_cell(const std::string& s) {
   return q + "\"";
 }
 
-const char* const kJointMetrics[] = {"rms_error_tail", "max_abs_error_tail", "rms_error",
-                                     "max_abs_error",  "rms_tau",            "max_abs_tau",
-                                     "settle_time",    "saturation_time"};
+const char* const kJointMetrics[] = {
+    "rms_error_tail", "max_abs_error_tail", "rms_error",   "max_abs_error",
+    "rms_tau",        "max_abs_tau",        "settle_time", "saturation_time"};
 
 std::vector<std::string> joint_cells(const Metrics& m, int joints) {
   std::vector<std::string> cells;
-  const std::vector<double>* v[] = {&m.rms_error_tail, &m.max_abs_error_tail, &m.rms_error,
-                                    &m.max_abs_error,  &m.rms_tau,            &m.max_abs_tau,
-                                    &m.settle_time,    &m.saturation_time};
+  const std::vector<double>* v[] = {
+      &m.rms_error_tail, &m.max_abs_error_tail, &m.rms_error,   &m.max_abs_error,
+      &m.rms_tau,        &m.max_abs_tau,        &m.settle_time, &m.saturation_time};
   for (const auto* series : v) {
     for (int j = 0; j < joints; ++j) cells.push_back(num_at(*series, static_cast<std::size_t>(j)));
   }
@@ -158,17 +159,16 @@ std::string sweep_csv_header(const SweepDefinition& def, int joints) {
   for (const char* m : kJointMetrics) {
     for (int j = 1; j <= joints; ++j) h.push_back(fmt::format("{}_{}", m, j));
   }
-  for (const char* c : {"theta_error_norm_final", "theta_rel_error_final",
-                        "theta_learn_time_10pct", "theta_learn_time_5pct", "pe_min_eig",
-                        "safety_reason", "safety_joint", "safety_time"}) {
+  for (const char* c :
+       {"theta_error_norm_final", "theta_rel_error_final", "theta_learn_time_10pct",
+        "theta_learn_time_5pct", "pe_min_eig", "safety_reason", "safety_joint", "safety_time"}) {
     h.emplace_back(c);
   }
   return join(h);
 }
 
-std::string run_sweep_point(const SweepDefinition& def, std::size_t index,
-                            const fs::path& run_dir, const std::atomic<bool>* stop,
-                            bool* interrupted) {
+std::string run_sweep_point(const SweepDefinition& def, std::size_t index, const fs::path& run_dir,
+                            const std::atomic<bool>* stop, bool* interrupted) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::string> sets = def.overrides;
   for (auto& s : point_overrides(def, index)) sets.push_back(std::move(s));
@@ -192,7 +192,8 @@ std::string run_sweep_point(const SweepDefinition& def, std::size_t index,
   }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (interrupted) *interrupted = stop && stop->load() && (failure.empty() && m.status != "completed");
+  if (interrupted)
+    *interrupted = stop && stop->load() && (failure.empty() && m.status != "completed");
   if (!failure.empty()) {
     cells.insert(cells.end(), {"failed", text_cell(failure), "", num(wall)});
     const std::size_t rest = std::size(kJointMetrics) * static_cast<std::size_t>(joints) + 8;
@@ -272,7 +273,9 @@ SweepResult run_sweep(const SweepOptions& o) {
   const fs::path csv = res.folder / "sweep.csv";
   if (o.resume) {
     std::error_code ec;
-    if (fs::exists(csv, ec)) rows = sweep_rows(read_input_file(csv, "sweep.csv", std::uintmax_t{1} << 34), header, res.points);
+    if (fs::exists(csv, ec))
+      rows = sweep_rows(read_input_file(csv, "sweep.csv", std::uintmax_t{1} << 34), header,
+                        res.points);
     write_sorted_sweep_csv(res.folder, header, rows);  // the torn line, if any, gone
   } else {
     std::error_code ec;

@@ -73,10 +73,9 @@ struct Point {
 
 }  // namespace
 
-FiguresResult render_sweep_figures(const fs::path& folder, const SweepDefinition& def,
-                                   int joints) {
-  const std::string text = read_input_file(folder / "sweep.csv", "sweep.csv", std::uintmax_t{1}
-                                                                                 << 34);
+FiguresResult render_sweep_figures(const fs::path& folder, const SweepDefinition& def, int joints) {
+  const std::string text =
+      read_input_file(folder / "sweep.csv", "sweep.csv", std::uintmax_t{1} << 34);
   std::vector<std::string> lines;
   for (std::size_t pos = 0, nl; (nl = text.find('\n', pos)) != std::string::npos; pos = nl + 1) {
     lines.push_back(text.substr(pos, nl - pos));
@@ -84,8 +83,7 @@ FiguresResult render_sweep_figures(const fs::path& folder, const SweepDefinition
   if (lines.size() < 2) return {};
   const auto header = csv_cells(lines[0]);
   const auto col = [&header](const std::string& name) {
-    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) -
-                                    header.begin());
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
   };
   const std::size_t c_ctrl = col("controller"), c_status = col("status");
   std::vector<Point> points;
@@ -103,8 +101,8 @@ FiguresResult render_sweep_figures(const fs::path& folder, const SweepDefinition
     for (const auto& g : def.grids) {
       const auto& values = g.values;
       std::string cell = cells[col(g.key)];
-      p.grid.push_back(static_cast<std::size_t>(
-          std::find(values.begin(), values.end(), cell) - values.begin()));
+      p.grid.push_back(
+          static_cast<std::size_t>(std::find(values.begin(), values.end(), cell) - values.begin()));
     }
     if (std::find(controllers.begin(), controllers.end(), p.controller) == controllers.end()) {
       controllers.push_back(p.controller);
@@ -154,8 +152,8 @@ FiguresResult render_sweep_figures(const fs::path& folder, const SweepDefinition
       }
       const std::string file = fmt::format("data/vs_{}.dat", c);
       write_text_file(fig / file, data);
-      plot += fmt::format("{}'{}' using 1:2 with linespoints lw 2 title '{}'",
-                          c ? ", " : "", file, label(controllers[c]));
+      plot += fmt::format("{}'{}' using 1:2 with linespoints lw 2 title '{}'", c ? ", " : "", file,
+                          label(controllers[c]));
     }
     std::string tics;
     for (std::size_t v = 0; v < g.values.size(); ++v) {

@@ -135,13 +135,12 @@ SweepRandom parse_sweep_random(const std::string& text) {
                                        key, args[1]));
   }
   if (r.distribution != "normal" && !(r.a < r.b)) {
-    throw ConfigError(key, fmt::format("--random {}: {}'s bounds must be a < b, got {} and {}",
-                                       key, r.distribution, args[0], args[1]));
+    throw ConfigError(key, fmt::format("--random {}: {}'s bounds must be a < b, got {} and {}", key,
+                                       r.distribution, args[0], args[1]));
   }
   if (r.distribution == "log_uniform" && !(r.a > 0.0)) {
-    throw ConfigError(key,
-                      fmt::format("--random {}: log_uniform's bounds must be > 0, got {}", key,
-                                  args[0]));
+    throw ConfigError(
+        key, fmt::format("--random {}: log_uniform's bounds must be > 0, got {}", key, args[0]));
   }
   return r;
 }

@@ -109,7 +109,7 @@ std::string run_sweep_point(const SweepDefinition& def, std::size_t index,
 struct SweepOptions {
   SweepDefinition definition;  ///< Prepared (prepare_sweep), or read back with `resume`.
   std::filesystem::path out;   ///< The study's folder (empty: out/<scenario>-sweep/<date-time>).
-  bool resume = false;  ///< `out` holds a study stopped before its end: run what is missing.
+  bool resume = false;         ///< `out` holds a study stopped before its end: run what is missing.
   int workers = 0;      ///< Worker threads, one point each at a time (0: the number of cores).
   bool figures = true;  ///< Render the summary figures at the end.
   /// Once true, the points in progress are abandoned (not written: a resume runs them again)
@@ -153,7 +153,7 @@ void write_sorted_sweep_csv(const std::filesystem::path& folder, const std::stri
 /// The summary figures of a finished study in `folder` (figures/: a heatmap of the first
 /// metric over the first two grid keys, box plots over the seeds per controller, the metric
 /// against the first grid key), rendered with gnuplot.
-FiguresResult render_sweep_figures(const std::filesystem::path& folder,
-                                   const SweepDefinition& def, int joints);
+FiguresResult render_sweep_figures(const std::filesystem::path& folder, const SweepDefinition& def,
+                                   int joints);
 
 }  // namespace cadapt
