@@ -154,6 +154,12 @@ target_link_libraries(cadapt_cli PRIVATE cadapt fmt::fmt CLI11::CLI11 cadapt_war
 target_compile_definitions(cadapt_cli PRIVATE
   CADAPT_VERSION="${PROJECT_VERSION}"
   CADAPT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+# `cadapt sweep --scheduler` runs `python3 -m cadapt sweep` with the interpreter the module is
+# built for, the build tree's module first on its path (only this file sees them).
+if(Python_EXECUTABLE)
+  set_source_files_properties(apps/cadapt/sweep_cmd.cpp PROPERTIES COMPILE_DEFINITIONS
+    "CADAPT_PYTHON=\"${Python_EXECUTABLE}\";CADAPT_PYTHON_DIR=\"${PROJECT_BINARY_DIR}/python\"")
+endif()
 
 add_subdirectory(tools)  # arm_survey: the derived defaults on random arms (docs/arms.md)
 

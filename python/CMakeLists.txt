@@ -2,7 +2,8 @@
 # in the build tree's python/ folder (PYTHONPATH=build/python python3 -c "import cadapt").
 set(_pkg ${PROJECT_BINARY_DIR}/python/cadapt)
 pybind11_add_module(cadapt_python NO_EXTRAS src/module.cpp src/arrays.cpp src/models.cpp src/friction.cpp src/control.cpp
-                    src/gains.cpp src/plants.cpp src/runs.cpp src/yaml_object.cpp src/ident.cpp src/excite.cpp)
+                    src/gains.cpp src/plants.cpp src/runs.cpp src/yaml_object.cpp src/ident.cpp src/excite.cpp
+                    src/sweep.cpp)
 set_target_properties(cadapt_python PROPERTIES OUTPUT_NAME _cadapt LIBRARY_OUTPUT_DIRECTORY ${_pkg})
 target_include_directories(cadapt_python PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(cadapt_python PRIVATE cadapt_experiment cadapt_urdf yaml-cpp fmt::fmt
@@ -12,7 +13,7 @@ target_compile_definitions(cadapt_python PRIVATE CADAPT_VERSION="${PROJECT_VERSI
 # bind inside it and cannot clash with another extension's.
 target_link_options(cadapt_python PRIVATE -Wl,--exclude-libs,ALL)
 # The pure-Python half of the package, copied next to the extension (re-copied when it changes).
-foreach(_file __init__.py _runs.py _ident.py _excite.py _table.py)
+foreach(_file __init__.py __main__.py _runs.py _ident.py _excite.py _table.py _sweep.py)
   configure_file(cadapt/${_file} ${_pkg}/${_file} COPYONLY)
 endforeach()
 
@@ -27,5 +28,6 @@ if(NOT DEFINED CADAPT_PYTHON_INSTALL_DIR)
       "Install folder of the Python package, relative to the prefix")
 endif()
 install(TARGETS cadapt_python LIBRARY DESTINATION ${CADAPT_PYTHON_INSTALL_DIR}/cadapt)
-install(FILES cadapt/__init__.py cadapt/_runs.py cadapt/_ident.py cadapt/_excite.py cadapt/_table.py
+install(FILES cadapt/__init__.py cadapt/__main__.py cadapt/_runs.py cadapt/_ident.py
+        cadapt/_excite.py cadapt/_table.py cadapt/_sweep.py
         DESTINATION ${CADAPT_PYTHON_INSTALL_DIR}/cadapt)

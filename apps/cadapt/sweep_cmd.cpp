@@ -4,6 +4,9 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 
@@ -25,7 +28,6 @@ struct SweepArgs {
   int samples = 0, seeds = 0, workers = 0;
   std::uint64_t random_seed = 1;
   bool resume = false, keep_runs = false, force = false, no_plots = false, quiet = false;
-  std::vector<std::string> argv;  // for --scheduler
 };
 
 std::vector<std::string> split_names(const std::string& text) {
@@ -70,16 +72,52 @@ SweepDefinition resumed_definition(const SweepArgs& a) {
   return parse_sweep_json(read_input_file(json, "sweep.json", std::uintmax_t{64} << 20));
 }
 
+// The same options for `python3 -m cadapt sweep` (python/cadapt/__main__.py).
+std::vector<std::string> python_arguments(const SweepArgs& a) {
+  std::vector<std::string> v = a.config_paths;
+  const auto each = [&v](const char* name, const std::vector<std::string>& values) {
+    for (const auto& x : values) v.insert(v.end(), {name, x});
+  };
+  each("--grid", a.grids);
+  each("--random", a.randoms);
+  each("--set", a.sets);
+  v.insert(v.end(), {"--samples", std::to_string(a.samples), "--random-seed",
+                     std::to_string(a.random_seed), "--seeds", std::to_string(a.seeds),
+                     "--seed-key", a.seed_key, "--scheduler", a.scheduler});
+  if (!a.controllers.empty()) v.insert(v.end(), {"--controllers", a.controllers});
+  if (!a.out.empty()) v.insert(v.end(), {"--out", a.out});
+  if (a.workers) v.insert(v.end(), {"--workers", std::to_string(a.workers)});
+  for (const auto& [flag, on] : {std::pair{"--resume", a.resume},
+                                 {"--keep-runs", a.keep_runs},
+                                 {"--force", a.force},
+                                 {"--no-plots", a.no_plots},
+                                 {"--quiet", a.quiet}}) {
+    if (on) v.emplace_back(flag);
+  }
+  return v;
+}
+
 int cmd_sweep(const SweepArgs& a) {
   if (!a.scheduler.empty()) {  // the Dask front end, with the same arguments
+    std::string python = "python3";
+#ifdef CADAPT_PYTHON
+    python = CADAPT_PYTHON;
+    std::error_code ec;
+    if (fs::exists(fs::path(CADAPT_PYTHON_DIR) / "cadapt", ec)) {
+      const char* old = std::getenv("PYTHONPATH");
+      const std::string path =
+          std::string(CADAPT_PYTHON_DIR) + (old && *old ? ":" + std::string(old) : "");
+      ::setenv("PYTHONPATH", path.c_str(), 1);
+    }
+#endif
     std::vector<char*> argv;
-    std::vector<std::string> args{"python3", "-m", "cadapt", "sweep"};
-    args.insert(args.end(), a.argv.begin(), a.argv.end());
+    std::vector<std::string> args = python_arguments(a);
+    args.insert(args.begin(), {python, "-m", "cadapt", "sweep"});
     for (auto& s : args) argv.push_back(s.data());
     argv.push_back(nullptr);
     std::fflush(stdout);
-    ::execvp("python3", argv.data());
-    throw UsageError("--scheduler: cannot start python3 -m cadapt");
+    ::execvp(python.c_str(), argv.data());
+    throw UsageError("--scheduler: cannot start " + python + " -m cadapt: " + std::strerror(errno));
   }
   const StopOnSignals stop_on_signals;
   SweepOptions o;
@@ -153,26 +191,7 @@ Subcommand add_sweep(CLI::App& app) {
                   "tcp://HOST:PORT of a Dask scheduler: run the points on its workers "
                   "(python3 -m cadapt sweep)");
   cmd->allow_extras(false);
-  return {cmd, [a, cmd] {
-            // The arguments again for python3 -m cadapt sweep.
-            for (const CLI::Option* opt : cmd->get_options()) {
-              if (opt->count() == 0 || opt->get_name() == "--help") continue;
-              const std::string name = opt->get_name();
-              if (opt->get_type_size() == 0) {
-                a->argv.push_back(name);
-                continue;
-              }
-              for (const auto& v : opt->results()) {
-                if (!name.starts_with("-")) {
-                  a->argv.push_back(v);
-                } else {
-                  a->argv.push_back(name);
-                  a->argv.push_back(v);
-                }
-              }
-            }
-            return cmd_sweep(*a);
-          }};
+  return {cmd, [a] { return cmd_sweep(*a); }};
 }
 
 }  // namespace cadapt::app

@@ -70,4 +70,5 @@ from ._runs import (  # noqa: F401
 from ._table import Table  # noqa: F401
 from ._ident import IdentificationResult, identify  # noqa: F401
 from ._excite import ExcitationResult, excite  # noqa: F401
+from ._sweep import sweep  # noqa: F401
 ConfigError.__module__ = "cadapt"  # as users spell it: cadapt.ConfigError

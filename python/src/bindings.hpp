@@ -12,5 +12,6 @@ void bind_plants(pybind11::module_& m);           // plants.cpp: the simulated p
 void bind_runs(pybind11::module_& m);    // runs.cpp: configurations, scenarios, simulate, compare
 void bind_ident(pybind11::module_& m);   // ident.cpp: identify
 void bind_excite(pybind11::module_& m);  // excite.cpp: excite
+void bind_sweep(pybind11::module_& m);   // sweep.cpp: sweep
 
 }  // namespace cadapt::python

@@ -35,4 +35,5 @@ PYBIND11_MODULE(_cadapt, m) {
   cadapt::python::bind_runs(m);
   cadapt::python::bind_ident(m);
   cadapt::python::bind_excite(m);
+  cadapt::python::bind_sweep(m);
 }

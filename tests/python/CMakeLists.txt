@@ -1,7 +1,7 @@
 # The Python module's tests (pytest, with the interpreter the module was built for): one ctest
 # per file, the module from the build tree, the command line for the oracles.
 foreach(name model control simulate plants errors examples identify excite inputs adaptation
-             real_log)
+             real_log sweep)
   add_test(NAME python_${name}
            COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
                    ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py)
