@@ -59,8 +59,8 @@ std::string plain(const std::string& s) {
 std::string label(const std::string& s) {
   std::string p;
   for (const char c : s) {
-    if (c == '\'' || c == '\\') continue;
-    p += (c == '_') ? std::string("\\\\_") : std::string(1, c);
+    if (c == '\'' || c == '\\' || c == '"') continue;
+    p += c;
   }
   return p;
 }
@@ -114,28 +114,28 @@ FiguresResult render_sweep_figures(const fs::path& folder, const SweepDefinition
   create_folder(fig / "data");
   const std::string metric = "worst joint's tail RMS error [mrad]";
   std::string gp =
-      "set terminal pngcairo size 900,600 enhanced font 'DejaVu Sans,11'\nset grid\n"
+      "set terminal pngcairo size 900,600 noenhanced font 'DejaVu Sans,11'\nset grid\n"
       "set datafile missing NaN\n";
   // Box plots per controller, over every completed point of it (the seeds, samples, grids).
   {
-    std::string data;
+    std::string tics, plot = "plot ";
     for (std::size_t c = 0; c < controllers.size(); ++c) {
+      std::string data;
       for (const auto& p : points) {
-        if (p.controller == controllers[c]) data += fmt::format("{} {}\n", c + 1, p.metric);
+        if (p.controller == controllers[c]) data += fmt::format("{}\n", p.metric);
       }
-    }
-    write_text_file(fig / "data" / "box.dat", data);
-    std::string tics;
-    for (std::size_t c = 0; c < controllers.size(); ++c) {
+      const std::string file = fmt::format("data/box_{}.dat", c);
+      write_text_file(fig / file, data);
       tics += fmt::format("{}'{}' {}", c ? ", " : "", label(controllers[c]), c + 1);
+      plot += fmt::format("{}'{}' using ({}):1 with boxplot lc {} notitle", c ? ", " : "", file,
+                          c + 1, c + 1);
     }
     gp += fmt::format(
         "set output 'box_controllers.png'\nset title 'Every completed point per controller'\n"
-        "set ylabel \"{}\"\nset xtics ({}) rotate by -20\nset style fill solid 0.3\n"
-        "set xrange [0.5:{}.5]\nset logscale y\n"
-        "plot 'data/box.dat' using 1:2:(0.5):1 with boxplot notitle\n"
-        "unset logscale y\nset xtics norotate\nset autoscale x\n",
-        metric, tics, controllers.size());
+        "set ylabel \"{}\"\nset xtics ({})\nset style fill solid 0.3\n"
+        "set style boxplot outliers pointtype 7\nset xrange [0.5:{}.5]\nset logscale y\n{}\n"
+        "unset logscale y\nset autoscale x\n",
+        metric, tics, controllers.size(), plot);
   }
   // The metric against the first grid key: the median per value and controller.
   if (!def.grids.empty()) {
@@ -194,9 +194,9 @@ FiguresResult render_sweep_figures(const fs::path& folder, const SweepDefinition
       gp += fmt::format(
           "set output 'heatmap_{}.png'\nset title \"{}: median {}\"\nset xlabel '{}'\n"
           "set ylabel '{}'\nset xtics ({})\nset ytics ({})\nset xrange [-0.5:{}.5]\n"
-          "set yrange [-0.5:{}.5]\nset palette rgb 33,13,10\nset logscale cb\n"
+          "set yrange [-0.5:{}.5]\nset palette defined (0 '#ffffcc', 1 '#fd8d3c', 2 '#800026')\n"
           "plot '{}' using 1:2:3 with image notitle, '{}' using 1:2:(sprintf('%.3g', $3)) "
-          "with labels notitle\nunset logscale cb\nset autoscale\n",
+          "with labels notitle\nset autoscale\n",
           plain(controllers[c]), label(controllers[c]), metric, label(gx.key), label(gy.key), xt,
           yt, gx.values.size() - 1, gy.values.size() - 1, file, file);
     }
