@@ -1,0 +1,99 @@
+// The sweep's definition (sweep.hpp): the grid syntax, the points' order, the draws (seeded,
+// in their bounds, their law's moments), sweep.json read back to the same study, sweep.csv's
+// rows read back (a torn line dropped, a point twice refused).
+
+#include "cadapt/experiment/sweep.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+#include <set>
+
+#include "cadapt/config/config.hpp"
+
+namespace cadapt {
+namespace {
+
+TEST(sweep, GridValuesSplitAtTopLevelCommas) {
+  const SweepGrid g = parse_sweep_grid("plant.initial_q=[0, 0.1],[0.2,0], \"a,b\" ,3");
+  EXPECT_EQ(g.key, "plant.initial_q");
+  EXPECT_EQ(g.values, (std::vector<std::string>{"[0, 0.1]", "[0.2,0]", "\"a,b\"", "3"}));
+  EXPECT_THROW(parse_sweep_grid("k=1,,2"), ConfigError);
+  EXPECT_THROW(parse_sweep_grid("k="), ConfigError);
+  EXPECT_THROW(parse_sweep_grid("=1"), ConfigError);
+}
+
+TEST(sweep, PointsRunTheProductControllerFastest) {
+  SweepDefinition d;
+  d.grids = {{"plant.payload.mass", {"0", "1", "2"}}, {"controller.gains.lambda_f", {"20", "40"}}};
+  d.seeds = 2;
+  d.seed_key = "controller.initial.nominal_seed";
+  d.controllers = {"slotine_li", "composite_friction+memory"};
+  ASSERT_EQ(sweep_points(d), 24u);
+  EXPECT_EQ(point_overrides(d, 0),
+            (std::vector<std::string>{"plant.payload.mass=0", "controller.gains.lambda_f=20",
+                                      "controller.initial.nominal_seed=1",
+                                      "controller.type=slotine_li"}));
+  EXPECT_EQ(point_overrides(d, 23),
+            (std::vector<std::string>{"plant.payload.mass=2", "controller.gains.lambda_f=40",
+                                      "controller.initial.nominal_seed=2",
+                                      "controller.type=composite_friction",
+                                      "controller.adaptation=memory"}));
+  // Every point distinct.
+  std::set<std::vector<std::string>> all;
+  for (std::size_t i = 0; i < 24; ++i) all.insert(point_overrides(d, i));
+  EXPECT_EQ(all.size(), 24u);
+}
+
+TEST(sweep, DrawsAreSeededInBoundsAndFollowTheirLaw) {
+  SweepDefinition d;
+  d.randoms = {parse_sweep_random("plant.payload.mass=uniform(1,3)"),
+               parse_sweep_random("controller.gains.lambda_f=log_uniform(10,1000)"),
+               parse_sweep_random("plant.payload.at=normal(30,2)")};
+  d.samples = 1000;
+  d.random_seed = 7;
+  d.overrides = {"simulation.duration=0.01"};
+  prepare_sweep(d, false);
+  ASSERT_EQ(d.draws.size(), 1000u);
+  double su = 0, sl = 0, sn = 0, sn2 = 0;
+  for (const auto& s : d.draws) {
+    const double u = std::stod(s[0]), l = std::stod(s[1]), n = std::stod(s[2]);
+    ASSERT_TRUE(u > 1 && u < 3);
+    ASSERT_TRUE(l > 10 && l < 1000);
+    su += u;
+    sl += std::log10(l);
+    sn += n;
+    sn2 += n * n;
+  }
+  const double N = 1000;
+  // Means within 4 standard errors: uniform(1,3) 2 (sd 0.577), log10 of log_uniform 2
+  // (sd 0.577), normal 30 (sd 2).
+  EXPECT_NEAR(su / N, 2.0, 4 * 0.577 / std::sqrt(N));
+  EXPECT_NEAR(sl / N, 2.0, 4 * 0.577 / std::sqrt(N));
+  EXPECT_NEAR(sn / N, 30.0, 4 * 2.0 / std::sqrt(N));
+  EXPECT_NEAR(std::sqrt(sn2 / N - (sn / N) * (sn / N)), 2.0, 0.2);
+  // The same seed draws the same; sweep.json holds the draws.
+  SweepDefinition again = d;
+  again.draws.clear();
+  prepare_sweep(again, false);
+  EXPECT_EQ(again.draws, d.draws);
+  const SweepDefinition back = parse_sweep_json(sweep_json(d));
+  ASSERT_EQ(sweep_points(back), sweep_points(d));
+  for (std::size_t i : {0u, 1u, 567u, 999u}) {
+    EXPECT_EQ(point_overrides(back, i), point_overrides(d, i));
+  }
+  EXPECT_EQ(sweep_json(back), sweep_json(d));
+}
+
+TEST(sweep, RowsReadBack) {
+  const std::string h = "point,x";
+  const auto rows = sweep_rows(h + "\n2,b\n0,a\n1,c", h, 3);  // the last line torn
+  EXPECT_EQ(rows, (std::vector<std::string>{"0,a", "", "2,b"}));
+  EXPECT_THROW(sweep_rows(h + "\n0,a\n0,a\n", h, 3), ConfigError);
+  EXPECT_THROW(sweep_rows(h + "\n3,a\n", h, 3), ConfigError);
+  EXPECT_THROW(sweep_rows("point,y\n", h, 3), ConfigError);
+}
+
+}  // namespace
+}  // namespace cadapt
