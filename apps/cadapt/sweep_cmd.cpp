@@ -123,7 +123,10 @@ int cmd_sweep(const SweepArgs& a) {
   SweepOptions o;
   o.definition = a.resume ? resumed_definition(a) : definition_of(a);
   if (!a.resume) prepare_sweep(o.definition, a.force, StopOnSignals::flag());
-  if (StopOnSignals::flag()->load()) return kExitStopped;
+  if (StopOnSignals::flag()->load()) {
+    fmt::print(stderr, "cadapt sweep: interrupted while the points were checked; nothing run\n");
+    return kExitStopped;
+  }
   o.out = a.out;
   o.resume = a.resume;
   o.workers = a.workers;
