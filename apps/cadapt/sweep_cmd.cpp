@@ -142,11 +142,13 @@ int cmd_sweep(const SweepArgs& a) {
     fmt::print("cadapt sweep: {} point(s), {} run now on {} worker thread(s){}; {} stopped early\n",
                r.points, r.ran, r.workers,
                r.already ? fmt::format(", {} found done", r.already) : "", r.stopped);
-    fmt::print("results: {} (sweep.csv, sweep.json{}{})\n", r.folder.string(),
+    fmt::print("results: {} (sweep.csv, sweep.json{}{}{})\n", r.folder.string(),
                o.definition.keep_runs ? ", runs/" : "",
-               r.interrupted || a.no_plots ? "" : (r.figures_ok ? ", figures/" : ""));
+               r.interrupted || a.no_plots ? "" : (r.figures_ok ? ", figures/" : ""),
+               r.interrupted ? "" : ", report.html");
   }
   if (!r.figures_ok) fmt::print(stderr, "warning: {}\n", r.figures_message);
+  if (!r.report_notice.empty()) print_notice(r.report_notice);
   if (r.interrupted) {
     fmt::print(stderr,
                "cadapt sweep: interrupted; {} of {} points done (in sweep.csv); continue with: "

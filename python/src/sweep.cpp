@@ -75,8 +75,10 @@ py::dict sweep_run(const std::string& definition, const std::string& out, bool r
 
 py::tuple sweep_figures(const std::string& folder, const std::string& definition) {
   const SweepDefinition d = parse_sweep_json(definition);
-  const FiguresResult f = render_sweep_figures(folder, d, sweep_joints(d));
-  return py::make_tuple(f.ok, f.message);
+  const int joints = sweep_joints(d);
+  const FiguresResult f = render_sweep_figures(folder, d, joints);
+  const HtmlReportResult page = write_sweep_report(folder, d, joints);
+  return py::make_tuple(f.ok, f.message, page.notice);
 }
 
 }  // namespace

@@ -357,6 +357,14 @@ SweepResult run_sweep(const SweepOptions& o) {
       res.figures_ok = f.ok;
       res.figures_message = f.message;
     }
+    // The page is a view of the table: its failure (but a failed write) is a notice.
+    try {
+      res.report_notice = write_sweep_report(res.folder, def, joints).notice;
+    } catch (const OutputError&) {
+      throw;
+    } catch (const std::exception& e) {
+      res.report_notice = std::string("report.html not written: ") + e.what();
+    }
   }
   return res;
 }

@@ -11,6 +11,7 @@
 
 #include "cadapt/experiment/sweep.hpp"
 #include "cadapt/io/checked_write.hpp"
+#include "cadapt/io/html_report.hpp"
 #include "cadapt/io/input_file.hpp"
 
 namespace fs = std::filesystem;
@@ -66,34 +67,44 @@ std::string label(const std::string& s) {
 }
 
 struct Point {
+  std::size_t index = 0;          // the point's number
   std::vector<std::size_t> grid;  // index of each grid key's value
   std::string controller;
-  double metric;  // worst joint's tail RMS [mrad]
+  double metric = 0.0;  // worst joint's tail RMS [mrad]
 };
 
-}  // namespace
+// The completed points of sweep.csv, the controllers in order of appearance, and the count of
+// rows.
+struct Study {
+  std::vector<Point> points;
+  std::vector<std::string> controllers;
+  std::size_t rows = 0;
+  std::map<std::string, std::size_t> rows_of;  // per controller, every status
+};
 
-FiguresResult render_sweep_figures(const fs::path& folder, const SweepDefinition& def, int joints) {
+Study read_study(const fs::path& folder, const SweepDefinition& def, int joints) {
   const std::string text =
       read_input_file(folder / "sweep.csv", "sweep.csv", std::uintmax_t{1} << 34);
   std::vector<std::string> lines;
   for (std::size_t pos = 0, nl; (nl = text.find('\n', pos)) != std::string::npos; pos = nl + 1) {
     lines.push_back(text.substr(pos, nl - pos));
   }
-  if (lines.size() < 2) return {};
+  Study st;
+  if (lines.size() < 2) return st;
   const auto header = csv_cells(lines[0]);
   const auto col = [&header](const std::string& name) {
     return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
   };
   const std::size_t c_ctrl = col("controller"), c_status = col("status");
-  std::vector<Point> points;
-  std::vector<std::string> controllers;
   for (std::size_t l = 1; l < lines.size(); ++l) {
     const auto cells = csv_cells(lines[l]);
-    if (cells.size() != header.size() || cells[c_status] != "completed") continue;
+    if (cells.size() != header.size()) continue;
+    ++st.rows;
+    ++st.rows_of[cells[c_ctrl]];
+    if (cells[c_status] != "completed") continue;
     Point p;
+    p.index = std::stoul(cells[0]);
     p.controller = cells[c_ctrl];
-    p.metric = 0.0;
     for (int j = 1; j <= joints; ++j) {
       const std::string& v = cells[col(fmt::format("rms_error_tail_{}", j))];
       p.metric = std::max(p.metric, v.empty() ? std::nan("") : 1e3 * std::stod(v));
@@ -104,11 +115,75 @@ FiguresResult render_sweep_figures(const fs::path& folder, const SweepDefinition
       p.grid.push_back(
           static_cast<std::size_t>(std::find(values.begin(), values.end(), cell) - values.begin()));
     }
-    if (std::find(controllers.begin(), controllers.end(), p.controller) == controllers.end()) {
-      controllers.push_back(p.controller);
+    if (std::find(st.controllers.begin(), st.controllers.end(), p.controller) ==
+        st.controllers.end()) {
+      st.controllers.push_back(p.controller);
     }
-    points.push_back(std::move(p));
+    st.points.push_back(std::move(p));
   }
+  return st;
+}
+
+}  // namespace
+
+HtmlReportResult write_sweep_report(const fs::path& folder, const SweepDefinition& def,
+                                    int joints) {
+  const Study st = read_study(folder, def, joints);
+  HtmlReport r;
+  r.title = fmt::format("cadapt sweep: {} points", sweep_points(def));
+  r.notes.push_back(
+      fmt::format("{} rows in sweep.csv, {} completed; the metric: the worst "
+                  "joint's tail RMS error [mrad]",
+                  st.rows, st.points.size()));
+  ReportTable t;
+  t.title = "Per controller";
+  t.header = {"controller", "points", "completed", "median [mrad]", "min [mrad]", "max [mrad]"};
+  ReportChart chart;
+  chart.title = "Every completed point";
+  chart.ylabel = "worst joint's tail RMS error [mrad]";
+  chart.xlabel = "point";
+  chart.linked = false;
+  chart.points = true;
+  chart.log_y = true;
+  for (const auto& c : st.controllers) {
+    std::vector<double> m;
+    ReportSeries series;
+    series.name = c;
+    for (const auto& p : st.points) {
+      if (p.controller != c) continue;
+      m.push_back(p.metric);
+      series.t.push_back(static_cast<double>(p.index));
+      series.y.push_back(p.metric);
+    }
+    const auto [lo, hi] = std::minmax_element(m.begin(), m.end());
+    t.rows.push_back({c, std::to_string(st.rows_of.at(c)), std::to_string(m.size()),
+                      fmt::format("{:.4g}", median(m)), fmt::format("{:.4g}", *lo),
+                      fmt::format("{:.4g}", *hi)});
+    chart.series.push_back(std::move(series));
+  }
+  r.tables.push_back(std::move(t));
+  if (!chart.series.empty()) r.charts.push_back(std::move(chart));
+  r.links.emplace_back("sweep.csv", "sweep.csv");
+  // The figures, linked (and shown where the page has no interactive charts).
+  std::error_code ec;
+  std::vector<std::string> figures;
+  for (const auto& e : fs::directory_iterator(folder / "figures", ec)) {
+    if (e.path().extension() == ".png") figures.push_back(e.path().filename().string());
+  }
+  std::sort(figures.begin(), figures.end());
+  for (const auto& f : figures) {
+    r.images.push_back("figures/" + f);
+    r.links.emplace_back("figures/" + f, "figures/" + f);
+  }
+  r.configuration = read_input_file(folder / "sweep.json", "sweep.json", std::uintmax_t{64} << 20);
+  r.configuration_title = "The study (sweep.json)";
+  return write_html_report(folder / "report.html", r);
+}
+
+FiguresResult render_sweep_figures(const fs::path& folder, const SweepDefinition& def, int joints) {
+  const Study st = read_study(folder, def, joints);
+  const auto& points = st.points;
+  const auto& controllers = st.controllers;
   if (points.empty()) return {false, "no completed point: no summary figures"};
   const fs::path fig = folder / "figures";
   create_folder(fig / "data");

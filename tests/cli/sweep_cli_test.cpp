@@ -128,6 +128,9 @@ TEST_F(sweep_cli, RowsEqualTheRunsMadeOneByOne) {
   EXPECT_EQ(without_wall_time(read_text(dir_ / "t/sweep.csv")),
             without_wall_time(read_text(dir_ / "s/sweep.csv")));
   EXPECT_FALSE(fs::exists(dir_ / "t/runs"));
+  // The study's page: the table per controller, linked to the table.
+  const std::string page = read_text(dir_ / "s/report.html");
+  EXPECT_TRUE(has(page, "Per controller") && has(page, "pd_gravity") && has(page, "sweep.csv"));
 }
 
 TEST_F(sweep_cli, DrawsAndSeedsAreSeededAndInBounds) {
@@ -229,6 +232,7 @@ TEST_F(sweep_cli, InterruptedThenResumedRunsEveryPointOnce) {
   ASSERT_TRUE(cadapt::test::eventually([&] { return lines_of(read_text(csv)).size() >= 2; }));
   ASSERT_EQ(cadapt::test::signal_when_caught(pid, SIGINT), 3) << read_text(io_ / "err1");
   EXPECT_TRUE(has(read_text(io_ / "err1"), "--resume")) << read_text(io_ / "err1");
+  EXPECT_FALSE(fs::exists(dir_ / "s/report.html"));  // the page is the finished study's
   const auto before = lines_of(read_text(csv));
   const std::size_t done = before.size() - 1;
   ASSERT_GE(done, 1u);

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "cadapt/io/figures.hpp"
+#include "cadapt/io/html_report.hpp"
 #include "cadapt/io/output_dir.hpp"
 
 namespace cadapt {
@@ -130,6 +131,8 @@ struct SweepResult {
   bool interrupted = false;     ///< Stopped before every point was run.
   bool figures_ok = true;       ///< False if figures were asked for and not rendered.
   std::string figures_message;  ///< Why not.
+  /// Empty, or what report.html lacks or why it was not written: one line.
+  std::string report_notice;
 };
 
 /// Runs a study into `options.out`: sweep.json first, then a row of sweep.csv as each point
@@ -155,5 +158,12 @@ void write_sorted_sweep_csv(const std::filesystem::path& folder, const std::stri
 /// against the first grid key), rendered with gnuplot.
 FiguresResult render_sweep_figures(const std::filesystem::path& folder, const SweepDefinition& def,
                                    int joints);
+
+/// `folder`/report.html of a finished study (docs/report.md): per controller the points, the
+/// completed ones and the median, min and max of the worst joint's tail RMS error; every
+/// completed point's on a chart against its number; the figures; sweep.json. Throws OutputError
+/// if the page cannot be written.
+HtmlReportResult write_sweep_report(const std::filesystem::path& folder, const SweepDefinition& def,
+                                    int joints);
 
 }  // namespace cadapt
