@@ -4,6 +4,7 @@ cadapt_test(cli_input_test CLI)
 cadapt_test(cli_output_test CLI)
 cadapt_test(bench_cli_test CLI)
 cadapt_test(compare_cli_test CLI)
+cadapt_test(sweep_cli_test CLI)
 cadapt_test(joints_cli_test CLI)
 cadapt_test(cli_results_test CLI)
 # The progress lines of long commands, on a fake clock (the command line's own source file).
