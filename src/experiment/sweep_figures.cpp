@@ -270,6 +270,7 @@ FiguresResult render_sweep_figures(const fs::path& folder, const SweepDefinition
           "set output 'heatmap_{}.png'\nset title \"{}: median {}\"\nset xlabel '{}'\n"
           "set ylabel '{}'\nset xtics ({})\nset ytics ({})\nset xrange [-0.5:{}.5]\n"
           "set yrange [-0.5:{}.5]\nset palette defined (0 '#ffffcc', 1 '#fd8d3c', 2 '#800026')\n"
+          "set style fill solid 1.0\n"  // the box plots' translucent fill would pale the colour box
           "plot '{}' using 1:2:3 with image notitle, '{}' using 1:2:(sprintf('%.3g', $3)) "
           "with labels notitle\nset autoscale\n",
           plain(controllers[c]), label(controllers[c]), metric, label(gx.key), label(gy.key), xt,
