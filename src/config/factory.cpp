@@ -146,7 +146,11 @@ std::unique_ptr<Controller> make_composite(const Config& c, const RobotModel& mo
 std::unique_ptr<Controller> make_controller(const Config& config,
                                             std::shared_ptr<const RobotModel> model) {
   Config storage;
-  const Config& c = resolved_view(config, storage);
+  return make_resolved_controller(resolved_view(config, storage), std::move(model));
+}
+
+std::unique_ptr<Controller> make_resolved_controller(const Config& c,
+                                                     std::shared_ptr<const RobotModel> model) {
   const auto& cc = c.controller;
   // Baselines (docs/baselines.md).
   switch (cc.type) {
@@ -165,6 +169,10 @@ std::unique_ptr<Controller> make_controller(const Config& config,
     default:
       return make_composite(c, *model);
   }
+}
+
+std::shared_ptr<const FrictionModel> friction_model(const Config& config, int n) {
+  return make_friction(config, n);
 }
 
 SafetyLimits safety_limits(const Config& config) {
@@ -281,6 +289,10 @@ std::unique_ptr<FaultInjector> make_faults(const Config& config, int n) {
   return std::make_unique<FaultInjector>(n, faults, config.simulation.sample_time);
 }
 }  // namespace
+
+std::unique_ptr<JointSensors> joint_sensors(const Config& config, int n) {
+  return make_sensors(config, n);
+}
 
 RunSettings run_settings(const Config& config) {
   Config storage;

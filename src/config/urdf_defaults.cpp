@@ -14,6 +14,7 @@
 
 #include "cadapt/control/trajectory.hpp"
 #include "cadapt/model/friction.hpp"
+#include "config/urdf_startup.hpp"
 
 namespace cadapt::detail {
 namespace {
@@ -24,61 +25,6 @@ constexpr double kMargin = 0.8;  // the defaults use 80 % of every URDF limit
 // The trajectory's peak speed: at most 60 % of each velocity limit (80 % stopped 21 of 200
 // random arms on the velocity limit, 60 % 12, 50 % 13; docs/arms.md).
 constexpr double kSpeedShare = 0.6;
-// The start-up fall per unit of ω_D [rad/s²]: with θ̂(0) = 0 the arm first falls under gravity
-// until the damping K_D = ω_D M̄ holds it, at s ≈ −K_D⁻¹ (g(home) − f), f the friction's reaction:
-// anywhere within ±min(F_S, |g|) on each joint (stiction holds at most F_S, and at most what
-// gravity pushes with; a heavy joint held by it leaves its neighbours to fall as if it were
-// locked): |M̄⁻¹ g|_i + Σ_j |M̄⁻¹|_ij min(F_S,j, |g_j|) bounds ω_D |s_i| (docs/theory.md §10.9).
-//
-// And the adaptation learns some joints' gravity before others': where it has, s_j → 0 as if the
-// joint were held, and the rest must hold themselves with their own inertia (random arm 130's
-// light wrist fell 0.35 → 0.71 rad/s within 40 ms of the start while its heavy neighbour's s
-// went to 0). So the bound is the largest over the sets S of joints still falling, the others
-// held: ω_D |s_i| ≤ |M̄_SS⁻¹ g_S|_i + Σ_j |M̄_SS⁻¹|_ij min(F_S,j, |g_j|) for i ∈ S — every S up to
-// 12 joints (4095 sets), beyond that the single joints, the whole arm and its base-to-tip runs.
-Vec fall_per_rate(const Mat& m_bar, const Vec& g_home, const Vec& static_level) {
-  const auto n = m_bar.rows();
-  const Vec f = static_level.cwiseMin(g_home.cwiseAbs());
-  Vec top = Vec::Zero(n);
-  std::vector<Eigen::Index> idx;
-  const auto take = [&](const std::vector<Eigen::Index>& set) {
-    const auto k = static_cast<Eigen::Index>(set.size());
-    Mat A(k, k);
-    Vec g(k), fs(k);
-    for (Eigen::Index a = 0; a < k; ++a) {
-      g[a] = g_home[set[static_cast<std::size_t>(a)]];
-      fs[a] = f[set[static_cast<std::size_t>(a)]];
-      for (Eigen::Index b = 0; b < k; ++b) {
-        A(a, b) = m_bar(set[static_cast<std::size_t>(a)], set[static_cast<std::size_t>(b)]);
-      }
-    }
-    const Mat inv = A.ldlt().solve(Mat::Identity(k, k));
-    const Vec v = (inv * g).cwiseAbs() + inv.cwiseAbs() * fs;
-    for (Eigen::Index a = 0; a < k; ++a) {
-      const auto i = set[static_cast<std::size_t>(a)];
-      top[i] = std::max(top[i], v[a]);
-    }
-  };
-  if (n <= 12) {
-    for (unsigned mask = 1; mask < (1u << n); ++mask) {
-      idx.clear();
-      for (Eigen::Index i = 0; i < n; ++i) {
-        if (mask & (1u << i)) idx.push_back(i);
-      }
-      take(idx);
-    }
-  } else {
-    for (Eigen::Index i = 0; i < n; ++i) take({i});
-    for (Eigen::Index a = 0; a < n; ++a) {
-      for (Eigen::Index b = a + 1; b < n; ++b) {  // the runs a..b
-        idx.clear();
-        for (Eigen::Index i = a; i <= b; ++i) idx.push_back(i);
-        take(idx);
-      }
-    }
-  }
-  return top;
-}
 // ω_D = 0.2 / T_s [1/s] (200/s at 1 kHz; on the Panda 400/s tracks better still, 800/s
 // diverges) -- raised, up to 0.4 / T_s, where the start-up needs it: the fall must stay within
 // half of joint i's velocity limit, or the supervisor trips on it in the first milliseconds.
@@ -356,6 +302,8 @@ void gain_defaults(Config& d, const Vec& effort, const Mat& m_home, const Vec& e
 struct StartUp {
   Vec fall;   // peak speed [rad/s]
   Vec error;  // peak tracking error [rad]
+  // And the start-up run (urdf_startup.cpp): its peak measured speed and error (empty: not run).
+  Vec run_speed, run_error;
 };
 
 void safety_defaults(Config& d, const std::vector<JointInfo>& info, const StartUp& start,
@@ -371,14 +319,39 @@ void safety_defaults(Config& d, const std::vector<JointInfo>& info, const StartU
     // The URDF's limit, or 1.5 times the start-up fall where the damping cannot hold that
     // within the limit (ω_D at its cap): the supervisor must not trip on the transient that
     // the default controller itself causes before it has learnt gravity.
-    sf.velocity_max[i] = std::max(o.velocity, kFallMargin * start.fall[i]);
-    // min(0.5, a quarter of the range), but at least twice the start-up error (and at most
-    // the range): a limit the start-up transient crosses would stop every run.
+    // And 1.5 times the speed the start-up run reaches where that is more than the limit: the
+    // bound misses what the adaptation does meanwhile (urdf_startup.cpp).
+    const double run_speed = start.run_speed.size() ? start.run_speed[i] : 0.0;
+    const double run_error = start.run_error.size() ? start.run_error[i] : 0.0;
+    sf.velocity_max[i] = std::max(o.velocity, kFallMargin * std::max(start.fall[i], run_speed));
+    // min(0.5, a quarter of the range), but at least twice the start-up error (the bound's and
+    // the run's; and at most the range): a limit the start-up transient crosses would stop
+    // every run.
     sf.max_tracking_error[i] =
-        std::min(o.upper - o.lower,
-                 std::max(std::min(0.5, 0.25 * (o.upper - o.lower)), 2.0 * start.error[i]));
+        std::min(o.upper - o.lower, std::max(std::min(0.5, 0.25 * (o.upper - o.lower)),
+                                             2.0 * std::max(start.error[i], run_error)));
   }
   sf.max_position_step = 5.0 * sample_time * sf.velocity_max;  // the twin: 5 · 10 rad/s · 1 ms
+}
+
+// How long the start-up run lasts: the fall settles over a few 1/Λ (50 ms at 1 kHz).
+constexpr double kStartUpSpan = 0.3;  // [s]
+
+// Runs the start-up (urdf_startup.cpp) of `config` with the defaults `d` where it leaves a key
+// empty, and keeps its peaks in `start`. False if it could not run (a key the configuration sets
+// with a wrong size: validation names it later) or diverged.
+bool startup_run(const ChainArm& arm, const Config& config, const Config& d,
+                 const SmoothMultisineParameters& traj, StartUp& start) {
+  try {
+    const StartUpPeaks peaks =
+        startup_peaks(arm, config, d, traj, std::min(kStartUpSpan, config.simulation.duration));
+    if (!peaks.finite) return false;
+    start.run_speed = peaks.speed;
+    start.run_error = peaks.error;
+    return true;
+  } catch (const std::exception&) {
+    return false;
+  }
 }
 
 // The damping action −D q̇ (diagonal): D_ii = 0.2 ω_D / (M⁻¹)_ii(q_home), the inertia joint i
@@ -403,35 +376,6 @@ double damping_defaults(Config& d, const ChainArm& arm, const Mat& m_home,
   const double scale = top > kDampingStep ? kDampingStep / top : 1.0;
   d.safety.damping = scale * D;
   return scale;
-}
-
-// The largest matrix below ratio · M(q) at every pose, M(q_home) where no pose is that light:
-// starting from M̄ = M(q_home), at each pose with M̄ = L Lᵀ and L⁻¹ ratio M(q) L⁻ᵀ = V diag(μ) Vᵀ,
-// M̄ ← L V diag(min(μ, 1)) Vᵀ Lᵀ — only the directions in which M(q) is that much lighter shrink,
-// and M̄ ≼ ratio · M(q) at every pose seen (each step keeps M̄ below the earlier ones). K_D = ω_D M̄
-// with ratio = kRateCap / (T_s ω_D) then keeps every mode of M(q)⁻¹ K_D within kRateCap / T_s
-// along the trajectory (docs/theory.md §10.9).
-Mat lower_inertia(const ChainArm& arm, const Mat& m_home, const std::vector<Vec>& poses,
-                  double ratio) {
-  Mat bar = m_home;
-  for (const Vec& q : poses) {
-    const Mat L = Eigen::LLT<Mat>(bar).matrixL();
-    const Mat B = L.triangularView<Eigen::Lower>().solve(
-        L.triangularView<Eigen::Lower>().solve(ratio * mass_matrix(arm, q)).transpose());
-    const Eigen::SelfAdjointEigenSolver<Mat> es(0.5 * (B + B.transpose()));
-    if (es.eigenvalues().minCoeff() >= 1.0) continue;
-    const Vec mu = es.eigenvalues().cwiseMin(1.0);
-    const Mat LV = L * es.eigenvectors();
-    bar = LV * mu.asDiagonal() * LV.transpose();
-    bar = 0.5 * (bar + bar.transpose());
-  }
-  return bar;
-}
-
-// The smallest eigenvalue of M(q_home)⁻¹ M̄ (1: M̄ = M(q_home)), for the notes.
-double shrink_of(const Mat& m_home, const Mat& m_bar) {
-  const Eigen::GeneralizedSelfAdjointEigenSolver<Mat> es(m_bar, m_home, Eigen::EigenvaluesOnly);
-  return es.eigenvalues().minCoeff();
 }
 
 // A few numbers of a vector, for the notes.
@@ -461,8 +405,11 @@ void explain(std::map<std::string, std::string>& why, const Config& d,
   for (Eigen::Index i = 0; i < n; ++i) {
     const auto& o = info[static_cast<std::size_t>(i)];
     if (d.safety.velocity_max[i] > o.velocity) {
-      raised += fmt::format("{}{} (fall {:.3g} rad/s, limit {:.3g})", raised.empty() ? "" : ", ",
-                            i + 1, start.fall[i], o.velocity);
+      const double run = start.run_speed.size() ? start.run_speed[i] : 0.0;
+      raised += fmt::format("{}{} (fall {:.3g} rad/s{}, limit {:.3g})", raised.empty() ? "" : ", ",
+                            i + 1, start.fall[i],
+                            run > start.fall[i] ? fmt::format(", start-up run {:.3g}", run) : "",
+                            o.velocity);
     }
   }
   why["controller.gains.K_D"] = fmt::format(
@@ -524,12 +471,14 @@ void explain(std::map<std::string, std::string>& why, const Config& d,
   why["safety.velocity_max"] =
       raised.empty()
           ? std::string("the URDF's velocity limits")
-          : "the URDF's velocity limits, raised to 1.5 x the start-up fall on joint " + raised +
-                ": the damping (omega_D at its cap 0.4/T_s) cannot hold that fall within the "
-                "limit";
-  why["safety.max_tracking_error"] =
-      fmt::format("min(0.5, range/4), at least twice the start-up error (the fall)/Lambda = {} rad",
-                  list(start.error));
+          : "the URDF's velocity limits, raised to 1.5 x the start-up fall (the damping "
+            "rule's bound or the speed a run of the first 0.3 s reaches, the larger) on joint " +
+                raised +
+                ": the default controller's start-up transient (theta(0) = 0) crosses the limit";
+  why["safety.max_tracking_error"] = fmt::format(
+      "min(0.5, range/4), at least twice the start-up error: (the fall)/Lambda = {} "
+      "rad, in a run of the first 0.3 s {} rad",
+      list(start.error), start.run_error.size() ? list(start.run_error) : "-");
   why["safety.max_position_step"] = "5 T_s velocity_max";
   why["safety.damping"] = fmt::format(
       "0.2 omega_D/(M^-1)_ii(q_home){}: T_s eig(D^1/2 M(q)^-1 D^1/2) <= 0.5 at 64 poses, along "
@@ -630,6 +579,9 @@ Config urdf_defaults(const ChainArm& arm, const Config& config,
   start.fall = fall_unit / rate;
   start.error = start.fall / (kLambdaShare * 0.2 / Ts);
   safety_defaults(d, info, start, Ts);
+  // The start-up run with these defaults (and the keys the configuration sets): the thresholds
+  // again, where it reaches more than the bound predicts.
+  if (startup_run(arm, config, d, traj, start)) safety_defaults(d, info, start, Ts);
   poses.push_back(home);
   poses.insert(poses.end(), path.begin(), path.end());
   // And the poses configuration validation checks the damping at (config_validate.cpp): its

@@ -6,7 +6,10 @@
 // light wrist at 10.7 mrad (now 1.9); 13 (5) needs K_D shrunk along the trajectory; 47 (6) had
 // no valid safety.damping; 6 (7 joints) is a 7-DOF arm that tracks (0.9 mrad); 59 (3) and 130 (5)
 // stopped in their first 40 ms before the start-up fall was bounded over the joints still falling
-// (a stuck shoulder, a learnt neighbour); 151 (7) needs home moved for its fall.
+// (a stuck shoulder, a learnt neighbour); 151 (7) needs home moved for its fall; 286 (2), a seed
+// of the arms not looked at while the rules were made, stopped at 30 ms on its light joint 2's
+// velocity limit: the adaptation, driven by the heavy joint 1's fall, kicked it to 2.6 times its
+// own fall bound, which the start-up run of the derivation now sees (urdf_startup.cpp).
 
 #include <gtest/gtest.h>
 
@@ -50,7 +53,7 @@ TEST_P(RandomArmRun, CompletesAndTracksWithOnlyItsUrdf) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, RandomArmRun,
-                         ::testing::Values(107, 4, 7, 13, 47, 6, 59, 130, 151));
+                         ::testing::Values(107, 4, 7, 13, 47, 6, 59, 130, 151, 286));
 
 }  // namespace
 }  // namespace cadapt

@@ -73,9 +73,20 @@ SafetyLimits safety_limits(const Config& config);
 /// and validated; throws ConfigError / std::invalid_argument on bad settings.
 Scenario build_scenario(const Config& config);
 
+/// The plant's friction truth of a resolved `config` (plant.friction) for n joints.
+std::shared_ptr<const FrictionModel> friction_model(const Config& config, int n);
+
+/// The joint sensors of a resolved `config` (sensors.*) for n joints.
+std::unique_ptr<JointSensors> joint_sensors(const Config& config, int n);
+
 /// Builds the controller of `config.controller` for `model`.
 std::unique_ptr<Controller> make_controller(const Config& config,
                                             std::shared_ptr<const RobotModel> model);
+
+/// The same for a `config` already resolved (its empty keys are not derived again: a key left
+/// empty stays so; the derivation of a URDF arm's defaults runs its start-up with this).
+std::unique_ptr<Controller> make_resolved_controller(const Config& config,
+                                                     std::shared_ptr<const RobotModel> model);
 
 /// Runs the closed loop of a configuration from t = 0 to `simulation.duration`; streams rows to
 /// `sink` (if not null) and returns the metrics. The run ends early, keeping what it logged, when
