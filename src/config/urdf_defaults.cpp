@@ -35,10 +35,13 @@ double damping_rate(double sample_time, const Vec& fall_unit, const Vec& velocit
 // Λ = kLambdaShare · 0.2 / T_s (20/s at 1 kHz): the position loop's corner a tenth of the
 // damping's, so that a disturbance d leaves e ≈ d / (ω_D Λ M) (docs/theory.md §10.9).
 constexpr double kLambdaShare = 0.1;
-// The fastest mode K_D may have along the trajectory, 0.4 / T_s: the rate at which the Panda
-// still tracked at home (800/s diverges; a cap of 0.8 / T_s let 125 Hz oscillations stop random
-// arms 9, 61 and 148 on the velocity limit after 2.5-9 s, docs/arms.md).
+// The largest ω_D, 0.4 / T_s: the rate at which the Panda still tracked at home (800/s diverges).
 constexpr double kRateCap = 0.4;
+// The fastest mode K_D = ω_D M̄ may have along the trajectory, 0.7 / T_s: the Panda tracks with
+// its modes up to 692/s, and a cap of 0.4 / T_s shrank its K_D (3 % worse on joints 1, 3, 5);
+// scaling the whole K_D to 0.8 / T_s let 125 Hz oscillations stop random arms 9, 61 and 148 on
+// the velocity limit after 2.5-9 s, shrinking M̄ to 0.7 / T_s does not (docs/arms.md).
+constexpr double kModeCap = 0.7;
 // The safety damping's largest T_s eig(D^½ M(q)⁻¹ D^½) over the poses: half the validator's 1.
 constexpr double kDampingStep = 0.5;
 constexpr double kHomeLoad = 0.8;       // = kMargin: the trajectory needs at most 80 % of an effort
@@ -264,7 +267,7 @@ bool is_panda(const ChainModel& chain) {
 
 // The loop's rates, relative to M(q_home) (docs/theory.md §10.9): K_D = ω_D M̄ (given) gives
 // every mode the bandwidth ω_D at home however the joints are coupled (the Panda's joints 1 and 3
-// are coaxial there) and at most kRateCap / T_s along the trajectory; the integral actions of the
+// are coaxial there) and at most kModeCap / T_s along the trajectory; the integral actions of the
 // estimators (Γ1 Yᵀ s, Γ2 Y_Cᵀ s, Γ3 Y_vᵀ s) stay below ω_D²/16 per unit of inertia, a quarter of
 // the critical value.
 void gain_defaults(Config& d, const Vec& effort, const Mat& m_home, const Vec& energy,
@@ -417,15 +420,15 @@ void explain(std::map<std::string, std::string>& why, const Config& d,
       "start-up fall (the largest over the sets S of joints still falling, the others held, of "
       "|M_bar_SS^-1 g_S| + |M_bar_SS^-1| min(F_S, |g|)) / omega_D is within half of every "
       "velocity limit{}; M_bar = M(q_home){}, so that every mode of M(q)^-1 K_D along the "
-      "trajectory is at most 0.4/T_s = {:.4g}/s",
+      "trajectory is at most 0.7/T_s = {:.4g}/s",
       r.rate, base, r.rate > base ? fmt::format(" (needs {:.4g}/s)", r.needed) : "",
       r.shrink < 1.0
-          ? fmt::format(" shrunk in the directions in which M(q) is lighter than (omega_D T_s/0.4) "
+          ? fmt::format(" shrunk in the directions in which M(q) is lighter than (omega_D T_s/0.7) "
                         "M(q_home) somewhere along the trajectory (smallest eigenvalue of "
                         "M(q_home)^-1 M_bar {:.3g})",
                         r.shrink)
           : " (no pose of the trajectory is that much lighter)",
-      0.4 / r.Ts);
+      kModeCap / r.Ts);
   why["controller.gains.Lambda"] = fmt::format(
       "{:.4g}/s on every joint: a tenth of 0.2/T_s, the position loop's corner (tail error ~ "
       "disturbance / (omega_D Lambda M))",
@@ -562,16 +565,16 @@ Config urdf_defaults(const ChainArm& arm, const Config& config,
       path.push_back(pt.q);
     }
   }
-  // ω_D from the fall with K_D's modes at most kRateCap / T_s for the base rate, then M̄ again for
+  // ω_D from the fall with K_D's modes at most kModeCap / T_s for the base rate, then M̄ again for
   // the ω_D chosen (the fall quoted is that of the final K_D).
   const Vec& f_s = d.plant.friction.static_level;
   const double base = 0.2 / Ts;
-  Mat M_bar = lower_inertia(arm, M_home, path, kRateCap / (Ts * base));
+  Mat M_bar = lower_inertia(arm, M_home, path, kModeCap / (Ts * base));
   Vec fall_unit = fall_per_rate(M_bar, g_home, f_s);
   const double needed = 2.0 * (fall_unit.array() / velocity.array()).maxCoeff();
   const double rate = damping_rate(Ts, fall_unit, velocity);
   if (rate > base) {
-    M_bar = lower_inertia(arm, M_home, path, kRateCap / (Ts * rate));
+    M_bar = lower_inertia(arm, M_home, path, kModeCap / (Ts * rate));
     fall_unit = fall_per_rate(M_bar, g_home, f_s);
   }
   gain_defaults(d, effort, M_home, a.column_energy, rate * M_bar);

@@ -160,7 +160,7 @@ TEST(RandomArm, TheSpeedThresholdCoversTheStartUpFall) {
 }
 
 TEST(RandomArm, EveryModeOfTheDampingAlongTheTrajectoryIsWithinTheCap) {
-  // eig(M(q)^-1 K_D) <= 0.4 / T_s at the 200 samples of the trajectory the defaults use, over
+  // eig(M(q)^-1 K_D) <= 0.7 / T_s at the 200 samples of the trajectory the defaults use, over
   // the first 20 s (docs/theory.md §10.9), and within 5 % of it between them; K_D is SPD.
   const fs::path file = fs::temp_directory_path() / "cadapt_random_arm_modes_test.urdf";
   double top = 0.0;
@@ -185,12 +185,12 @@ TEST(RandomArm, EveryModeOfTheDampingAlongTheTrajectoryIsWithinTheCap) {
         const Eigen::GeneralizedSelfAdjointEigenSolver<Mat> es(K, mass_matrix(arm, pt.q),
                                                                Eigen::EigenvaluesOnly);
         const double mode = es.eigenvalues().maxCoeff();
-        EXPECT_LE(mode, (mid ? 1.05 : 1.0 + 1e-9) * 400.0) << "sample " << j << ", " << mid;
+        EXPECT_LE(mode, (mid ? 1.05 : 1.0 + 1e-9) * 700.0) << "sample " << j << ", " << mid;
         top = std::max(top, mode);
       }
     }
   }
-  EXPECT_GT(top, 300.0);  // the cap binds on these arms
+  EXPECT_GT(top, 600.0);  // the cap binds on these arms
   fs::remove(file);
 }
 
