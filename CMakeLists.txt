@@ -106,6 +106,23 @@ else()
   message(STATUS "NLopt not found or off (libnlopt-dev): cadapt excite will report that it is missing")
 endif()
 
+# Ipopt (Debian coinor-libipopt-dev, through pkg-config): the solver of `cadapt identify
+# --feasible`; without it the feasible fit says so.
+option(CADAPT_WITH_IPOPT "Build cadapt identify --feasible with Ipopt if pkg-config finds it" ON)
+set(CADAPT_HAS_IPOPT OFF)
+if(CADAPT_WITH_IPOPT)
+  find_package(PkgConfig QUIET)
+  if(PkgConfig_FOUND)
+    pkg_check_modules(IPOPT QUIET IMPORTED_TARGET GLOBAL ipopt)
+  endif()
+endif()
+if(TARGET PkgConfig::IPOPT)
+  set(CADAPT_HAS_IPOPT ON)
+  message(STATUS "Ipopt ${IPOPT_VERSION} found: cadapt identify --feasible is available")
+else()
+  message(STATUS "Ipopt not found or off (coinor-libipopt-dev): identify --feasible will report that it is missing")
+endif()
+
 # Warnings in one place.
 add_library(cadapt_warnings INTERFACE)
 target_compile_options(cadapt_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${CADAPT_WERROR}>:-Werror>)

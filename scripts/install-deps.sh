@@ -5,6 +5,7 @@ set -euo pipefail
 packages=(build-essential cmake pkg-config libeigen3-dev libyaml-cpp-dev libcli11-dev libfmt-dev
           libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox libmujoco-dev libcomedi-dev
           clang libclang-rt-14-dev clang-format ccache liburdfdom-dev liborocos-kdl-dev libnlopt-dev
+          coinor-libipopt-dev libtinyxml2-dev
           pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
           libjs-dygraphs libjs-three chromium)
 missing=()

@@ -13,6 +13,7 @@
 #include "cadapt/experiment/identification.hpp"
 #include "cadapt/io/output_dir.hpp"
 #include "cli.hpp"
+#include "progress.hpp"
 #include "signals.hpp"
 
 namespace fs = std::filesystem;
@@ -59,8 +60,9 @@ void print_feasible(const FeasibleResult& f) {
     eig += fmt::format("{}{:.3g}", b ? "  " : "", f.min_eigenvalue[b]);
   }
   fmt::print(
-      "  feasible fit: residual RMS [N m] {}  (weighted cost change {:.3g}; {} evaluations)\n", rms,
-      f.chi2_increase, f.evaluations);
+      "  feasible fit: residual RMS [N m] {}  (weighted cost change {:.3g}; Ipopt: {}, {} "
+      "iterations)\n",
+      rms, f.chi2_increase, f.stop_reason, f.iterations);
   fmt::print("  min eigenvalue of each body's pseudo-inertia [kg m^2]\n");
   fmt::print("    least squares: {}  ({})\n", ls_eig, f.ls_feasible ? "feasible" : "NOT feasible");
   fmt::print("    feasible fit:  {}\n", eig);
@@ -119,6 +121,7 @@ int cmd_identify(const IdentifyArgs& a) {
   const StopOnSignals stop_on_signals;
   IdentifySettings settings;
   settings.stop_request = StopOnSignals::flag();
+  settings.feasible_progress = command_progress("identify: feasible fit", a.quiet);
   settings.signals = parse_signals(a.signals);
   if (a.velocity != "central" && a.velocity != "log") {
     throw UsageError(fmt::format("--velocity '{}': expected central or log", a.velocity));
@@ -148,10 +151,6 @@ int cmd_identify(const IdentifyArgs& a) {
   }
   settings.lowpass_torque = a.lowpass_torque;
   settings.torque_offsets = a.torque_offsets;
-  if (a.torque_offsets && a.feasible) {
-    throw UsageError(
-        "--torque-offsets with --feasible: the feasible fit does not take offsets (yet)");
-  }
   if (!(a.holdout >= 0.0 && a.holdout < 1.0)) {
     throw UsageError(fmt::format("--holdout {}: expected a fraction in [0, 1)", a.holdout));
   }
@@ -234,7 +233,10 @@ int cmd_identify(const IdentifyArgs& a) {
                (dir.final_path() / "report.md").string());
   }
   if (!f.ok) fmt::print(stderr, "warning: {}\n", f.message);
-  return status_after_writing(dir.final_path());
+  const int status = status_after_writing(dir.final_path());
+  // A feasible fit that did not converge (its budget, …) is written, said, and exit status 3.
+  if (status == 0 && r.feasible && !r.feasible->converged) return 3;
+  return status;
 }
 
 }  // namespace

@@ -12,7 +12,8 @@ _ARRAYS = ("estimates", "rel_std", "theta", "theta_std", "fc", "fc_std", "fc_pos
            "residual_rms", "validation_rms", "validation_torque_rms", "torque_rms", "tau_offset",
            "tau_offset_std")
 _FEASIBLE_ARRAYS = ("estimates", "theta", "fc", "fc_pos", "fc_neg", "fv", "residual_rms",
-                    "ls_residual_rms", "min_eigenvalue", "ls_min_eigenvalue", "standard")
+                    "ls_residual_rms", "min_eigenvalue", "ls_min_eigenvalue", "standard",
+                    "margin", "tau_offset")
 
 
 def _numbers(values):
@@ -159,7 +160,7 @@ def identify(log, config=None, overrides=None, validate=None, feasible=False, as
         validate: a second log (path or SimulationResult) whose filtered torque is predicted
             with the identified values (validation_rms).
         feasible: also fit physically consistent values (realizable bodies, friction >= 0;
-            NLopt); the fragment then carries them.
+            Ipopt); the fragment then carries them.
         asymmetric: separate Coulomb levels for positive and negative velocity.
         signals: "measured" (qm/dqm when the log has them, else q/dq) or "true" (q/dq: a
             simulation's true state).
@@ -189,7 +190,7 @@ def identify(log, config=None, overrides=None, validate=None, feasible=False, as
         ValueError: a bad log with the command line's message (a missing column, a log of
             another robot, NaN rows, too few rows or a log shorter than the filter's settling,
             uneven times, a file that cannot be read), a bad argument; cadapt.ConfigError
-            (a ValueError): a bad configuration. RuntimeError: feasible=True without NLopt
+            (a ValueError): a bad configuration. RuntimeError: feasible=True without Ipopt
             (cadapt.feasible_available()).
         OSError: a results folder that cannot be written.
         KeyboardInterrupt: Ctrl-C; the identification stops as on SIGINT, nothing written (once

@@ -156,7 +156,7 @@ void bind_ident(py::module_& m) {
           return identify_impl(log, validate, config_path, sets, log_config, s, out, force, plots);
         });
   m.def("feasible_available", &feasible_available,
-        "Whether this build has NLopt (identify(feasible=True) needs it).");
+        "Whether this build has Ipopt (identify(feasible=True) needs it).");
 }
 
 }  // namespace cadapt::python

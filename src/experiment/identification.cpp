@@ -205,10 +205,6 @@ IdentificationReport identify_configured(const Config& cfg, const Robot& robot, 
   r.options.tanh_slope = cfg.controller.tanh_slope;
   r.options.asymmetric_coulomb = settings.asymmetric;
   r.options.torque_offsets = settings.torque_offsets;
-  if (settings.torque_offsets && settings.feasible) {
-    throw std::invalid_argument(
-        "--torque-offsets with --feasible: the feasible fit does not take offsets (yet)");
-  }
   r.options.settle = settings.settle;
   r.options.stop_request = settings.stop_request;
   r.model = model.name();
@@ -233,9 +229,18 @@ IdentificationReport identify_configured(const Config& cfg, const Robot& robot, 
   r.lowpass_torque = settings.lowpass_torque;
   r.result = identify(fit_log, model, r.options);
   if (settings.feasible) {
-    // Without NLopt, feasible_fit says so (std::runtime_error, as excite).
+    // Without Ipopt, feasible_fit says so (std::runtime_error, as excite without NLopt).
     // The configured robot's inertias fill what the data do not determine (theory.md §11.6).
-    r.feasible = feasible_fit(r.result, standard_map(*robot.truth));
+    FeasibleOptions fo;
+    fo.stop_request = settings.stop_request;
+    fo.progress = settings.feasible_progress;
+    r.feasible = feasible_fit(r.result, standard_map(*robot.truth), fo);
+    if (!r.feasible->converged) {
+      r.result.warnings.push_back(fmt::format(
+          "the feasible fit did not converge ({}, {} iterations): its values are the last "
+          "iterate's",
+          r.feasible->stop_reason, r.feasible->iterations));
+    }
   }
   r.fit = predict(fit_log, model, r.result, r.options);
   r.theta_online = log.theta_online;

@@ -1,5 +1,5 @@
 // The physically consistent fit (docs/theory.md §11.6): log-Cholesky bodies, non-negative
-// armatures and friction, NLopt's MMA on the weighted stack of the least-squares fit.
+// armatures and friction on the weighted stack of the least-squares fit: the standard map.
 
 #include "cadapt/ident/feasible.hpp"
 
@@ -14,6 +14,7 @@
 #include "cadapt/model/two_link_arm.hpp"
 #include "cadapt/model/two_link_urdf.hpp"
 #include "cadapt/model/urdf.hpp"
+#include "ident/feasible_problem.hpp"
 
 namespace cadapt {
 namespace {
@@ -89,12 +90,6 @@ StandardMap standard_map(const RobotModel& robot) {
   return m;
 }
 
-bool feasible_available() {
-#ifdef CADAPT_HAS_NLOPT
-  return true;
-#else
-  return false;
-#endif
-}
+bool feasible_available() { return detail::ipopt_available(); }
 
 }  // namespace cadapt

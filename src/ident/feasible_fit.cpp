@@ -1,8 +1,10 @@
 // feasible_fit (docs/theory.md §11.6): the least-squares fit's weighted stack, minimized over
-// log-Cholesky bodies, armatures ≥ 0 and friction ≥ 0 with NLopt's MMA.
+// log-Cholesky bodies (with a strict-feasibility margin), armatures ≥ 0 and friction ≥ 0; the
+// problem's cost, gradient and exact Hessian here, the solver (Ipopt) in feasible_ipopt.cpp.
 
 #include <fmt/format.h>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 #include <algorithm>
@@ -10,98 +12,122 @@
 #include <stdexcept>
 
 #include "cadapt/ident/feasible.hpp"
+#include "ident/feasible_problem.hpp"
 #include "ident/regression.hpp"
 
-#ifdef CADAPT_HAS_NLOPT
-#include <nlopt.h>
-#endif
-
 namespace cadapt {
-namespace {
+namespace detail {
 
 using spatial::Params10;
 
-// The problem in the optimizer's variables v = (φ_1 … φ_n, ρ, f): x(v) = (G π(φ, ρ), f).
-struct Problem {
-  const Mat& G;
-  Mat R;     // P × P: the weighted stack's factor
-  Vec g0;    // Rᵀ(R x̂ − z): zero for an exact least-squares x̂
-  Vec x_ls;  // x̂
-  int n = 0, p = 0, nf = 0;
-  Vec v0;  // the start (regularization centre of φ and ρ)
-  double eps = 0.0;
-  int evaluations = 0;
+void FeasibleProblem::prepare() {
+  const int S = num_standard();
+  Mat A = Mat::Zero(p + nf, S + nf);
+  A.topLeftCorner(p, S) = *G;
+  A.bottomRightCorner(nf, nf).setIdentity();
+  const Mat RA = R * A;
+  Q = 2.0 * RA.transpose() * RA;
+  // N = 1 − G⁺G: the directions of s that θ does not see.
+  const Eigen::CompleteOrthogonalDecomposition<Mat> cod(*G);
+  N = Mat::Identity(S, S) - cod.solve(*G);
+  N = 0.5 * (N + N.transpose());
+  Q.topLeftCorner(S, S) += 2.0 * null_weight * N;
+  Q.topLeftCorner(S, S).diagonal().array() += 2.0 * eps;
+}
 
-  int dim() const { return 11 * n + nf; }
-  Vec standard(const double* v, Mat* dpi_dphi) const {
-    Vec pi(11 * n);
-    for (int b = 0; b < n; ++b) {
-      Eigen::Matrix<double, 10, 10> J;
-      pi.segment<10>(10 * b) =
-          standard_from_log_cholesky(Eigen::Map<const LogCholesky>(v + 10 * b), &J);
-      if (dpi_dphi) dpi_dphi->middleCols<10>(10 * b) = J;
-    }
-    pi.tail(n) = Eigen::Map<const Vec>(v + 10 * n, n);
-    return pi;
+Vec FeasibleProblem::unknowns(const double* w) const {
+  Vec x(p + nf);
+  x.head(p) = *G * Eigen::Map<const Vec>(w, num_standard());
+  x.tail(nf) = Eigen::Map<const Vec>(w + num_standard(), nf);
+  return x;
+}
+
+double FeasibleProblem::data_cost(const Vec& x, Vec* grad_x) const {
+  const Vec d = x - x_ls;
+  const Vec Rd = R * d;
+  if (grad_x) *grad_x = 2.0 * (R.transpose() * Rd + g0);
+  return Rd.squaredNorm() + 2.0 * d.dot(g0);
+}
+
+double FeasibleProblem::cost(const double* w, double* grad) const {
+  const int S = num_standard();
+  const Eigen::Map<const Vec> s(w, S);
+  Vec gx;
+  const Vec ds = s - s0, Nds = N * ds;
+  const double f = data_cost(unknowns(w), grad ? &gx : nullptr) + eps * ds.squaredNorm() +
+                   null_weight * ds.dot(Nds);
+  if (grad) {
+    Eigen::Map<Vec> g(grad, dim());
+    g.head(S) = G->transpose() * gx.head(p) + 2.0 * eps * ds + 2.0 * null_weight * Nds;
+    g.segment(S, nf) = gx.tail(nf);
+    g.tail(10 * n).setZero();
   }
-  Vec unknowns(const Vec& pi, const double* v) const {
-    Vec x(p + nf);
-    x.head(p) = G * pi;
-    x.tail(nf) = Eigen::Map<const Vec>(v + 11 * n, nf);
-    return x;
+  return f;
+}
+
+Eigen::Matrix4d FeasibleProblem::factor(const double* w, int b) const {
+  const double* u = w + num_standard() + nf + 10 * b;
+  Eigen::Matrix4d U = Eigen::Matrix4d::Zero();
+  for (int k = 0; k < 10; ++k) U(kFactorEntries[k].first, kFactorEntries[k].second) = u[k];
+  return U;
+}
+
+Vec FeasibleProblem::standard_of_factors(const double* w) const {
+  Vec s = Eigen::Map<const Vec>(w, num_standard());
+  for (int b = 0; b < n; ++b) {
+    const Eigen::Matrix4d U = factor(w, b);
+    s.segment<10>(10 * b) =
+        standard_from_pseudo_inertia(U * U.transpose() + margin[b] * Eigen::Matrix4d::Identity());
   }
-  // The weighted cost of x minus the least-squares one: ‖R d‖² + 2 dᵀ g0, d = x − x̂.
-  double data_cost(const Vec& x, Vec* grad_x) const {
-    const Vec d = x - x_ls;
-    const Vec Rd = R * d;
-    if (grad_x) *grad_x = 2.0 * (R.transpose() * Rd + g0);
-    return Rd.squaredNorm() + 2.0 * d.dot(g0);
+  return s;
+}
+
+void FeasibleProblem::constraints(const double* w, double* c) const {
+  const Vec s = standard_of_factors(w);
+  for (int b = 0; b < n; ++b) {
+    for (int k = 0; k < 10; ++k) c[10 * b + k] = w[10 * b + k] - s[10 * b + k];
   }
-  double cost(const double* v, double* grad) {
-    ++evaluations;
-    Mat dpi(10, 10 * n);
-    const Vec pi = standard(v, grad ? &dpi : nullptr);
-    Vec gx;
-    double f = data_cost(unknowns(pi, v), grad ? &gx : nullptr);
-    const Eigen::Map<const Vec> vv(v, dim());
-    const Vec dv = (vv - v0).head(11 * n);
-    f += eps * dv.squaredNorm();
-    if (grad) {
-      Eigen::Map<Vec> g(grad, dim());
-      const Vec gpi = G.transpose() * gx.head(p);
-      for (int b = 0; b < n; ++b) {
-        g.segment<10>(10 * b) = dpi.middleCols<10>(10 * b).transpose() * gpi.segment<10>(10 * b);
+}
+
+Eigen::Matrix<double, 10, 10> FeasibleProblem::factor_jacobian(const double* w, int b) const {
+  // ∂(U Uᵀ)/∂U_e = E_e Uᵀ + U E_eᵀ; π is linear in J.
+  const Eigen::Matrix4d U = factor(w, b);
+  Eigen::Matrix<double, 10, 10> J;
+  for (int k = 0; k < 10; ++k) {
+    Eigen::Matrix4d E = Eigen::Matrix4d::Zero();
+    E(kFactorEntries[k].first, kFactorEntries[k].second) = 1.0;
+    const Eigen::Matrix4d EU = E * U.transpose();
+    J.col(k) = -standard_from_pseudo_inertia(EU + EU.transpose());
+  }
+  return J;
+}
+
+Eigen::Matrix<double, 10, 10> FeasibleProblem::factor_curvature(const Params10& lambda) {
+  // ∂²(U Uᵀ)/∂U_e∂U_f = E_e E_fᵀ + E_f E_eᵀ.
+  Eigen::Matrix<double, 10, 10> H;
+  for (int e = 0; e < 10; ++e) {
+    for (int f = 0; f <= e; ++f) {
+      Eigen::Matrix4d M = Eigen::Matrix4d::Zero();
+      if (kFactorEntries[e].second == kFactorEntries[f].second) {
+        M(kFactorEntries[e].first, kFactorEntries[f].first) = 1.0;
       }
-      g.segment(10 * n, n) = gpi.tail(n);
-      g.head(11 * n) += 2.0 * eps * dv;
-      g.tail(nf) = gx.tail(nf);
+      H(e, f) = H(f, e) = -lambda.dot(standard_from_pseudo_inertia(M + M.transpose()));
     }
-    return f;
   }
-};
-
-#ifdef CADAPT_HAS_NLOPT
-double objective(unsigned, const double* v, double* grad, void* data) {
-  return static_cast<Problem*>(data)->cost(v, grad);
+  return H;
 }
 
-const char* reason(nlopt_result r) {
-  switch (r) {
-    case NLOPT_SUCCESS:
-      return "success";
-    case NLOPT_FTOL_REACHED:
-      return "relative change of the objective below tolerance";
-    case NLOPT_XTOL_REACHED:
-      return "relative change of the variables below tolerance";
-    case NLOPT_MAXEVAL_REACHED:
-      return "evaluation budget used";
-    case NLOPT_ROUNDOFF_LIMITED:
-      return "roundoff limited";
-    default:
-      return "failed";
-  }
+}  // namespace detail
+
+namespace {
+
+using detail::FeasibleProblem;
+using spatial::Params10;
+
+double top_eigenvalue(const Params10& x) {
+  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d>(pseudo_inertia(x), Eigen::EigenvaluesOnly)
+      .eigenvalues()[3];
 }
-#endif
 
 // θ as standard parameters near π: π + G⁺(θ − G π).
 Vec completed(const StandardMap& map, const Vec& pi, const Vec& theta) {
@@ -109,31 +135,58 @@ Vec completed(const StandardMap& map, const Vec& pi, const Vec& theta) {
   return pi + cod.solve(theta - map.G * pi);
 }
 
-// The start: bodies whose pseudo-inertia is not positive definite clipped at `clip` times its
-// largest eigenvalue (or the nominal body's, if that is not positive either), armatures ≥ 0; as
-// log-Cholesky coordinates, with friction ≥ 0 appended.
-Vec start(const Vec& pi_ls, const Vec& f_ls, const StandardMap& map, double clip) {
+// U upper triangular with a positive diagonal and U Uᵀ = J (J ≻ 0): the Cholesky factor of
+// the reversed matrix, reversed.
+Eigen::Matrix4d upper_cholesky(const Eigen::Matrix4d& J) {
+  const Eigen::LLT<Eigen::Matrix4d> llt(J.reverse());
+  if (llt.info() != Eigen::Success) {
+    throw std::runtime_error("feasible fit: a start body is not positive definite");
+  }
+  const Eigen::Matrix4d L = llt.matrixL();
+  return L.reverse();
+}
+
+// The start: bodies whose pseudo-inertia has an eigenvalue below max(2 μ_b, `clip` times its
+// largest one, or the nominal body's) clipped there, armatures ≥ 0, friction ≥ 0 (the first
+// `bounded` tail unknowns), the offsets as they are; the factors of J_b − μ_b 1.
+Vec start(const Vec& pi_ls, const Vec& f_ls, Eigen::Index bounded, const StandardMap& map,
+          const Vec& margin, double clip) {
   const int n = map.chain->num_joints();
   const auto nf = f_ls.size();
-  Vec v(11 * n + nf);
+  Vec w(21 * n + nf);
   for (int b = 0; b < n; ++b) {
     Params10 body = pi_ls.segment<10>(10 * b);
-    if (!(min_pseudo_inertia_eigenvalue(body) > 0.0)) {
-      const auto top = [](const Params10& x) {
-        return Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d>(pseudo_inertia(x),
-                                                              Eigen::EigenvaluesOnly)
-            .eigenvalues()[3];
-      };
-      double scale = top(body);
-      if (!(scale > 0.0)) scale = top(map.nominal.segment<10>(10 * b));
-      if (!(scale > 0.0)) scale = 1e-6;
-      body = clip_pseudo_inertia(body, clip * scale);
+    double scale = top_eigenvalue(body);
+    if (!(scale > 0.0)) scale = top_eigenvalue(map.nominal.segment<10>(10 * b));
+    if (!(scale > 0.0)) scale = 1e-6;
+    const double floor = std::max(2.0 * margin[b], clip * scale);
+    if (!(min_pseudo_inertia_eigenvalue(body) >= floor)) body = clip_pseudo_inertia(body, floor);
+    w.segment<10>(10 * b) = body;
+    const Eigen::Matrix4d U =
+        upper_cholesky(pseudo_inertia(body) - margin[b] * Eigen::Matrix4d::Identity());
+    for (int k = 0; k < 10; ++k) {
+      w[11 * n + nf + 10 * b + k] =
+          U(detail::kFactorEntries[k].first, detail::kFactorEntries[k].second);
     }
-    v.segment<10>(10 * b) = log_cholesky(body);
   }
-  v.segment(10 * n, n) = pi_ls.tail(n).cwiseMax(0.0);
-  v.tail(nf) = f_ls.cwiseMax(0.0);
-  return v;
+  w.segment(10 * n, n) = pi_ls.tail(n).cwiseMax(0.0);
+  w.segment(11 * n, nf) = f_ls;
+  w.segment(11 * n, bounded) = f_ls.head(bounded).cwiseMax(0.0);
+  return w;
+}
+
+// μ_b = margin × the largest eigenvalue of the configured body's J (of the least-squares body
+// if the configured one has none, 1e-6 kg m² if neither has).
+Vec margins(const StandardMap& map, const Vec& pi_ls, double margin) {
+  const int n = map.chain->num_joints();
+  Vec mu(n);
+  for (int b = 0; b < n; ++b) {
+    double scale = top_eigenvalue(map.nominal.segment<10>(10 * b));
+    if (!(scale > 0.0)) scale = top_eigenvalue(pi_ls.segment<10>(10 * b));
+    if (!(scale > 0.0)) scale = 1.0;
+    mu[b] = margin * scale;
+  }
+  return mu;
 }
 
 void fill_friction(FeasibleResult& r, const IdentificationResult& ls) {
@@ -148,6 +201,7 @@ void fill_friction(FeasibleResult& r, const IdentificationResult& ls) {
     r.fc = r.x.segment(p, n);
     r.fv = r.x.segment(p + n, n);
   }
+  if (ls.tau_offset.size() > 0) r.tau_offset = r.x.tail(n);
 }
 
 Vec min_eigenvalues(const Vec& pi, int n) {
@@ -195,37 +249,34 @@ FeasibleResult feasible_fit(const IdentificationResult& ls, const StandardMap& m
   // The same weights as identify()'s second step.
   const double floor = std::max(1e-12 * ls.joint_sigma.maxCoeff(), 1e-300);
   const Mat Rw = detail::combine(ls.joint_factors, ls.joint_sigma.cwiseMax(floor).cwiseInverse());
-  Problem pr{map.G, Rw.topLeftCorner(P, P),  Vec(), ls.x, n,
-             p,     static_cast<int>(P - p), Vec(), 0.0,  0};
+  FeasibleProblem pr;
+  pr.G = &map.G;
+  pr.R = Rw.topLeftCorner(P, P);
+  pr.x_ls = ls.x;
+  pr.n = n;
+  pr.p = p;
+  pr.nf = static_cast<int>(P - p);
+  pr.bounded = pr.nf - (ls.tau_offset.size() > 0 ? n : 0);
   pr.g0 = pr.R.transpose() * (pr.R * ls.x - Rw.col(P).head(P));
-  pr.v0 = start(completed(map, map.nominal, ls.x.head(p)), f_ls, map, o.clip);
+  const Vec pi_start = completed(map, map.nominal, ls.x.head(p));
+  pr.margin = margins(map, pi_start, o.margin);
   pr.eps = o.regularization;
-  std::vector<double> v(pr.v0.data(), pr.v0.data() + pr.dim());
-#ifndef CADAPT_HAS_NLOPT
-  throw std::runtime_error(
-      "cadapt identify --feasible needs NLopt, and this cadapt was built without it: install "
-      "libnlopt-dev (scripts/install-deps.sh) and rebuild");
-#else
-  const auto dim = static_cast<unsigned>(pr.dim());
-  std::vector<double> lo(dim, -HUGE_VAL);
-  std::fill(lo.begin() + 10 * n, lo.end(), 0.0);  // armatures, friction ≥ 0
-  // MMA (Svanberg's method of moving asymptotes): L-BFGS and SLSQP failed after a few steps
-  // on the noise-free logs, whose weighted cost is stiff (docs/theory.md §11.6).
-  nlopt_opt opt = nlopt_create(NLOPT_LD_MMA, dim);
-  if (!opt) throw std::runtime_error("feasible fit: NLopt could not create the optimizer");
-  nlopt_set_lower_bounds(opt, lo.data());
-  nlopt_set_min_objective(opt, objective, &pr);
-  nlopt_set_maxeval(opt, o.max_evaluations);
-  nlopt_set_ftol_rel(opt, o.ftol_rel);
-  nlopt_set_ftol_abs(opt, o.ftol_abs);
-  double f = 0.0;
-  const nlopt_result res = nlopt_optimize(opt, v.data(), &f);
-  nlopt_destroy(opt);
-  r.evaluations = pr.evaluations;
-  r.stop_reason = reason(res);
-#endif
-  r.standard = pr.standard(v.data(), nullptr);
-  r.x = pr.unknowns(r.standard, v.data());
+  pr.null_weight = o.null_weight;
+  Vec w = start(pi_start, f_ls, pr.bounded, map, pr.margin, o.clip);
+  pr.s0 = w.head(11 * n);
+  pr.prepare();
+  const detail::SolveOutcome out = detail::solve_feasible(pr, w, o);
+  r.evaluations = out.evaluations;
+  r.iterations = out.iterations;
+  r.stop_reason = out.stop_reason;
+  r.converged = out.converged;
+  r.margin = pr.margin;
+  r.relative_margin = o.margin;
+  // The bodies the factors give (feasible by construction; the constraint's last residual,
+  // below Ipopt's tolerance, goes).
+  w.head(11 * n) = pr.standard_of_factors(w.data());
+  r.standard = w.head(11 * n);
+  r.x = pr.unknowns(w.data());
   r.chi2_increase = pr.data_cost(r.x, nullptr);
   r.min_eigenvalue = min_eigenvalues(r.standard, n);
   r.residual_rms = residual_rms(ls, r.x);
@@ -243,7 +294,7 @@ FeasibleResult feasible_fit(const IdentificationResult& ls, const StandardMap& m
                                             r.ls_standard[10 * n + b]));
     }
   }
-  for (Eigen::Index j = p; j < P; ++j) {
+  for (Eigen::Index j = p; j < p + pr.bounded; ++j) {  // friction (not the offsets) ≥ 0
     if (ls.x[j] < 0.0) {
       r.ls_violations.push_back(
           fmt::format("{} = {:.3g} < 0", ls.parameters[static_cast<std::size_t>(j)].name, ls.x[j]));

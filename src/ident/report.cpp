@@ -54,6 +54,7 @@ std::string feasible_json(const FeasibleResult& f, bool asymmetric) {
     put("fc_neg", json_array(f.fc_neg));
   }
   put("fv", json_array(f.fv));
+  if (f.tau_offset.size()) put("tau_offset", json_array(f.tau_offset));
   put("residual_rms", json_array(f.residual_rms));
   put("ls_residual_rms", json_array(f.ls_residual_rms));
   put("chi2_increase", json_number(f.chi2_increase));
@@ -63,7 +64,10 @@ std::string feasible_json(const FeasibleResult& f, bool asymmetric) {
   put("ls_feasible", f.ls_feasible ? "true" : "false");
   put("ls_violations", json_array(f.ls_violations));
   put("standard", json_array(f.standard));
+  put("margin", json_array(f.margin));
   put("evaluations", std::to_string(f.evaluations));
+  put("iterations", std::to_string(f.iterations));
+  put("converged", f.converged ? "true" : "false");
   s += fmt::format("    \"stop_reason\": {}\n  }}", json_string(f.stop_reason));
   return s;
 }
@@ -76,10 +80,11 @@ std::string feasible_markdown(const IdentificationReport& r) {
       "## Physically consistent fit (--feasible)\n\n"
       "Every body's standard parameters through the log-Cholesky parameterization (a positive-"
       "definite pseudo-inertia), armatures and friction >= 0, fitted to the same weighted stack "
-      "(NLopt MMA, {} evaluations: {}); identified.yaml carries these values. The least-squares "
-      "fit is {}; the weighted cost rose by {:.4g} (chi-square units).\n\n"
+      "(Ipopt, {} iterations: {}{}); identified.yaml carries these values. Every body's smallest "
+      "eigenvalue is at least its margin ({:g} of the configured body's largest). The "
+      "least-squares fit is {}; the weighted cost rose by {:.4g} (chi-square units).\n\n"
       "| parameter | least squares | feasible |\n|---|---|---|\n",
-      f.evaluations, f.stop_reason,
+      f.iterations, f.stop_reason, f.converged ? "" : ", NOT converged", f.relative_margin,
       f.ls_feasible ? "physically consistent" : "NOT physically consistent", f.chi2_increase);
   for (std::size_t j = 0; j < x.parameters.size(); ++j) {
     s += fmt::format("| {} | {:.6g} | {:.6g} |\n", x.parameters[j].name,

@@ -13,6 +13,7 @@
 
 #include "cadapt/model/chain_arm.hpp"
 #include "ident_support.hpp"
+#include "model/random_urdf.hpp"
 #include "test_support.hpp"
 
 namespace cadapt::test {
@@ -111,7 +112,7 @@ class FeasibleFitTest : public TempDirTest {
  protected:
   void SetUp() override {
     TempDirTest::SetUp();
-    if (!feasible_available()) GTEST_SKIP() << "built without NLopt";
+    if (!feasible_available()) GTEST_SKIP() << "built without Ipopt";
   }
   static IdentifyOptions asymmetric() {
     IdentifyOptions o;
@@ -124,7 +125,14 @@ class FeasibleFitTest : public TempDirTest {
 // A constrained fit never fits better — in the weighted cost both minimize, Σ_i SSR_i/σ_i² (a
 // single joint's residual may drop) — and every body it gives is realizable.
 void expect_constrained(const FeasibleResult& f, const IdentificationResult& ls) {
-  EXPECT_GT(f.min_eigenvalue.minCoeff(), 0.0);
+  EXPECT_TRUE(f.converged) << f.stop_reason;
+  EXPECT_GT(f.iterations, 0);
+  // Strictly feasible: every body's smallest eigenvalue at least its margin (rounding aside).
+  ASSERT_EQ(f.margin.size(), f.min_eigenvalue.size());
+  for (Eigen::Index b = 0; b < f.margin.size(); ++b) {
+    EXPECT_GT(f.margin[b], 0.0);
+    EXPECT_GT(f.min_eigenvalue[b], 0.999 * f.margin[b]) << f.bodies[static_cast<std::size_t>(b)];
+  }
   EXPECT_GE(f.x.tail(f.x.size() - f.theta.size()).minCoeff(), 0.0);  // friction ≥ 0
   EXPECT_GE(f.chi2_increase, -1e-9);
   const Vec w = ls.joint_sigma.cwiseAbs2().cwiseInverse();
@@ -227,6 +235,124 @@ TEST_F(FeasibleFitTest, PandaFitRepairsAnInfeasibleLeastSquaresFit) {
       EXPECT_NEAR(f.theta[j], p.value, 5.0 * p.std) << p.name;
     }
   }
+}
+
+// A log of a random arm's inverse dynamics along a seeded multisine per joint, with the twin's
+// tanh friction (levels 0.5–2 N m, viscous 0.1–0.5 N m s) and white torque noise of `noise` N m.
+LogData random_arm_log(const Robot& robot, const std::filesystem::path& path, double noise,
+                       std::mt19937_64& rng) {
+  const RobotModel& m = *robot.truth;
+  const int n = m.num_joints();
+  auto data = m.make_data();
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> white(0.0, noise);
+  Mat amp(n, 3), freq(n, 3), phase(n, 3);
+  Vec fc(n), fv(n);
+  for (int i = 0; i < n; ++i) {
+    for (int h = 0; h < 3; ++h) {
+      amp(i, h) = 0.2 + 0.3 * u(rng);
+      freq(i, h) = 0.5 + 2.0 * u(rng);
+      phase(i, h) = 2.0 * M_PI * u(rng);
+    }
+    fc[i] = 0.5 + 1.5 * u(rng);
+    fv[i] = 0.1 + 0.4 * u(rng);
+  }
+  Vec q(n), dq(n), ddq(n);
+  Mat Y(n, m.num_parameters());
+  std::string s = "t";
+  for (const char* g : {"q", "dq", "tau"}) {
+    for (int i = 1; i <= n; ++i) s += fmt::format(",{}{}", g, i);
+  }
+  s += "\n";
+  const double dt = 1e-3;
+  for (long k = 0; k <= 8000; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    Vec tau = Vec::Zero(n);
+    // τ's mean over [t, t + dt] (Simpson), as a held torque.
+    for (const auto& [w, c] : {std::pair{1.0, 0.0}, std::pair{4.0, 0.5}, std::pair{1.0, 1.0}}) {
+      const double tc = t + c * dt;
+      for (int i = 0; i < n; ++i) {
+        q[i] = dq[i] = ddq[i] = 0.0;
+        for (int h = 0; h < 3; ++h) {
+          const double w_ = 2.0 * M_PI * freq(i, h), x = w_ * tc + phase(i, h);
+          q[i] += amp(i, h) * std::sin(x);
+          dq[i] += amp(i, h) * w_ * std::cos(x);
+          ddq[i] -= amp(i, h) * w_ * w_ * std::sin(x);
+        }
+      }
+      m.regressor(*data, q, dq, dq, ddq, Y);
+      Vec f = Y * m.parameters();
+      for (int i = 0; i < n; ++i) f[i] += fc[i] * std::tanh(100.0 * dq[i]) + fv[i] * dq[i];
+      tau += w / 6.0 * f;
+    }
+    for (int i = 0; i < n; ++i) {
+      q[i] = dq[i] = 0.0;
+      for (int h = 0; h < 3; ++h) {
+        const double w_ = 2.0 * M_PI * freq(i, h), x = w_ * t + phase(i, h);
+        q[i] += amp(i, h) * std::sin(x);
+        dq[i] += amp(i, h) * w_ * std::cos(x);
+      }
+    }
+    s += fmt::format("{}", t);
+    for (int i = 0; i < n; ++i) s += fmt::format(",{:.17g}", q[i]);
+    for (int i = 0; i < n; ++i) s += fmt::format(",{:.17g}", dq[i]);
+    for (int i = 0; i < n; ++i) s += fmt::format(",{:.17g}", tau[i] + white(rng));
+    s += "\n";
+  }
+  write_text(path, s);
+  return read_log(path, n, robot.controller->num_parameters());
+}
+
+// Random arms (4 joints, seeded): with little torque noise (0.01 N m) the least squares is
+// close to the (feasible) truth, and where it is feasible the feasible fit returns the same θ;
+// with much more (5 N m) the poorly excited directions make the least squares infeasible, and the
+// feasible fit's weighted cost and every joint's residual stay within 10 % of the least squares'.
+// Strictly feasible and converged in every case.
+TEST_F(FeasibleFitTest, RandomArmsTheSameThetaWhenFeasibleWithinTenPercentWhenNot) {
+  std::mt19937_64 rng(seed());
+  int infeasible = 0, arms = 0;
+  for (int c = 0; c < 8 && arms < 4; ++c) {
+    const RandomUrdf arm = random_urdf(rng, 4, /*branches=*/false);
+    const std::filesystem::path urdf = dir_ / fmt::format("arm{}.urdf", c);
+    write_text(urdf, arm.xml);
+    const Robot robot =
+        make_robot(load_config("", {"robot.model=urdf", "robot.urdf=" + urdf.string()}));
+    const StandardMap map = standard_map(*robot.truth);
+    // random_urdf's inertias are positive definite, not always realizable (the triangle
+    // inequality): such an arm's truth is outside the feasible set; it is not a case here.
+    bool realizable = true;
+    for (int b = 0; b < 4; ++b) {
+      realizable = realizable && min_pseudo_inertia_eigenvalue(map.nominal.segment<10>(10 * b)) > 0;
+    }
+    if (!realizable) continue;
+    ++arms;
+    for (const double noise : {0.01, 0.5, 5.0}) {
+      const LogData log = random_arm_log(robot, dir_ / "log.csv", noise, rng);
+      const IdentificationResult ls = identify(log, *robot.controller);
+      const FeasibleResult f = feasible_fit(ls, map);
+      SCOPED_TRACE(fmt::format("arm {} noise {}: {}", c, noise, f.stop_reason));
+      expect_constrained(f, ls);
+      if (f.ls_feasible) {
+        const double tol = 1e-3;  // of a standard deviation
+        for (int j = 0; j < ls.base_parameters; ++j) {
+          const ParameterEstimate& p = ls.parameters[static_cast<std::size_t>(j)];
+          if (std::isfinite(p.std) && p.std > 0.0) {
+            EXPECT_NEAR(f.theta[j], ls.theta[j], tol * p.std + 1e-9 * std::abs(ls.theta[j]))
+                << p.name;
+          }
+        }
+      } else {
+        ++infeasible;
+        for (int i = 0; i < 4; ++i) EXPECT_LT(f.residual_rms[i], 1.1 * f.ls_residual_rms[i]) << i;
+      }
+      if (noise < 0.1) {  // the truth
+        EXPECT_LT((f.theta - robot.truth->parameters()).norm(),
+                  3e-3 * robot.truth->parameters().norm());
+      }
+    }
+  }
+  EXPECT_EQ(arms, 4);
+  EXPECT_GT(infeasible, 0);  // the noisy logs exercise the constrained case
 }
 
 }  // namespace

@@ -82,7 +82,7 @@ TEST_F(IdentifyCli, IdentifiesARunAndTheFragmentStartsASecondRun) {
 
 // --feasible on a run too short to determine the twin (0.2 s: the least-squares θ4 is far off and
 // not realizable): both fits printed, the fragment carries the feasible values, identified.json
-// both; without NLopt it is exit status 1 and nothing written.
+// both; without Ipopt it is exit status 1 and nothing written.
 TEST_F(IdentifyCli, FeasibleFitIsReportedAndWrittenToTheFragment) {
   ASSERT_EQ(run({"simulate", "--out", "short", "--no-plots", "--quiet", "--set",
                  "simulation.duration=0.2"})
@@ -91,7 +91,7 @@ TEST_F(IdentifyCli, FeasibleFitIsReportedAndWrittenToTheFragment) {
   const auto r = run({"identify", "short/log.csv", "--out", "id", "--no-plots", "--feasible"});
   if (!cadapt::feasible_available()) {
     EXPECT_EQ(r.status, 1) << r.err;
-    EXPECT_TRUE(has(r.err, "NLopt")) << r.err;
+    EXPECT_TRUE(has(r.err, "Ipopt")) << r.err;
     EXPECT_FALSE(fs::exists(dir_ / "id"));
     return;
   }

@@ -77,7 +77,7 @@ def test_options_equal_the_command_line(runs, tmp_path):
 
 def test_feasible_equals_the_command_line(runs, tmp_path):
     if not cadapt.feasible_available():
-        with pytest.raises(RuntimeError, match="NLopt"):
+        with pytest.raises(RuntimeError, match="Ipopt"):
             cadapt.identify(str(runs / "run" / "log.csv"), feasible=True)
         return
     log = str(runs / "run" / "log.csv")

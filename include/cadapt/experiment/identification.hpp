@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -41,11 +42,13 @@ struct IdentifySettings {
   double control_period = 0.0;
   bool asymmetric = false;      ///< --asymmetric.
   bool torque_offsets = false;  ///< --torque-offsets: per-joint torque sensor offsets.
-  bool feasible = false;        ///< --feasible (needs NLopt, else std::runtime_error).
+  bool feasible = false;        ///< --feasible (needs Ipopt, else std::runtime_error).
   double settle = -1.0;         ///< --settle [s] (< 0: 5/λ_f).
   /// Set (e.g. from a SIGINT handler): the identification ends with StopRequested (the
-  /// feasible fit, if asked for, after its optimization).
+  /// feasible fit, if asked for, at its next iteration).
   const std::atomic<bool>* stop_request = nullptr;
+  /// The feasible fit's progress (FeasibleOptions::progress). Empty: none.
+  std::function<void(double fraction)> feasible_progress;
 };
 
 /// The settings a validation log is read with after `identified` was: the same, the automatic

@@ -4,11 +4,13 @@
 /// standard parameters of every body restricted to physically realizable ones — a positive-
 /// definite pseudo-inertia, through the log-Cholesky parameterization of Rucker & Wensing
 /// (2022) — the armatures and the friction coefficients non-negative, fitted to the same
-/// weighted stack as the least-squares fit (identify.hpp) with NLopt's MMA, from the
+/// weighted stack as the least-squares fit (identify.hpp) with Ipopt (exact Hessian), from the
 /// least-squares fit projected onto the feasible set, and mapped back to the model's base
 /// parameters θ = G π. Not real-time code.
 
 #include <Eigen/Core>
+#include <atomic>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -58,25 +60,38 @@ StandardMap standard_map(const RobotModel& robot);
 
 /// Settings of the feasible fit.
 struct FeasibleOptions {
-  /// Weight ε of the term ε ‖φ − φ₀‖² (and ε ‖ρ − ρ₀‖² for the armatures) that picks, among the
-  /// standard parameters that fit equally well, the ones nearest the start; the data term is
-  /// in units of χ² (weighted by 1/σ_i²), so ε = 1e-6 moves θ by far less than its std.
+  /// Weight ε of the term ε ‖π − π₀‖² (bodies and armatures) that picks, among the standard
+  /// parameters that fit equally well, the ones nearest the start; the data term is in units
+  /// of χ² (weighted by 1/σ_i²), so ε = 1e-6 moves θ by far less than its std.
   double regularization = 1e-6;
+  /// Weight w of w ‖N(π − π₀)‖², N the projector on what θ does not see (the null space of G):
+  /// it keeps the unidentifiable directions at the start's (the configured robot's) values and
+  /// gives the interior point curvature there; the data term does not see it.
+  double null_weight = 1e-2;
   /// The start's pseudo-inertias are clipped at `clip` times their largest eigenvalue.
   double clip = 1e-3;
-  int max_evaluations = 20000;  ///< NLopt's budget.
-  double ftol_rel = 1e-14;      ///< NLopt's relative tolerance on the objective.
-  double ftol_abs = 1e-10;      ///< NLopt's absolute tolerance on it (χ² units).
+  /// Strict feasibility: every body's pseudo-inertia is J = U Uᵀ + μ 1 with μ = `margin` times
+  /// the largest eigenvalue of the configured body's J, so its smallest eigenvalue is ≥ μ.
+  double margin = 1e-6;
+  int max_iterations = 3000;  ///< Ipopt's budget (a budget hit is reported, not converged).
+  double tolerance = 1e-9;    ///< Ipopt's tol (its scaled KKT error).
   /// The least-squares θ̂ counts as realizable when the feasible fit's weighted cost is within
   /// this of it (χ² units: 1e-6 is a thousandth of a standard deviation).
   double realizable_chi2 = 1e-6;
+  /// Set (e.g. from a SIGINT handler): feasible_fit throws StopRequested at the next
+  /// iteration. nullptr: never.
+  const std::atomic<bool>* stop_request = nullptr;
+  /// Called after each iteration with an estimate of the fraction done in [0, 1] (the KKT
+  /// error's decade between the start's and the tolerance). Empty: none.
+  std::function<void(double fraction)> progress;
 };
 
 /// What feasible_fit found: the feasible values in the layout of IdentificationResult::x.
 struct FeasibleResult {
-  Vec x;                ///< θ (p), Coulomb (n or 2n), viscous (n), feasible.
+  Vec x;  ///< θ (p), Coulomb (n or 2n), viscous (n), feasible; torque offsets (n) if fitted.
   Vec theta, fc, fv;    ///< As in IdentificationResult (fc: the means when asymmetric).
   Vec fc_pos, fc_neg;   ///< Asymmetric only.
+  Vec tau_offset;       ///< Torque offsets (n, free), with IdentifyOptions::torque_offsets.
   Vec standard;         ///< The feasible standard parameters π (p_std): θ = G π.
   Vec min_eigenvalue;   ///< Per body, the smallest eigenvalue of its pseudo-inertia [kg·m²].
   Vec residual_rms;     ///< RMS of y − ŷ per joint [N·m].
@@ -92,12 +107,19 @@ struct FeasibleResult {
   /// -0.00139 kg m^2", "fv2 = -0.013 < 0", "armature of joint2 = -0.01 < 0".
   std::vector<std::string> ls_violations;
   double chi2_increase = 0.0;  ///< Weighted cost of the feasible fit minus the LS fit's (≥ 0).
-  int evaluations = 0;
-  std::string stop_reason;          ///< NLopt's (MMA).
+  int evaluations = 0;         ///< Objective evaluations.
+  int iterations = 0;          ///< Ipopt's iterations.
+  /// Ipopt's stop reason: converged ("optimal solution found", or "solved to the acceptable
+  /// level"), or what stopped it ("iteration budget used", …; then `converged` is false).
+  std::string stop_reason;
+  bool converged = false;
+  /// Per body, the strict-feasibility margin μ_b [kg m²] (min_eigenvalue ≥ μ_b).
+  Vec margin;
+  double relative_margin = 0.0;     ///< FeasibleOptions::margin.
   std::vector<std::string> bodies;  ///< Link names (n).
 };
 
-/// Whether cadapt was built with NLopt (else feasible_fit throws std::runtime_error saying so).
+/// Whether cadapt was built with Ipopt (else feasible_fit throws std::runtime_error saying so).
 bool feasible_available();
 
 /// The feasible fit of the stack `ls` was fitted to (its joint_factors and joint_sigma weights),
