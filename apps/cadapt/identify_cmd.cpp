@@ -2,16 +2,20 @@
 // controller's swapping filter, into a results folder (docs/identification.md).
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <optional>
 
 #include "cadapt/experiment/html_reports.hpp"
 #include "cadapt/experiment/identification.hpp"
+#include "cadapt/ident/urdf_out.hpp"
 #include "cadapt/io/output_dir.hpp"
+#include "cadapt/model/urdf.hpp"
 #include "cli.hpp"
 #include "progress.hpp"
 #include "signals.hpp"
@@ -24,7 +28,7 @@ namespace {
 struct IdentifyArgs {
   std::string log, config, out, validate, signals = "measured", velocity = "central";
   double velocity_cutoff = 100.0, holdout = 0.0;
-  std::string lowpass = "auto", columns;
+  std::string lowpass = "auto", columns, urdf_out;
   int max_fill = 4;
   bool lowpass_torque = false, torque_offsets = false;
   std::vector<std::string> sets;
@@ -115,6 +119,47 @@ void print_log_notes(const LogData& log) {
   print_notice(fmt::format("{}: velocity low-pass {}", log.source, log.lowpass.rule));
 }
 
+// --urdf-out: a URDF arm, not the input URDF itself, in an existing folder (exit 2 otherwise).
+void check_urdf_out(const std::string& file, const Config& cfg) {
+  if (cfg.robot.model != Config::Robot::Model::kUrdf) {
+    throw UsageError(fmt::format(
+        "--urdf-out {}: needs a URDF arm (robot.model: urdf, robot.urdf: FILE); the configured "
+        "robot is the two-link twin, which has no URDF to write the fit into",
+        file));
+  }
+  std::error_code ec;
+  const fs::path out(file), in(cfg.robot.urdf);
+  if (fs::equivalent(out, in, ec) ||
+      fs::weakly_canonical(out, ec) == fs::weakly_canonical(in, ec)) {
+    throw UsageError(
+        fmt::format("--urdf-out {}: that is the input URDF (robot.urdf); give another file", file));
+  }
+  const fs::path parent = out.parent_path().empty() ? fs::path(".") : out.parent_path();
+  if (!fs::is_directory(parent, ec)) {
+    throw UsageError(
+        fmt::format("--urdf-out {}: the folder {} does not exist", file, parent.string()));
+  }
+  if (fs::is_directory(out, ec)) {
+    throw UsageError(fmt::format("--urdf-out {}: is a folder; give a file name", file));
+  }
+}
+
+// `text` to `file` through a temporary file beside it renamed into place.
+void write_atomically(const std::string& file, const std::string& text) {
+  const fs::path tmp = fs::path(file).concat(fmt::format(".tmp-{}", ::getpid()));
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    f << text;
+    f.close();
+    if (!f) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw std::runtime_error(fmt::format("--urdf-out {}: cannot write {}", file, tmp.string()));
+    }
+  }
+  fs::rename(tmp, file);
+}
+
 int cmd_identify(const IdentifyArgs& a) {
   // Ctrl-C ends the identification (StopRequested: nothing written, exit 3) or, once the
   // files are being written, the figures (results kept, exit 3).
@@ -178,6 +223,8 @@ int cmd_identify(const IdentifyArgs& a) {
   }
   settings.settle = a.settle.value_or(-1.0);
   const Config cfg = identification_config(a);
+  if (!a.urdf_out.empty()) check_urdf_out(a.urdf_out, cfg);
+  settings.feasible = a.feasible || !a.urdf_out.empty();
   const Robot robot = make_robot(cfg);
   const double lambda_f = cfg.controller.gains.lambda_f;
   settings.control_period = cfg.simulation.sample_time;
@@ -190,6 +237,12 @@ int cmd_identify(const IdentifyArgs& a) {
 
   const IdentificationReport r = identify_configured(
       cfg, robot, log, a.log, second ? &*second : nullptr, a.validate, settings);
+  // The identified URDF, made before anything is written (a URDF the chain's names are not in:
+  // exit 2, nothing written).
+  const std::string urdf_text = a.urdf_out.empty()
+                                    ? std::string()
+                                    : identified_urdf(read_urdf_file(cfg.robot.urdf),
+                                                      standard_map(*robot.truth), *r.feasible);
   // Said once everything was read and computed (bad input: the error alone on stderr).
   if (!a.quiet) {
     print_log_notes(log);
@@ -204,6 +257,7 @@ int cmd_identify(const IdentifyArgs& a) {
     return figures;
   });
   dir.commit();
+  if (!a.urdf_out.empty()) write_atomically(a.urdf_out, urdf_text);
   if (!report_notice.empty()) print_notice(report_notice);
   if (!a.quiet) print_result(r, dir.final_path(), f, a.no_plots);
   std::fflush(stdout);  // the table first, also when both streams go to one terminal
@@ -293,8 +347,11 @@ Subcommand add_identify(CLI::App& app) {
   c->add_flag("--asymmetric", a->asymmetric,
               "Separate Coulomb levels for positive and negative velocity (fc_pos, fc_neg)");
   c->add_flag("--feasible", a->feasible,
-              "Also fit physically consistent values (realizable bodies, friction >= 0; NLopt) "
+              "Also fit physically consistent values (realizable bodies, friction >= 0; Ipopt) "
               "and write them to identified.yaml");
+  c->add_option("--urdf-out", a->urdf_out,
+                "Write the configured URDF with the feasible fit's inertials and friction to "
+                "this file (implies --feasible; a URDF arm only; not the input URDF)");
   c->add_option("--set,-s", a->sets, "Override one configuration key (repeatable)")
       ->allow_extra_args(false);
   c->add_flag("--force", a->force, "Replace the --out folder if it exists and is not empty");

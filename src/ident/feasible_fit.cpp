@@ -275,6 +275,10 @@ FeasibleResult feasible_fit(const IdentificationResult& ls, const StandardMap& m
   // The bodies the factors give (feasible by construction; the constraint's last residual,
   // below Ipopt's tolerance, goes).
   w.head(11 * n) = pr.standard_of_factors(w.data());
+  // Ipopt relaxes its bounds by 1e-8 (bound_relax_factor): the armatures and friction clipped
+  // back at 0.
+  w.segment(10 * n, n) = w.segment(10 * n, n).cwiseMax(0.0);
+  w.segment(11 * n, pr.bounded) = w.segment(11 * n, pr.bounded).cwiseMax(0.0);
   r.standard = w.head(11 * n);
   r.x = pr.unknowns(w.data());
   r.chi2_increase = pr.data_cost(r.x, nullptr);

@@ -61,9 +61,10 @@ class Nlp : public Ipopt::TNLP {
                        Number* g_hi) override {
     const Index S = pr_.num_standard(), U0 = S + pr_.nf;
     for (Index i = 0; i < n; ++i) {
+      const bool armature = i >= 10 * pr_.n && i < S;
       const bool friction = i >= S && i < S + pr_.bounded;
       const bool diagonal = i >= U0 && detail::factor_diagonal(static_cast<int>((i - U0) % 10));
-      lo[i] = friction || diagonal ? 0.0 : -2e19;
+      lo[i] = armature || friction || diagonal ? 0.0 : -2e19;
       hi[i] = 2e19;
     }
     for (Index j = 0; j < m; ++j) g_lo[j] = g_hi[j] = 0.0;

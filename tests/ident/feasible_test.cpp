@@ -11,7 +11,9 @@
 #include <cmath>
 #include <random>
 
+#include "cadapt/ident/urdf_out.hpp"
 #include "cadapt/model/chain_arm.hpp"
+#include "cadapt/model/urdf.hpp"
 #include "ident_support.hpp"
 #include "model/random_urdf.hpp"
 #include "test_support.hpp"
@@ -134,6 +136,7 @@ void expect_constrained(const FeasibleResult& f, const IdentificationResult& ls)
     EXPECT_GT(f.min_eigenvalue[b], 0.999 * f.margin[b]) << f.bodies[static_cast<std::size_t>(b)];
   }
   EXPECT_GE(f.x.tail(f.x.size() - f.theta.size()).minCoeff(), 0.0);  // friction ≥ 0
+  EXPECT_GE(f.standard.tail(f.margin.size()).minCoeff(), 0.0);       // armatures ≥ 0
   EXPECT_GE(f.chi2_increase, -1e-9);
   const Vec w = ls.joint_sigma.cwiseAbs2().cwiseInverse();
   const double cost = w.dot(f.residual_rms.cwiseAbs2()),
@@ -226,6 +229,27 @@ TEST_F(FeasibleFitTest, PandaFitRepairsAnInfeasibleLeastSquaresFit) {
   const FeasibleResult f = feasible_fit(ls, standard_map(*robot.truth));
   ASSERT_FALSE(f.ls_feasible);
   EXPECT_FALSE(f.ls_violations.empty());
+  // --urdf-out: the URDF with these bodies, loaded back by cadapt's loader (with the fitted
+  // armatures, which URDF has no field for), has the fit's θ and is strictly feasible.
+  const StandardMap map = standard_map(*robot.truth);
+  const std::string xml = identified_urdf(read_urdf_file(cfg.robot.urdf), map, f);
+  EXPECT_NE(xml.find("keeps this URDF's values"), std::string::npos);
+  EXPECT_NE(xml.find("<dynamics damping="), std::string::npos);
+  UrdfOptions uo;
+  uo.base_link = cfg.robot.base_link;
+  uo.tip_link = cfg.robot.tip_link;
+  const Vec arm = f.standard.tail(7);
+  uo.armature.assign(arm.data(), arm.data() + 7);
+  uo.inertia_check = InertiaCheck::strict;
+  const ChainModel back = load_urdf_string(xml, uo);
+  const Vec theta_back = map.G * back.parameters();
+  EXPECT_LT((theta_back - f.theta).norm(), 1e-12 * f.theta.norm());
+  for (int b = 0; b < 7; ++b) {
+    EXPECT_GT(min_pseudo_inertia_eigenvalue(back.parameters().segment<10>(10 * b)),
+              0.999 * f.margin[b])
+        << b;
+  }
+  EXPECT_THROW(identified_urdf("<robot name='x'/>", map, f), std::invalid_argument);
   EXPECT_LT(f.ls_min_eigenvalue.minCoeff(), 0.0);
   expect_constrained(f, ls);
   EXPECT_GT(f.chi2_increase, 1.0);

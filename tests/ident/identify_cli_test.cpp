@@ -9,6 +9,7 @@
 #include <regex>
 
 #include "cadapt/ident/feasible.hpp"
+#include "cadapt/model/urdf.hpp"
 #include "cli_runner.hpp"
 
 namespace cadapt {
@@ -295,6 +296,42 @@ TEST_F(IdentifyCli, AUrdfArmsTableUsesShortLabelsAndSummarisesTheWarnings) {
   EXPECT_EQ(header, "index,name,ratio,two_sigma,online,label");
   EXPECT_EQ(first.rfind("1,panda_link1.Izz", 0), 0u) << first;
   EXPECT_TRUE(first.ends_with(",k1")) << first;
+  // --urdf-out: the input URDF refused (exit 2, nothing written); another file gets the
+  // feasible fit, and cadapt's loader reads it back (the θ and feasibility oracle is
+  // feasible_test's).
+  const std::string urdf = std::string(CADAPT_SOURCE_DIR) + "/models/panda.urdf";
+  const auto same = run({"identify", "run/log.csv", panda, "--out", "same", "--no-plots", "--quiet",
+                         "--urdf-out", urdf});
+  EXPECT_EQ(same.status, 2) << same.err;
+  EXPECT_TRUE(has(same.err, "--urdf-out") && has(same.err, "input URDF")) << same.err;
+  EXPECT_FALSE(fs::exists(dir_ / "same"));
+  const auto w = run({"identify", "run/log.csv", panda, "--out", "fit", "--no-plots", "--quiet",
+                      "--urdf-out", "fit.urdf"});
+  ASSERT_EQ(w.status, 0) << w.err;
+  ASSERT_TRUE(fs::exists(dir_ / "fit.urdf"));
+  const ChainModel back = load_urdf_file((dir_ / "fit.urdf").string());
+  EXPECT_EQ(back.num_joints(), 7);
+  std::ifstream in(dir_ / "fit.urdf");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_TRUE(has(text, "<dynamics damping=")) << text.substr(0, 400);
+  EXPECT_TRUE(has(text, "keeps this URDF's values")) << text.substr(0, 400);
+  for (const auto& e : fs::directory_iterator(dir_)) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+  }
+}
+
+// --urdf-out needs a URDF arm: the twin is exit status 2 naming the option, nothing written.
+TEST_F(IdentifyCli, UrdfOutOnTheTwinIsExitTwo) {
+  ASSERT_EQ(run({"simulate", "--out", "short", "--no-plots", "--quiet", "--set",
+                 "simulation.duration=0.2"})
+                .status,
+            0);
+  const auto r =
+      run({"identify", "short/log.csv", "--out", "id", "--no-plots", "--urdf-out", "twin.urdf"});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_TRUE(has(r.err, "--urdf-out") && has(r.err, "URDF arm")) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "id"));
+  EXPECT_FALSE(fs::exists(dir_ / "twin.urdf"));
 }
 
 }  // namespace
