@@ -2,12 +2,11 @@
 // controller's swapping filter, into a results folder (docs/identification.md).
 
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
+#include <functional>
 #include <memory>
 #include <optional>
 
@@ -119,54 +118,19 @@ void print_log_notes(const LogData& log) {
   print_notice(fmt::format("{}: velocity low-pass {}", log.source, log.lowpass.rule));
 }
 
-// --urdf-out: a URDF arm, not the input URDF itself, in an existing folder (exit 2 otherwise).
-void check_urdf_out(const std::string& file, const Config& cfg) {
-  if (cfg.robot.model != Config::Robot::Model::kUrdf) {
-    throw UsageError(fmt::format(
-        "--urdf-out {}: needs a URDF arm (robot.model: urdf, robot.urdf: FILE); the configured "
-        "robot is the two-link twin, which has no URDF to write the fit into",
-        file));
-  }
-  std::error_code ec;
-  const fs::path out(file), in(cfg.robot.urdf);
-  if (fs::equivalent(out, in, ec) ||
-      fs::weakly_canonical(out, ec) == fs::weakly_canonical(in, ec)) {
-    throw UsageError(
-        fmt::format("--urdf-out {}: that is the input URDF (robot.urdf); give another file", file));
-  }
-  const fs::path parent = out.parent_path().empty() ? fs::path(".") : out.parent_path();
-  if (!fs::is_directory(parent, ec)) {
-    throw UsageError(
-        fmt::format("--urdf-out {}: the folder {} does not exist", file, parent.string()));
-  }
-  if (fs::is_directory(out, ec)) {
-    throw UsageError(fmt::format("--urdf-out {}: is a folder; give a file name", file));
-  }
-}
-
-// `text` to `file` through a temporary file beside it renamed into place.
-void write_atomically(const std::string& file, const std::string& text) {
-  const fs::path tmp = fs::path(file).concat(fmt::format(".tmp-{}", ::getpid()));
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f << text;
-    f.close();
-    if (!f) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw std::runtime_error(fmt::format("--urdf-out {}: cannot write {}", file, tmp.string()));
-    }
-  }
-  fs::rename(tmp, file);
-}
-
 int cmd_identify(const IdentifyArgs& a) {
   // Ctrl-C ends the identification (StopRequested: nothing written, exit 3) or, once the
   // files are being written, the figures (results kept, exit 3).
   const StopOnSignals stop_on_signals;
   IdentifySettings settings;
   settings.stop_request = StopOnSignals::flag();
-  settings.feasible_progress = command_progress("identify: feasible fit", a.quiet);
+  // The feasible fit's progress, its clock started at the fit's first iteration (not with the
+  // command: the least squares before it is no part of its time left).
+  settings.feasible_progress = [quiet = a.quiet,
+                                bar = std::make_shared<std::function<void(double)>>()](double f) {
+    if (!*bar) *bar = command_progress("identify: feasible fit", quiet);
+    if (*bar) (*bar)(f);
+  };
   settings.signals = parse_signals(a.signals);
   if (a.velocity != "central" && a.velocity != "log") {
     throw UsageError(fmt::format("--velocity '{}': expected central or log", a.velocity));
@@ -223,7 +187,9 @@ int cmd_identify(const IdentifyArgs& a) {
   }
   settings.settle = a.settle.value_or(-1.0);
   const Config cfg = identification_config(a);
-  if (!a.urdf_out.empty()) check_urdf_out(a.urdf_out, cfg);
+  if (!a.urdf_out.empty()) {
+    check_urdf_out(a.urdf_out, cfg.robot.model == Config::Robot::Model::kUrdf, cfg.robot.urdf);
+  }
   settings.feasible = a.feasible || !a.urdf_out.empty();
   const Robot robot = make_robot(cfg);
   const double lambda_f = cfg.controller.gains.lambda_f;
@@ -257,7 +223,7 @@ int cmd_identify(const IdentifyArgs& a) {
     return figures;
   });
   dir.commit();
-  if (!a.urdf_out.empty()) write_atomically(a.urdf_out, urdf_text);
+  if (!a.urdf_out.empty()) write_file_atomically(a.urdf_out, urdf_text);
   if (!report_notice.empty()) print_notice(report_notice);
   if (!a.quiet) print_result(r, dir.final_path(), f, a.no_plots);
   std::fflush(stdout);  // the table first, also when both streams go to one terminal

@@ -93,6 +93,7 @@ class IdentificationResult:
         json: identified.json (text); report: report.md (text); table: the command line's table.
         config: the configuration file used ("" for the built-in defaults or a dict).
         folder: the results folder, None unless identify() was given out.
+        urdf: with urdf_out, the URDF written (text), else None.
     """
 
     def __init__(self, raw):
@@ -121,6 +122,7 @@ class IdentificationResult:
         self.config = raw["config"]
         self.folder = raw["folder"]
         self.figures_message = raw["figures_message"]
+        self.urdf = raw["urdf"]
 
     def __repr__(self):
         return (f"<cadapt.IdentificationResult {len(self.names)} unknowns, rank {self.rank}, "
@@ -142,7 +144,7 @@ def identify(log, config=None, overrides=None, validate=None, feasible=False, as
              signals="measured", velocity="central", velocity_cutoff=100.0, settle=None,
              lowpass="auto", lowpass_torque=False, holdout=None, max_fill=4,
              torque_offsets=False, columns=None,
-             out=None, plots=False, force=False):
+             out=None, plots=False, force=False, urdf_out=None):
     """Identifies the base parameters and the friction of a log, as ``cadapt identify`` does.
 
     The log's positions, velocities and torques go through the controller's swapping filter
@@ -182,6 +184,9 @@ def identify(log, config=None, overrides=None, validate=None, feasible=False, as
             figures/ with plots=True), written as the command line writes it; None: nothing is
             written.
         plots: render figures/ (only with out); force: replace a non-empty out.
+        urdf_out: a file: write the configured URDF with the feasible fit's inertials and
+            friction there (the command line's --urdf-out; implies feasible; a URDF arm only,
+            not the input URDF: ValueError otherwise). The text is also result.urdf.
 
     Returns:
         IdentificationResult.
@@ -228,5 +233,5 @@ def identify(log, config=None, overrides=None, validate=None, feasible=False, as
                             bool(lowpass_torque), hold, max_fill, bool(torque_offsets),
                             _columns(columns),
                             _out(out), bool(force),
-                            bool(plots))
+                            bool(plots), "" if urdf_out is None else os.fspath(urdf_out))
     return IdentificationResult(raw)

@@ -15,7 +15,9 @@
 #include "cadapt/experiment/html_reports.hpp"
 #include "cadapt/experiment/identification.hpp"
 #include "cadapt/ident/feasible.hpp"
+#include "cadapt/ident/urdf_out.hpp"
 #include "cadapt/io/output_dir.hpp"
+#include "cadapt/model/urdf.hpp"
 #include "interruptible.hpp"
 #include "yaml_object.hpp"
 
@@ -82,7 +84,7 @@ py::dict prediction_dict(const TorquePrediction& p) {
 py::dict identify_impl(const py::object& log_obj, const py::object& validate_obj,
                        const std::string& config_path, const std::vector<std::string>& sets,
                        bool log_config, const IdentifySettings& settings, const std::string& out,
-                       bool force, bool plots) {
+                       bool force, bool plots, const std::string& urdf_out) {
   const LogInput log_in = log_input(log_obj, "log");
   std::optional<LogInput> val_in;
   if (!validate_obj.is_none()) val_in = log_input(validate_obj, "validate");
@@ -90,10 +92,15 @@ py::dict identify_impl(const py::object& log_obj, const py::object& validate_obj
   if (log_config && !log_in.table) path = log_configuration(log_in.path).string();
   IdentificationReport r;
   FiguresResult figures;
+  std::string urdf_text;
   run_interruptibly([&](const std::atomic<bool>* stop) {
     IdentifySettings s = settings;
     s.stop_request = stop;  // Ctrl-C: nothing written, KeyboardInterrupt (figures: results kept)
     const Config cfg = load_config(path, sets);
+    if (!urdf_out.empty()) {  // the command line's --urdf-out (implies feasible)
+      check_urdf_out(urdf_out, cfg.robot.model == Config::Robot::Model::kUrdf, cfg.robot.urdf);
+      s.feasible = true;
+    }
     const Robot robot = make_robot(cfg);
     const double lambda_f = cfg.controller.gains.lambda_f;
     s.control_period = cfg.simulation.sample_time;
@@ -103,6 +110,10 @@ py::dict identify_impl(const py::object& log_obj, const py::object& validate_obj
       second = read_input(*val_in, *robot.controller, validation_settings(s, log), lambda_f);
     r = identify_configured(cfg, robot, log, label(log_in), second ? &*second : nullptr,
                             val_in ? label(*val_in) : std::string(), s);
+    if (!urdf_out.empty()) {
+      urdf_text =
+          identified_urdf(read_urdf_file(cfg.robot.urdf), standard_map(*robot.truth), *r.feasible);
+    }
     if (!out.empty()) {  // everything computed: only now is a folder made
       OutputDir dir(out, "identify", force);
       figures = dir.writing([&] {
@@ -113,6 +124,7 @@ py::dict identify_impl(const py::object& log_obj, const py::object& validate_obj
       dir.commit();
       folder = dir.final_path().string();
     }
+    if (!urdf_out.empty()) write_file_atomically(urdf_out, urdf_text);
     r.options.stop_request = nullptr;  // the flag ends with this call; the result outlives it
   });
   py::dict d;
@@ -127,6 +139,7 @@ py::dict identify_impl(const py::object& log_obj, const py::object& validate_obj
   d["validation"] = r.validation ? py::object(prediction_dict(*r.validation)) : py::none();
   d["folder"] = folder.empty() ? py::object(py::none()) : py::object(py::str(folder));
   d["figures_message"] = figures.ok ? std::string() : figures.message;
+  d["urdf"] = urdf_text.empty() ? py::object(py::none()) : py::object(py::str(urdf_text));
   return d;
 }
 
@@ -139,7 +152,7 @@ void bind_ident(py::module_& m) {
            const std::string& velocity, double velocity_cutoff, bool asymmetric, bool feasible,
            double settle, double lowpass, bool lowpass_torque, double holdout, int max_fill,
            bool torque_offsets, const std::string& columns, const std::string& out, bool force,
-           bool plots) {
+           bool plots, const std::string& urdf_out) {
           IdentifySettings s;
           s.signals = signals == "true" ? LogSignals::kTrue : LogSignals::kMeasured;
           s.central_velocity = velocity == "central";
@@ -153,7 +166,8 @@ void bind_ident(py::module_& m) {
           s.grid.max_fill = max_fill;
           s.torque_offsets = torque_offsets;
           if (!columns.empty()) s.columns = parse_column_map(columns);
-          return identify_impl(log, validate, config_path, sets, log_config, s, out, force, plots);
+          return identify_impl(log, validate, config_path, sets, log_config, s, out, force, plots,
+                               urdf_out);
         });
   m.def("feasible_available", &feasible_available,
         "Whether this build has Ipopt (identify(feasible=True) needs it).");

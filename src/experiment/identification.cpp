@@ -72,9 +72,8 @@ void mark_holdout(LogData& log, double holdout) {
   }
   log.holdout_start = k;
   auto& seg = log.segment_starts;
-  if (!std::binary_search(seg.begin(), seg.end(), k)) {
-    seg.insert(std::upper_bound(seg.begin(), seg.end(), k), k);
-  }
+  log.holdout_split_added = !std::binary_search(seg.begin(), seg.end(), k);
+  if (log.holdout_split_added) seg.insert(std::upper_bound(seg.begin(), seg.end(), k), k);
 }
 
 LogData prepared(LogData log, const IdentifySettings& s, double lambda_f) {
@@ -224,7 +223,9 @@ IdentificationReport identify_configured(const Config& cfg, const Robot& robot, 
   }
   const LogData& fit_log = fitted ? *fitted : log;
   r.time_base = log.time_base;
-  r.segments = static_cast<long>(log.segment_starts.size()) - (log.holdout_start > 0 ? 1 : 0);
+  // The log's own segments: the holdout split counts only where it added a start (a split on a
+  // gap's boundary did not).
+  r.segments = static_cast<long>(log.segment_starts.size()) - (log.holdout_split_added ? 1 : 0);
   r.lowpass = log.lowpass;
   r.lowpass_torque = settings.lowpass_torque;
   r.result = identify(fit_log, model, r.options);

@@ -2,7 +2,7 @@
 # excite`): the controller's swapping filter stacked over a log, weighted least squares, the
 # condition number of a trajectory's regressor minimized with NLopt, the physically consistent
 # fit (log-Cholesky bodies, Ipopt) (docs/identification.md).
-cadapt_library(ident log_data.cpp regression.cpp identify.cpp report.cpp report_files.cpp
+cadapt_library(ident log_data.cpp log_grid.cpp log_filters.cpp regression.cpp identify.cpp report.cpp report_files.cpp
                excite.cpp excite_optimize.cpp pseudo_inertia.cpp feasible.cpp feasible_fit.cpp
                feasible_ipopt.cpp urdf_out.cpp
                DEPS cadapt_model cadapt_control cadapt_io PRIVATE_DEPS cadapt_urdf fmt::fmt)

@@ -5,7 +5,10 @@
 
 #include <fmt/format.h>
 #include <tinyxml2.h>
+#include <unistd.h>
 
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <stdexcept>
 
@@ -122,6 +125,47 @@ std::string identified_urdf(const std::string& xml, const StandardMap& map,
   tinyxml2::XMLPrinter printer;
   doc.Print(&printer);
   return printer.CStr();
+}
+
+void check_urdf_out(const std::string& file, bool urdf_arm, const std::string& input) {
+  namespace fs = std::filesystem;
+  if (!urdf_arm) {
+    throw std::invalid_argument(fmt::format(
+        "--urdf-out {}: needs a URDF arm (robot.model: urdf, robot.urdf: FILE); the configured "
+        "robot is the two-link twin, which has no URDF to write the fit into",
+        file));
+  }
+  std::error_code ec;
+  const fs::path out(file), in(input);
+  if (fs::equivalent(out, in, ec) ||
+      fs::weakly_canonical(out, ec) == fs::weakly_canonical(in, ec)) {
+    throw std::invalid_argument(
+        fmt::format("--urdf-out {}: that is the input URDF (robot.urdf); give another file", file));
+  }
+  const fs::path parent = out.parent_path().empty() ? fs::path(".") : out.parent_path();
+  if (!fs::is_directory(parent, ec)) {
+    throw std::invalid_argument(
+        fmt::format("--urdf-out {}: the folder {} does not exist", file, parent.string()));
+  }
+  if (fs::is_directory(out, ec)) {
+    throw std::invalid_argument(fmt::format("--urdf-out {}: is a folder; give a file name", file));
+  }
+}
+
+void write_file_atomically(const std::string& file, const std::string& text) {
+  namespace fs = std::filesystem;
+  const fs::path tmp = fs::path(file).concat(fmt::format(".tmp-{}", ::getpid()));
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    f << text;
+    f.close();
+    if (!f) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw std::runtime_error(fmt::format("cannot write {}", tmp.string()));
+    }
+  }
+  fs::rename(tmp, file);
 }
 
 }  // namespace cadapt

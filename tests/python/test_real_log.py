@@ -9,6 +9,7 @@ import os
 import subprocess
 import sys
 
+import cadapt
 import numpy as np
 import pytest
 
@@ -93,6 +94,8 @@ def test_holdout_and_columns_on_the_degraded_log(logs, tmp_path):
     real = identify(logs / "real.csv", tmp_path / "real", "--holdout", "0.4", "--torque-offsets")
     for r in (clean, real):
         assert "--holdout 0.4" in r["validation_log"]
+        # The log's own segments (the holdout split is not one of them).
+        assert r["time_base"]["segments"] == r["time_base"]["gaps"] + 1
         assert len(r["validation_rms"]) == len(r["validation_torque_rms"]) == 7
     vr, vc = numbers(real["validation_rms"]), numbers(clean["validation_rms"])
     assert np.all(vr < 2.0 * vc + 0.015), (vr, vc)
@@ -136,3 +139,27 @@ def test_holdout_and_columns_on_the_degraded_log(logs, tmp_path):
                   "--columns", "t=time,q=/joint_states/pos.{i0}", check=False)
     assert bad.returncode == 2 and "no column '/joint_states/pos.0'" in bad.stderr
     assert not (tmp_path / "bad").exists()
+
+
+def test_feasible_fit_and_urdf_out_on_the_degraded_log(logs, tmp_path):
+    """identify(feasible=True, urdf_out=...) on the degraded Panda log: converged, strictly
+    feasible, every joint's residual within 10 % of the least squares'; the URDF written is the
+    result's text; the input URDF and the twin are refused (ValueError), nothing written."""
+    if not cadapt.feasible_available():
+        pytest.skip("built without Ipopt")
+    out = tmp_path / "fit.urdf"
+    r = cadapt.identify(str(logs / "real.csv"), PANDA, asymmetric=True, torque_offsets=True,
+                        urdf_out=str(out))
+    f = r.feasible
+    assert f["converged"] and f["iterations"] > 0, f["stop_reason"]
+    assert np.all(f["min_eigenvalue"] >= 0.999 * f["margin"])
+    assert np.all(f["residual_rms"] <= 1.1 * f["ls_residual_rms"])
+    assert out.read_text() == r.urdf and "<dynamics damping=" in r.urdf
+    urdf = os.path.join(SOURCE_DIR, "models", "panda.urdf")
+    with pytest.raises(ValueError, match="input URDF"):
+        cadapt.identify(str(logs / "real.csv"), PANDA, urdf_out=urdf)
+    run_cli("simulate", "--out", str(tmp_path / "twin"), "--no-plots", "--quiet", "--set",
+            "simulation.duration=0.5")
+    with pytest.raises(ValueError, match="URDF arm"):
+        cadapt.identify(str(tmp_path / "twin" / "log.csv"), urdf_out=str(tmp_path / "twin.urdf"))
+    assert not (tmp_path / "twin.urdf").exists()

@@ -93,6 +93,8 @@ struct LogData {
   LowpassChoice lowpass;  ///< The velocity's low-pass (cutoff 0: none).
   /// First sample of the held-out part (`--holdout`; a segment start), −1: none.
   long holdout_start = -1;
+  /// Whether the holdout split added a segment start (false: it fell on a gap's boundary).
+  bool holdout_split_added = false;
   /// The online estimates in the log's last row (`theta*`, `fc*`, `fv*`), when it has p, n and
   /// n such columns; empty otherwise.
   Vec theta_online, fc_online, fv_online;

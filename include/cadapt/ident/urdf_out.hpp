@@ -21,4 +21,13 @@ namespace cadapt {
 std::string identified_urdf(const std::string& xml, const StandardMap& map,
                             const FeasibleResult& fit);
 
+/// The checks of `--urdf-out FILE` before anything runs: the configuration is a URDF arm
+/// (`urdf_arm`), FILE is not the input URDF `input` (the same file by path or by identity), its
+/// folder exists and FILE is not a folder. Throws std::invalid_argument naming --urdf-out.
+void check_urdf_out(const std::string& file, bool urdf_arm, const std::string& input);
+
+/// `text` into `file` through a temporary file beside it (FILE.tmp-<pid>) renamed into place:
+/// a reader never sees a partial file. Throws std::runtime_error if it cannot be written.
+void write_file_atomically(const std::string& file, const std::string& text);
+
 }  // namespace cadapt
