@@ -6,12 +6,15 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 
 #include "cadapt/experiment/html_reports.hpp"
 #include "cadapt/experiment/identification.hpp"
+#include "cadapt/ident/urdf_out.hpp"
 #include "cadapt/io/output_dir.hpp"
+#include "cadapt/model/urdf.hpp"
 #include "cli.hpp"
 #include "progress.hpp"
 #include "signals.hpp"
@@ -24,7 +27,7 @@ namespace {
 struct IdentifyArgs {
   std::string log, config, out, validate, signals = "measured", velocity = "central";
   double velocity_cutoff = 100.0, holdout = 0.0;
-  std::string lowpass = "auto", columns;
+  std::string lowpass = "auto", columns, urdf_out;
   int max_fill = 4;
   bool lowpass_torque = false, torque_offsets = false;
   std::vector<std::string> sets;
@@ -60,8 +63,9 @@ void print_feasible(const FeasibleResult& f) {
     eig += fmt::format("{}{:.3g}", b ? "  " : "", f.min_eigenvalue[b]);
   }
   fmt::print(
-      "  feasible fit: residual RMS [N m] {}  (weighted cost change {:.3g}; {} evaluations)\n", rms,
-      f.chi2_increase, f.evaluations);
+      "  feasible fit: residual RMS [N m] {}  (weighted cost change {:.3g}; Ipopt: {}, {} "
+      "iterations)\n",
+      rms, f.chi2_increase, f.stop_reason, f.iterations);
   fmt::print("  min eigenvalue of each body's pseudo-inertia [kg m^2]\n");
   fmt::print("    least squares: {}  ({})\n", ls_eig, f.ls_feasible ? "feasible" : "NOT feasible");
   fmt::print("    feasible fit:  {}\n", eig);
@@ -120,6 +124,13 @@ int cmd_identify(const IdentifyArgs& a) {
   const StopOnSignals stop_on_signals;
   IdentifySettings settings;
   settings.stop_request = StopOnSignals::flag();
+  // The feasible fit's progress, its clock started at the fit's first iteration (not with the
+  // command: the least squares before it is no part of its time left).
+  settings.feasible_progress = [quiet = a.quiet,
+                                bar = std::make_shared<std::function<void(double)>>()](double f) {
+    if (!*bar) *bar = command_progress("identify: feasible fit", quiet);
+    if (*bar) (*bar)(f);
+  };
   settings.signals = parse_signals(a.signals);
   if (a.velocity != "central" && a.velocity != "log") {
     throw UsageError(fmt::format("--velocity '{}': expected central or log", a.velocity));
@@ -149,10 +160,6 @@ int cmd_identify(const IdentifyArgs& a) {
   }
   settings.lowpass_torque = a.lowpass_torque;
   settings.torque_offsets = a.torque_offsets;
-  if (a.torque_offsets && a.feasible) {
-    throw UsageError(
-        "--torque-offsets with --feasible: the feasible fit does not take offsets (yet)");
-  }
   if (!(a.holdout >= 0.0 && a.holdout < 1.0)) {
     throw UsageError(fmt::format("--holdout {}: expected a fraction in [0, 1)", a.holdout));
   }
@@ -180,6 +187,10 @@ int cmd_identify(const IdentifyArgs& a) {
   }
   settings.settle = a.settle.value_or(-1.0);
   const Config cfg = identification_config(a);
+  if (!a.urdf_out.empty()) {
+    check_urdf_out(a.urdf_out, cfg.robot.model == Config::Robot::Model::kUrdf, cfg.robot.urdf);
+  }
+  settings.feasible = a.feasible || !a.urdf_out.empty();
   const Robot robot = make_robot(cfg);
   const double lambda_f = cfg.controller.gains.lambda_f;
   settings.control_period = cfg.simulation.sample_time;
@@ -192,6 +203,12 @@ int cmd_identify(const IdentifyArgs& a) {
 
   const IdentificationReport r = identify_configured(
       cfg, robot, log, a.log, second ? &*second : nullptr, a.validate, settings);
+  // The identified URDF, made before anything is written (a URDF the chain's names are not in:
+  // exit 2, nothing written).
+  const std::string urdf_text = a.urdf_out.empty()
+                                    ? std::string()
+                                    : identified_urdf(read_urdf_file(cfg.robot.urdf),
+                                                      standard_map(*robot.truth), *r.feasible);
   // Said once everything was read and computed (bad input: the error alone on stderr).
   if (!a.quiet) {
     print_log_notes(log);
@@ -207,6 +224,7 @@ int cmd_identify(const IdentifyArgs& a) {
     return figures;
   });
   dir.commit();
+  if (!a.urdf_out.empty()) write_file_atomically(a.urdf_out, urdf_text);
   if (!report_notice.empty()) print_notice(report_notice);
   if (!a.quiet) print_result(r, dir.final_path(), f, a.no_plots);
   std::fflush(stdout);  // the table first, also when both streams go to one terminal
@@ -236,7 +254,10 @@ int cmd_identify(const IdentifyArgs& a) {
                (dir.final_path() / "report.md").string());
   }
   if (!f.ok) fmt::print(stderr, "warning: {}\n", f.message);
-  return status_after_writing(dir.final_path());
+  const int status = status_after_writing(dir.final_path());
+  // A feasible fit that did not converge (its budget, …) is written, said, and exit status 3.
+  if (status == 0 && r.feasible && !r.feasible->converged) return 3;
+  return status;
 }
 
 }  // namespace
@@ -293,8 +314,11 @@ Subcommand add_identify(CLI::App& app) {
   c->add_flag("--asymmetric", a->asymmetric,
               "Separate Coulomb levels for positive and negative velocity (fc_pos, fc_neg)");
   c->add_flag("--feasible", a->feasible,
-              "Also fit physically consistent values (realizable bodies, friction >= 0; NLopt) "
+              "Also fit physically consistent values (realizable bodies, friction >= 0; Ipopt) "
               "and write them to identified.yaml");
+  c->add_option("--urdf-out", a->urdf_out,
+                "Write the configured URDF with the feasible fit's inertials and friction to "
+                "this file (implies --feasible; a URDF arm only; not the input URDF)");
   c->add_option("--set,-s", a->sets, "Override one configuration key (repeatable)")
       ->allow_extra_args(false);
   c->add_flag("--force", a->force, "Replace the --out folder if it exists and is not empty");

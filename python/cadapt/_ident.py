@@ -12,7 +12,8 @@ _ARRAYS = ("estimates", "rel_std", "theta", "theta_std", "fc", "fc_std", "fc_pos
            "residual_rms", "validation_rms", "validation_torque_rms", "torque_rms", "tau_offset",
            "tau_offset_std")
 _FEASIBLE_ARRAYS = ("estimates", "theta", "fc", "fc_pos", "fc_neg", "fv", "residual_rms",
-                    "ls_residual_rms", "min_eigenvalue", "ls_min_eigenvalue", "standard")
+                    "ls_residual_rms", "min_eigenvalue", "ls_min_eigenvalue", "standard",
+                    "margin", "tau_offset")
 
 
 def _numbers(values):
@@ -92,6 +93,7 @@ class IdentificationResult:
         json: identified.json (text); report: report.md (text); table: the command line's table.
         config: the configuration file used ("" for the built-in defaults or a dict).
         folder: the results folder, None unless identify() was given out.
+        urdf: with urdf_out, the URDF written (text), else None.
     """
 
     def __init__(self, raw):
@@ -120,6 +122,7 @@ class IdentificationResult:
         self.config = raw["config"]
         self.folder = raw["folder"]
         self.figures_message = raw["figures_message"]
+        self.urdf = raw["urdf"]
 
     def __repr__(self):
         return (f"<cadapt.IdentificationResult {len(self.names)} unknowns, rank {self.rank}, "
@@ -141,7 +144,7 @@ def identify(log, config=None, overrides=None, validate=None, feasible=False, as
              signals="measured", velocity="central", velocity_cutoff=100.0, settle=None,
              lowpass="auto", lowpass_torque=False, holdout=None, max_fill=4,
              torque_offsets=False, columns=None,
-             out=None, plots=False, force=False):
+             out=None, plots=False, force=False, urdf_out=None):
     """Identifies the base parameters and the friction of a log, as ``cadapt identify`` does.
 
     The log's positions, velocities and torques go through the controller's swapping filter
@@ -159,7 +162,7 @@ def identify(log, config=None, overrides=None, validate=None, feasible=False, as
         validate: a second log (path or SimulationResult) whose filtered torque is predicted
             with the identified values (validation_rms).
         feasible: also fit physically consistent values (realizable bodies, friction >= 0;
-            NLopt); the fragment then carries them.
+            Ipopt); the fragment then carries them.
         asymmetric: separate Coulomb levels for positive and negative velocity.
         signals: "measured" (qm/dqm when the log has them, else q/dq) or "true" (q/dq: a
             simulation's true state).
@@ -181,6 +184,9 @@ def identify(log, config=None, overrides=None, validate=None, feasible=False, as
             figures/ with plots=True), written as the command line writes it; None: nothing is
             written.
         plots: render figures/ (only with out); force: replace a non-empty out.
+        urdf_out: a file: write the configured URDF with the feasible fit's inertials and
+            friction there (the command line's --urdf-out; implies feasible; a URDF arm only,
+            not the input URDF: ValueError otherwise). The text is also result.urdf.
 
     Returns:
         IdentificationResult.
@@ -189,7 +195,7 @@ def identify(log, config=None, overrides=None, validate=None, feasible=False, as
         ValueError: a bad log with the command line's message (a missing column, a log of
             another robot, NaN rows, too few rows or a log shorter than the filter's settling,
             uneven times, a file that cannot be read), a bad argument; cadapt.ConfigError
-            (a ValueError): a bad configuration. RuntimeError: feasible=True without NLopt
+            (a ValueError): a bad configuration. RuntimeError: feasible=True without Ipopt
             (cadapt.feasible_available()).
         OSError: a results folder that cannot be written.
         KeyboardInterrupt: Ctrl-C; the identification stops as on SIGINT, nothing written (once
@@ -227,5 +233,5 @@ def identify(log, config=None, overrides=None, validate=None, feasible=False, as
                             bool(lowpass_torque), hold, max_fill, bool(torque_offsets),
                             _columns(columns),
                             _out(out), bool(force),
-                            bool(plots))
+                            bool(plots), "" if urdf_out is None else os.fspath(urdf_out))
     return IdentificationResult(raw)
