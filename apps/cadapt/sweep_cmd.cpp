@@ -69,7 +69,10 @@ SweepDefinition resumed_definition(const SweepArgs& a) {
   const fs::path json = fs::path(a.out) / "sweep.json";
   std::error_code ec;
   if (!fs::exists(json, ec)) throw UsageError("--resume: " + json.string() + " not found");
-  return parse_sweep_json(read_input_file(json, "sweep.json", std::uintmax_t{64} << 20));
+  // Checked as a new study is (the draws kept): a damaged or edited sweep.json is refused
+  // before anything runs.
+  return read_sweep_json(read_input_file(json, "sweep.json", std::uintmax_t{64} << 20), true,
+                         StopOnSignals::flag());
 }
 
 // The same options for `python3 -m cadapt sweep` (python/cadapt/__main__.py).

@@ -176,7 +176,7 @@ def sweep(config=None, grid=None, random=None, samples=None, seeds=0, controller
                 raise KeyboardInterrupt
         else:
             if header is None:  # resume: the header and size of sweep.json's study
-                header, points = _cadapt._sweep_header(definition)
+                header, points = _cadapt._sweep_header(definition, True)
             _distributed(definition, header, points, folder, resume, client, progress)
             if plots:
                 _cadapt._sweep_figures(folder, definition)

@@ -37,8 +37,17 @@ py::tuple sweep_plan(const std::vector<std::string>& config_paths,
   return py::make_tuple(sweep_json(d), sweep_csv_header(d, sweep_joints(d)), sweep_points(d));
 }
 
+// A definition that came from sweep.json or a task: checked (every point's configuration too
+// with `every_point`: a resumed study), its draws kept.
+SweepDefinition checked(const std::string& definition, bool every_point) {
+  SweepDefinition d;
+  run_interruptibly(
+      [&](const std::atomic<bool>* stop) { d = read_sweep_json(definition, every_point, stop); });
+  return d;
+}
+
 std::string sweep_point(const std::string& definition, std::size_t index) {
-  const SweepDefinition d = parse_sweep_json(definition);
+  const SweepDefinition d = checked(definition, false);
   if (index >= sweep_points(d)) throw py::index_error("point " + std::to_string(index));
   std::string row;
   run_interruptibly([&](const std::atomic<bool>* stop) {
@@ -51,7 +60,7 @@ std::string sweep_point(const std::string& definition, std::size_t index) {
 py::dict sweep_run(const std::string& definition, const std::string& out, bool resume, int workers,
                    bool figures) {
   SweepOptions o;
-  o.definition = parse_sweep_json(definition);
+  o.definition = checked(definition, resume);
   o.out = out;
   o.resume = resume;
   o.workers = workers;
@@ -74,7 +83,7 @@ py::dict sweep_run(const std::string& definition, const std::string& out, bool r
 }
 
 py::tuple sweep_figures(const std::string& folder, const std::string& definition) {
-  const SweepDefinition d = parse_sweep_json(definition);
+  const SweepDefinition d = checked(definition, false);
   const int joints = sweep_joints(d);
   const FiguresResult f = render_sweep_figures(folder, d, joints);
   const HtmlReportResult page = write_sweep_report(folder, d, joints);
@@ -88,10 +97,13 @@ void bind_sweep(py::module_& m) {
   m.def("_sweep_point", &sweep_point, py::arg("definition"), py::arg("index"));
   m.def("_sweep_run", &sweep_run);
   m.def("_sweep_figures", &sweep_figures);
-  m.def("_sweep_header", [](const std::string& definition) {
-    const SweepDefinition d = parse_sweep_json(definition);
-    return py::make_tuple(sweep_csv_header(d, sweep_joints(d)), sweep_points(d));
-  });
+  m.def(
+      "_sweep_header",
+      [](const std::string& definition, bool every_point) {
+        const SweepDefinition d = checked(definition, every_point);
+        return py::make_tuple(sweep_csv_header(d, sweep_joints(d)), sweep_points(d));
+      },
+      py::arg("definition"), py::arg("every_point") = false);
   m.def("_sweep_rows", [](const std::string& text, const std::string& header, std::size_t n) {
     return sweep_rows(text, header, n);
   });

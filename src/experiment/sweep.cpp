@@ -172,24 +172,32 @@ std::string run_sweep_point(const SweepDefinition& def, std::size_t index, const
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::string> sets = def.overrides;
   for (auto& s : point_overrides(def, index)) sets.push_back(std::move(s));
-  const Config cfg = load_config(def.config_paths, sets);
-  const int joints = make_robot(cfg).truth->num_joints();
-  const std::string controller = controller_name(def, index, cfg);
-  std::vector<std::string> cells = point_cells(def, index, controller);
   Metrics m;
-  std::string failure;
+  std::string failure, controller;
+  int joints = 0;
+  // Everything the point builds is in the try: a point that cannot run is a "failed" row, not
+  // the end of the study.
   try {
+    const Config cfg = load_config(def.config_paths, sets);
+    controller = controller_name(def, index, cfg);
     if (run_dir.empty()) {
       Scenario sc = build_scenario(cfg);
+      joints = sc.model->num_joints();
       m = simulate(sc, nullptr, {}, stop);
     } else {
+      joints = make_robot(cfg).truth->num_joints();
       m = run_into(cfg, run_dir, false, {}, stop).metrics;
     }
   } catch (const OutputError&) {
     throw;
   } catch (const std::exception& e) {
     failure = e.what();
+    if (controller.empty() && !def.controllers.empty()) {
+      controller = def.controllers[index % def.controllers.size()];
+    }
+    joints = sweep_joints(def);  // the header's (the study's configuration was checked)
   }
+  std::vector<std::string> cells = point_cells(def, index, controller);
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (interrupted)

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "cadapt/config/config.hpp"
+#include "cadapt/config/factory.hpp"
 #include "cadapt/experiment/sweep.hpp"
 #include "cadapt/io/json.hpp"
 
@@ -89,6 +90,28 @@ double draw(const SweepRandom& r, std::mt19937_64& g) {
 }
 
 std::string seed_value(int seed) { return std::to_string(seed); }
+
+// FNV-1a, 64 bits (the same on every build): sweep.json's check of its configuration's text.
+std::string text_hash(const std::string& text) {
+  std::uint64_t h = 14695981039346656037ULL;
+  for (const unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ULL;
+  }
+  return fmt::format("{:016x}", h);
+}
+
+// The first line where two texts differ, for a message.
+std::string first_difference(const std::string& was, const std::string& now) {
+  std::size_t a = 0, line = 1;
+  while (a < was.size() && a < now.size() && was[a] == now[a]) line += was[a++] == '\n';
+  const auto line_at = [a](const std::string& s) {
+    const std::size_t b = s.rfind('\n', a == 0 ? 0 : a - 1);
+    const std::size_t from = (b == std::string::npos || a == 0) ? 0 : b + 1;
+    return trim(s.substr(from, s.find('\n', from) - from));
+  };
+  return fmt::format("line {}: was '{}', now '{}'", line, line_at(was), line_at(now));
+}
 
 }  // namespace
 
@@ -193,7 +216,10 @@ std::vector<std::string> point_overrides(const SweepDefinition& def, std::size_t
   return sets;
 }
 
-void prepare_sweep(SweepDefinition& def, bool force, const std::atomic<bool>* stop) {
+void prepare_sweep(SweepDefinition& def, bool force, const std::atomic<bool>* stop,
+                   bool every_point) {
+  force = force || def.force;
+  def.force = force;
   std::set<std::string> swept;
   const auto once = [&swept](const std::string& key, const char* what) {
     if (!swept.insert(key).second) {
@@ -214,13 +240,13 @@ void prepare_sweep(SweepDefinition& def, bool force, const std::atomic<bool>* st
     throw ConfigError("samples", "--samples: must be >= 1 with --random");
   }
   const std::size_t n = sweep_points(def);
+  if (n == std::numeric_limits<std::size_t>::max()) {
+    throw ConfigError("points", "the study has more than 2^64 points, even --force cannot run it");
+  }
   if (n > kSweepMaxPoints && !force) {
     throw ConfigError("points", fmt::format("the study has {} points, more than {}: give --force "
                                             "to run it anyway",
-                                            n == std::numeric_limits<std::size_t>::max()
-                                                ? std::string("more than 2^64")
-                                                : std::to_string(n),
-                                            kSweepMaxPoints));
+                                            n, kSweepMaxPoints));
   }
   if (def.draws.empty() && !def.randoms.empty()) {
     std::mt19937_64 gen(def.random_seed);
@@ -228,6 +254,26 @@ void prepare_sweep(SweepDefinition& def, bool force, const std::atomic<bool>* st
     for (auto& sample : def.draws) {
       for (const auto& r : def.randoms) sample.push_back(fmt::format("{}", draw(r, gen)));
     }
+  }
+  // Draws read back (sweep.json): one per sample, one value per random key.
+  if (def.draws.size() != (def.randoms.empty() ? 0 : static_cast<std::size_t>(def.samples))) {
+    throw ConfigError("sweep.json", "sweep.json: draws do not match samples");
+  }
+  for (const auto& s : def.draws) {
+    if (s.size() != def.randoms.size()) {
+      throw ConfigError("sweep.json", "sweep.json: a draw does not match the random keys");
+    }
+  }
+  if (!every_point) return;
+  // The configuration the points start from: recorded, or what the study was made with.
+  const std::string text = to_yaml(load_config(def.config_paths, def.overrides));
+  if (def.config_text.empty()) {
+    def.config_text = text;
+  } else if (def.config_text != text) {
+    throw ConfigError("sweep.json",
+                      fmt::format("sweep.json: the configuration files no longer give the study's "
+                                  "configuration ({}); restore them or start a new study",
+                                  first_difference(def.config_text, text)));
   }
   // Every point's configuration, before anything runs (on all cores: a URDF arm's takes ms).
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
@@ -240,7 +286,7 @@ void prepare_sweep(SweepDefinition& def, bool force, const std::atomic<bool>* st
       std::vector<std::string> sets = def.overrides;
       for (auto& s : point_overrides(def, i)) sets.push_back(std::move(s));
       try {
-        (void)load_config(def.config_paths, sets);
+        (void)build_scenario(load_config(def.config_paths, sets));  // what the run builds
       } catch (...) {
         errors[w] = std::current_exception();
         where[w] = i;
@@ -262,6 +308,8 @@ void prepare_sweep(SweepDefinition& def, bool force, const std::atomic<bool>* st
       std::rethrow_exception(errors[w]);
     } catch (const ConfigError& e) {
       throw ConfigError(e.key(), fmt::format("point {} ({}): {}", *first, trim(sets), e.what()));
+    } catch (const std::exception& e) {  // build_scenario's std::invalid_argument
+      throw ConfigError("", fmt::format("point {} ({}): {}", *first, trim(sets), e.what()));
     }
   }
 }
@@ -293,6 +341,9 @@ std::string sweep_json(const SweepDefinition& def) {
   s += fmt::format("  \"seeds\": {},\n  \"seed_key\": {},\n", def.seeds, json_string(def.seed_key));
   s += "  \"controllers\": " + json_array(def.controllers) + ",\n";
   s += fmt::format("  \"keep_runs\": {},\n", def.keep_runs ? "true" : "false");
+  s += fmt::format("  \"force\": {},\n", def.force ? "true" : "false");
+  s += "  \"config\": " + json_string(def.config_text) + ",\n";
+  s += "  \"config_hash\": " + json_string(text_hash(def.config_text)) + ",\n";
   s += fmt::format("  \"points\": {}\n}}\n", sweep_points(def));
   return s;
 }
@@ -325,6 +376,11 @@ SweepDefinition parse_sweep_json(const std::string& text) {
     d.seed_key = j["seed_key"].as<std::string>();
     d.controllers = strings(j["controllers"]);
     d.keep_runs = j["keep_runs"].as<bool>();
+    d.force = j["force"].as<bool>(false);
+    d.config_text = j["config"].as<std::string>("");
+    if (j["config_hash"] && j["config_hash"].as<std::string>() != text_hash(d.config_text)) {
+      throw ConfigError("sweep.json", "sweep.json: its configuration does not match its hash");
+    }
     if (d.draws.size() != static_cast<std::size_t>(std::max(d.samples, 0))) {
       throw ConfigError("sweep.json", "sweep.json: draws do not match samples");
     }
@@ -339,6 +395,13 @@ SweepDefinition parse_sweep_json(const std::string& text) {
   } catch (const YAML::Exception& e) {
     throw ConfigError("sweep.json", std::string("sweep.json: malformed: ") + e.what());
   }
+  return d;
+}
+
+SweepDefinition read_sweep_json(const std::string& text, bool every_point,
+                                const std::atomic<bool>* stop) {
+  SweepDefinition d = parse_sweep_json(text);
+  prepare_sweep(d, d.force, stop, every_point);
   return d;
 }
 

@@ -192,6 +192,9 @@ TEST_F(sweep_cli, BadInputIsRefusedBeforeAnythingRuns) {
       {{"--grid", "plant.payload.mass=0,1", "--seeds", "500001"}, "1000002 points"},
       {{"--grid", "plant.payload.mass=0,1", "--grid", "plant.payload.mass=2"}, "swept twice"},
       {{"--controllers", "composite_friction,nope"}, "controller.type"},
+      // load_config accepts it, building the run does not (a payload needs the analytic plant).
+      {{"--grid", "plant.backend=analytic,mujoco", "--set", "plant.payload.mass=0.5"},
+       "point 1 (--set plant.backend=mujoco): plant.payload.mass"},
   };
   for (const auto& [args, message] : cases) {
     std::vector<std::string> a{"sweep", "--out", "never"};
@@ -207,6 +210,39 @@ TEST_F(sweep_cli, BadInputIsRefusedBeforeAnythingRuns) {
   const auto r = run(with({"sweep", "--out", "full"}));
   EXPECT_EQ(r.status, 2);
   EXPECT_TRUE(has(r.err, "--resume")) << r.err;
+}
+
+// --resume checks sweep.json as a new study's options are checked, and refuses a study whose
+// configuration files now say something else (the rows would mix two studies).
+TEST_F(sweep_cli, ResumeChecksTheDefinitionAndItsConfiguration) {
+  fs::copy_file(fs::path(CADAPT_SOURCE_DIR) / "configs/paper.yaml", dir_ / "c.yaml");
+  ASSERT_EQ(
+      run(with({"sweep", "c.yaml", "--grid", "plant.payload.mass=0,0.5", "--out", "s"})).status, 0);
+  EXPECT_EQ(run({"sweep", "--resume", "--out", "s", "--quiet", "--no-plots"}).status, 0);
+  // The configuration edited after the study was made.
+  std::string yaml = read_text(dir_ / "c.yaml");
+  const auto at = yaml.find("torque_limits: [200, 30]");
+  ASSERT_NE(at, std::string::npos);
+  yaml.replace(at, 24, "torque_limits: [90, 30]");
+  std::ofstream(dir_ / "c.yaml") << yaml;
+  auto r = run({"sweep", "--resume", "--out", "s", "--quiet", "--no-plots"});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_TRUE(has(r.err, "no longer") && has(r.err, "torque_limits")) << r.err;
+  // A sweep.json whose numbers do not hold together: random keys without samples.
+  fs::copy_file(fs::path(CADAPT_SOURCE_DIR) / "configs/paper.yaml", dir_ / "c.yaml",
+                fs::copy_options::overwrite_existing);
+  ASSERT_EQ(run(with({"sweep", "c.yaml", "--random", "plant.payload.mass=uniform(0,1)", "--samples",
+                      "1", "--out", "u"}))
+                .status,
+            0);
+  std::string u = read_text(dir_ / "u/sweep.json");
+  u.replace(u.find("\"samples\": 1"), 12, "\"samples\": 0");
+  const auto d = u.find("\"draws\": [");
+  u.replace(d, u.find("\n", d) - d, "\"draws\": [],");
+  std::ofstream(dir_ / "u/sweep.json") << u;
+  r = run({"sweep", "--resume", "--out", "u", "--quiet", "--no-plots"});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_TRUE(has(r.err, "--samples")) << r.err;
 }
 
 TEST_F(sweep_cli, InterruptedThenResumedRunsEveryPointOnce) {

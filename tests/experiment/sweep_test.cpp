@@ -86,6 +86,66 @@ TEST(sweep, DrawsAreSeededInBoundsAndFollowTheirLaw) {
   EXPECT_EQ(sweep_json(back), sweep_json(d));
 }
 
+// sweep.json is input: what it holds is checked as a new study's options are before a resume
+// or a worker uses it (parse_sweep_json alone reads it as written).
+TEST(sweep, ReadBackDefinitionsAreChecked) {
+  SweepDefinition d;
+  d.randoms = {parse_sweep_random("plant.payload.mass=uniform(1,3)")};
+  d.samples = 2;
+  d.overrides = {"simulation.duration=0.01"};
+  prepare_sweep(d, false);
+  const std::string good = sweep_json(d);
+  EXPECT_EQ(sweep_json(read_sweep_json(good)), good);  // the draws kept
+  // Random keys with no samples (no draws): a point would read past the draws.
+  std::string bad = good;
+  bad.replace(bad.find("\"samples\": 2"), 12, "\"samples\": 0");
+  bad.replace(bad.find("\"draws\": ["), bad.find("],\n  \"seeds\"") - bad.find("\"draws\": [") + 1,
+              "\"draws\": []");
+  (void)parse_sweep_json(bad);
+  EXPECT_THROW(read_sweep_json(bad), ConfigError);
+  EXPECT_THROW(read_sweep_json(bad, false), ConfigError);
+  // A study past the bound without --force; with it recorded, the bound is lifted.
+  SweepDefinition big;
+  big.grids = {{"plant.payload.mass", std::vector<std::string>(1001, "0")}};
+  big.seeds = 1000;
+  big.seed_key = "controller.initial.nominal_seed";
+  EXPECT_THROW(read_sweep_json(sweep_json(big), false), ConfigError);
+  big.force = true;
+  EXPECT_NO_THROW(read_sweep_json(sweep_json(big), false));
+  // A key swept twice, a bad value of a point.
+  SweepDefinition twice;
+  twice.grids = {{"plant.payload.mass", {"0"}}, {"plant.payload.mass", {"1"}}};
+  EXPECT_THROW(read_sweep_json(sweep_json(twice), false), ConfigError);
+  SweepDefinition value;
+  value.grids = {{"plant.payload.mass", {"0", "-1"}}};
+  EXPECT_NO_THROW(read_sweep_json(sweep_json(value), false));
+  EXPECT_THROW(read_sweep_json(sweep_json(value)), ConfigError);
+}
+
+// A point that cannot be built (here its value is refused by load_config: a configuration
+// that changed between the check and the run) is a "failed" row of the header's width, not an
+// exception that ends the study.
+TEST(sweep, APointThatCannotBeBuiltIsAFailedRow) {
+  SweepDefinition d;
+  d.grids = {{"plant.payload.mass", {"0", "-1"}}};
+  d.overrides = {"simulation.duration=0.01"};
+  const std::string header = sweep_csv_header(d, sweep_joints(d));
+  const std::string row = run_sweep_point(d, 1);
+  const auto cells = [](const std::string& line) {
+    std::size_t n = 1;
+    bool quoted = false;
+    for (const char c : line) {
+      if (c == '"') quoted = !quoted;
+      n += (c == ',' && !quoted) ? 1 : 0;
+    }
+    return n;
+  };
+  EXPECT_EQ(cells(row), cells(header)) << row;
+  EXPECT_NE(row.find(",failed,"), std::string::npos) << row;
+  EXPECT_NE(row.find("plant.payload.mass"), std::string::npos) << row;
+  EXPECT_EQ(run_sweep_point(d, 0).find(",failed,"), std::string::npos);
+}
+
 TEST(sweep, RowsReadBack) {
   const std::string h = "point,x";
   const auto rows = sweep_rows(h + "\n2,b\n0,a\n1,c", h, 3);  // the last line torn

@@ -54,7 +54,16 @@ struct SweepDefinition {
   /// configuration's controller, no controller column swept.
   std::vector<std::string> controllers;
   bool keep_runs = false;  ///< Each point's run folder kept in runs/<point>/.
+  bool force = false;      ///< Asked with --force (more than kSweepMaxPoints): a resume keeps it.
+  /// The study's configuration (config_paths, then overrides) as `cadapt config` writes it
+  /// (to_yaml), recorded by prepare_sweep; a resume whose files now say something else is
+  /// refused. Empty: not recorded yet (or a sweep.json from before it was).
+  std::string config_text;
 };
+
+/// The file of a study's folder that run_sweep (and Python's Dask path) holds an exclusive flock
+/// on while it writes there: a second process on the same study is refused.
+constexpr const char* kSweepLockName = ".sweep.lock";
 
 /// The bound on a study's points without `force` (kSweepMaxPoints).
 constexpr std::size_t kSweepMaxPoints = 1000000;
@@ -69,10 +78,17 @@ SweepRandom parse_sweep_random(const std::string& text);
 
 /// Completes and checks a definition: draws the samples (random_seed; a portable generator and
 /// transforms), checks the counts (samples ≥ 1 with random keys, seeds ≥ 0, a key swept
-/// twice), the number of points against kSweepMaxPoints unless `force`, and loads the
-/// configuration of every point (load_config: an unknown key or a bad value is a ConfigError
-/// naming the point's overrides) — before anything runs. Throws ConfigError.
-void prepare_sweep(SweepDefinition& def, bool force, const std::atomic<bool>* stop = nullptr);
+/// twice), the number of points against kSweepMaxPoints unless `force` (or def.force, which
+/// records it), and builds every point's run (load_config and build_scenario: an unknown key, a
+/// bad value or a combination the run refuses is a ConfigError naming the point's overrides) —
+/// before anything runs. Draws already made (a definition read back from sweep.json) are kept.
+/// The configuration the points start from (config_paths, then overrides) is recorded in
+/// def.config_text, or compared with it if set: a ConfigError (key "sweep.json") if the files
+/// now give another. With `every_point` false only the definition itself is checked (counts,
+/// draws, bound), not the configurations: what a worker running one point of a checked study
+/// needs. Throws ConfigError.
+void prepare_sweep(SweepDefinition& def, bool force, const std::atomic<bool>* stop = nullptr,
+                   bool every_point = true);
 
 /// Number of points: the product of the grid sizes, samples, seeds and controllers (each at
 /// least 1).
@@ -83,8 +99,14 @@ std::vector<std::string> point_overrides(const SweepDefinition& def, std::size_t
 
 /// sweep.json: the definition.
 std::string sweep_json(const SweepDefinition& def);
-/// The definition sweep.json holds. Throws ConfigError (key "sweep.json") if it is malformed.
+/// The definition sweep.json holds, as written: parse_sweep_json alone does not check it (use
+/// read_sweep_json). Throws ConfigError (key "sweep.json") if it is malformed.
 SweepDefinition parse_sweep_json(const std::string& text);
+/// parse_sweep_json, then prepare_sweep(def, def.force, stop, every_point) (its draws kept):
+/// the definition of a resumed or distributed study checked as a new one is. Throws
+/// ConfigError.
+SweepDefinition read_sweep_json(const std::string& text, bool every_point = true,
+                                const std::atomic<bool>* stop = nullptr);
 
 /// sweep.csv's header line (no newline): point, the swept keys, sample, seed, controller,
 /// status, stop_reason, stop_time, wall_time, then the metrics (per joint j = 1 … n:
