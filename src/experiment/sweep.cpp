@@ -3,13 +3,19 @@
 
 #include "cadapt/experiment/sweep.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
+#include <memory>
 #include <mutex>
 #include <thread>
 
@@ -117,7 +123,8 @@ std::string default_folder(const SweepDefinition& def) {
 }
 
 // Appends lines to sweep.csv, one call at a time, each flushed; a failed write is an
-// OutputError naming the file.
+// OutputError naming the file, and every later one too (a line after a half-written one would
+// fuse with it).
 class RowFile {
  public:
   explicit RowFile(const fs::path& path) : path_(path), f_(std::fopen(path.c_str(), "a")) {
@@ -130,7 +137,9 @@ class RowFile {
   RowFile& operator=(const RowFile&) = delete;
   void append(const std::string& line) {
     const std::lock_guard<std::mutex> lock(mutex_);
+    if (failed_) throw OutputError(path_.string() + ": not written after an earlier failed write");
     if (std::fputs((line + "\n").c_str(), f_) == EOF || std::fflush(f_) != 0) {
+      failed_ = true;
       throw OutputError(path_.string() + ": write failed");
     }
   }
@@ -139,7 +148,45 @@ class RowFile {
   fs::path path_;
   std::FILE* f_;
   std::mutex mutex_;
+  bool failed_ = false;
 };
+
+// The study's folder held by one process: an exclusive flock on FOLDER/.sweep.lock for the
+// whole run (not on sweep.csv, which is renamed over). A second process is refused
+// (OutputFolderError: exit 2) naming the folder.
+class FolderLock {
+ public:
+  explicit FolderLock(const fs::path& folder) {
+    const fs::path path = folder / kSweepLockName;
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw OutputFolderError(path.string() + ": cannot open: " + std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      const int err = errno;
+      ::close(fd_);
+      throw OutputFolderError(folder.string() +
+                              (err == EWOULDBLOCK
+                                   ? ": another cadapt sweep is running this study"
+                                   : std::string(": cannot lock: ") + std::strerror(err)));
+    }
+  }
+  ~FolderLock() { ::close(fd_); }
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+// The cells of a CSV line: commas outside quotes, plus one.
+std::size_t cell_count(const std::string& line) {
+  std::size_t n = 1;
+  bool quoted = false;
+  for (const char c : line) {
+    if (c == '"') quoted = !quoted;
+    n += (c == ',' && !quoted) ? 1 : 0;
+  }
+  return n;
+}
 
 }  // namespace
 
@@ -223,6 +270,7 @@ std::string run_sweep_point(const SweepDefinition& def, std::size_t index, const
 std::vector<std::string> sweep_rows(const std::string& text, const std::string& header,
                                     std::size_t points) {
   std::vector<std::string> rows(points);
+  const std::size_t width = cell_count(header);
   std::size_t pos = 0;
   bool first = true;
   while (pos < text.size()) {
@@ -248,6 +296,11 @@ std::vector<std::string> sweep_rows(const std::string& text, const std::string& 
     if (used == 0 || i >= points) {
       throw ConfigError("sweep.csv", fmt::format("sweep.csv: a row of no point of the study: '{}'",
                                                  line.substr(0, 60)));
+    }
+    if (cell_count(line) != width) {
+      throw ConfigError("sweep.csv", fmt::format("sweep.csv: the row of point {} has {} cells, "
+                                                 "the header {} (a damaged line): '{}'",
+                                                 i, cell_count(line), width, line.substr(0, 60)));
     }
     if (!rows[i].empty()) {
       throw ConfigError("sweep.csv", fmt::format("sweep.csv: point {} twice", i));
@@ -279,7 +332,9 @@ SweepResult run_sweep(const SweepOptions& o) {
   const std::string header = sweep_csv_header(def, joints);
   std::vector<std::string> rows(res.points);
   const fs::path csv = res.folder / "sweep.csv";
+  std::unique_ptr<FolderLock> held;
   if (o.resume) {
+    held = std::make_unique<FolderLock>(res.folder);
     std::error_code ec;
     if (fs::exists(csv, ec))
       rows = sweep_rows(read_input_file(csv, "sweep.csv", std::uintmax_t{1} << 34), header,
@@ -296,6 +351,7 @@ SweepResult run_sweep(const SweepOptions& o) {
                               "another --out)");
     }
     create_folder(res.folder);
+    held = std::make_unique<FolderLock>(res.folder);
     write_text_file(res.folder / "sweep.json", sweep_json(def));
     write_text_file(csv, header + "\n");
   }

@@ -4,9 +4,13 @@
 
 #include "cadapt/experiment/sweep.hpp"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
 #include <numeric>
 #include <set>
 
@@ -153,6 +157,37 @@ TEST(sweep, RowsReadBack) {
   EXPECT_THROW(sweep_rows(h + "\n0,a\n0,a\n", h, 3), ConfigError);
   EXPECT_THROW(sweep_rows(h + "\n3,a\n", h, 3), ConfigError);
   EXPECT_THROW(sweep_rows("point,y\n", h, 3), ConfigError);
+  // A damaged row (a half line fused with the next) has not the header's cells: refused.
+  EXPECT_THROW(sweep_rows(h + "\n0,a\n1,b2,c\n", h, 3), ConfigError);
+  EXPECT_THROW(sweep_rows(h + "\n0\n", h, 3), ConfigError);
+  EXPECT_EQ(sweep_rows(h + "\n1,\"b,c\"\n", h, 3)[1], "1,\"b,c\"");  // a quoted comma
+}
+
+// One process per study folder: a second one on a locked folder is refused, naming it.
+TEST(sweep, AStudysFolderIsLocked) {
+  const auto folder =
+      std::filesystem::temp_directory_path() / ("cadapt-sweep-lock-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(folder);
+  SweepOptions o;
+  o.definition.overrides = {"simulation.duration=0.01"};
+  prepare_sweep(o.definition, false);
+  o.out = folder;
+  o.figures = false;
+  o.workers = 1;
+  ASSERT_EQ(run_sweep(o).ran, 1u);
+  o.resume = true;
+  EXPECT_EQ(run_sweep(o).ran, 0u);  // the lock is released at the end
+  const int fd = ::open((folder / kSweepLockName).c_str(), O_RDWR);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);  // another process's run
+  try {
+    (void)run_sweep(o);
+    ADD_FAILURE() << "a locked study was resumed";
+  } catch (const OutputFolderError& e) {
+    EXPECT_NE(std::string(e.what()).find(folder.string()), std::string::npos) << e.what();
+  }
+  ::close(fd);
+  std::filesystem::remove_all(folder);
 }
 
 }  // namespace

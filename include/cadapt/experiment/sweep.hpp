@@ -160,13 +160,15 @@ struct SweepResult {
 /// Runs a study into `options.out`: sweep.json first, then a row of sweep.csv as each point
 /// finishes (appended, flushed), at the end sweep.csv sorted by point and the summary figures.
 /// A new study refuses a non-empty folder (OutputFolderError); `resume` reads sweep.json and
-/// sweep.csv there (a torn last line dropped) and runs only the points without a row. Throws
-/// OutputError if a row cannot be written.
+/// sweep.csv there (a torn last line dropped) and runs only the points without a row. The
+/// folder is locked (kSweepLockName) for the run: a second process on it is an
+/// OutputFolderError. Throws OutputError if a row cannot be written (no row is written after).
 SweepResult run_sweep(const SweepOptions& options);
 
 /// The rows of a sweep.csv `text` whose header is `header`, by point: `rows[i]` is point i's
 /// line or empty. A line cut short (no newline) is dropped; a row of a point outside the study,
-/// or a point twice, is a ConfigError (key "sweep.csv").
+/// a point twice, or a row whose cells are not the header's in number is a ConfigError (key
+/// "sweep.csv").
 std::vector<std::string> sweep_rows(const std::string& text, const std::string& header,
                                     std::size_t points);
 
