@@ -28,6 +28,7 @@ struct SweepArgs {
   int samples = 0, seeds = 0, workers = 0;
   std::uint64_t random_seed = 1;
   bool resume = false, keep_runs = false, force = false, no_plots = false, quiet = false;
+  bool random_seed_given = false, seed_key_given = false;  // set on the command line
 };
 
 std::vector<std::string> split_names(const std::string& text) {
@@ -62,9 +63,11 @@ SweepDefinition definition_of(const SweepArgs& a) {
 SweepDefinition resumed_definition(const SweepArgs& a) {
   if (a.out.empty()) throw UsageError("--resume: name the study's folder with --out");
   if (!a.config_paths.empty() || !a.sets.empty() || !a.grids.empty() || !a.randoms.empty() ||
-      a.samples || a.seeds || !a.controllers.empty() || a.keep_runs) {
+      a.samples || a.seeds || !a.controllers.empty() || a.keep_runs || a.random_seed_given ||
+      a.seed_key_given || a.force) {
     throw UsageError("--resume: the study is the one in " + a.out +
-                     "/sweep.json; give only --out, --workers and --quiet");
+                     "/sweep.json (its --random-seed, --seed-key and --force too); give only "
+                     "--out, --workers, --no-plots and --quiet");
   }
   const fs::path json = fs::path(a.out) / "sweep.json";
   std::error_code ec;
@@ -136,8 +139,10 @@ int cmd_sweep(const SweepArgs& a) {
   o.figures = !a.no_plots;
   o.stop_request = StopOnSignals::flag();
   if (auto bar = command_progress("sweep: points", a.quiet)) {
-    o.progress = [bar](std::size_t done, std::size_t total) {
-      bar(static_cast<double>(done) / static_cast<double>(total));
+    // The fraction of the points this run has to run (a resume's finished points are not
+    // counted: the time left is estimated from the rate of this run).
+    o.progress = [bar](std::size_t done, std::size_t total, std::size_t already) {
+      bar(static_cast<double>(done - already) / static_cast<double>(total - already));
     };
   }
   const SweepResult r = run_sweep(o);
@@ -159,7 +164,7 @@ int cmd_sweep(const SweepArgs& a) {
                r.already + r.ran, r.points, r.folder.string());
     return kExitStopped;
   }
-  return kExitOk;
+  return status_after_writing(r.folder);  // 3 if a signal came while the figures rendered
 }
 
 }  // namespace
@@ -199,7 +204,11 @@ Subcommand add_sweep(CLI::App& app) {
                   "tcp://HOST:PORT of a Dask scheduler: run the points on its workers "
                   "(python3 -m cadapt sweep)");
   cmd->allow_extras(false);
-  return {cmd, [a] { return cmd_sweep(*a); }};
+  return {cmd, [a, cmd] {
+            a->random_seed_given = cmd->count("--random-seed") > 0;
+            a->seed_key_given = cmd->count("--seed-key") > 0;
+            return cmd_sweep(*a);
+          }};
 }
 
 }  // namespace cadapt::app

@@ -177,6 +177,23 @@ class FolderLock {
   int fd_ = -1;
 };
 
+// Cell k of a CSV line, as written (a quoted cell with its quotes).
+std::string cell_at(const std::string& line, std::size_t k) {
+  std::size_t at = 0;
+  bool quoted = false;
+  std::string cell;
+  for (const char c : line) {
+    if (c == '"') quoted = !quoted;
+    if (c == ',' && !quoted) {
+      if (at++ == k) return cell;
+      cell.clear();
+    } else {
+      cell += c;
+    }
+  }
+  return at == k ? cell : std::string();
+}
+
 // The cells of a CSV line: commas outside quotes, plus one.
 std::size_t cell_count(const std::string& line) {
   std::size_t n = 1;
@@ -396,7 +413,7 @@ SweepResult run_sweep(const SweepOptions& o) {
         const std::lock_guard<std::mutex> lock(told);
         rows[i] = std::move(row);
         ++res.ran;
-        if (o.progress) o.progress(++done, res.points);
+        if (o.progress) o.progress(++done, res.points, res.already);
       } catch (...) {
         const std::lock_guard<std::mutex> lock(told);
         if (!error) error = std::current_exception();
@@ -411,8 +428,11 @@ SweepResult run_sweep(const SweepOptions& o) {
   for (auto& t : pool) t.join();
   if (error) std::rethrow_exception(error);
   res.interrupted = std::any_of(rows.begin(), rows.end(), [](const auto& r) { return r.empty(); });
+  // The status column's cell (a swept text value or a message may hold ",completed,").
+  const std::size_t status = def.grids.size() + def.randoms.size() + 2 +
+                             (def.randoms.empty() ? 0 : 1) + (def.seeds > 0 ? 1 : 0);
   for (const auto& r : rows) {
-    if (!r.empty() && r.find(",completed,") == std::string::npos) ++res.stopped;
+    if (!r.empty() && cell_at(r, status) != "completed") ++res.stopped;
   }
   if (!res.interrupted) {
     write_sorted_sweep_csv(res.folder, header, rows);

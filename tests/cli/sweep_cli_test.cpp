@@ -243,6 +243,24 @@ TEST_F(sweep_cli, ResumeChecksTheDefinitionAndItsConfiguration) {
   r = run({"sweep", "--resume", "--out", "u", "--quiet", "--no-plots"});
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_TRUE(has(r.err, "--samples")) << r.err;
+  // Options of another study are refused, not ignored (even given at their defaults).
+  for (const std::vector<std::string>& extra :
+       {std::vector<std::string>{"--random-seed", "1"}, {"--seed-key", "x"}, {"--force"}}) {
+    auto a = std::vector<std::string>{"sweep", "--resume", "--out", "s", "--quiet"};
+    a.insert(a.end(), extra.begin(), extra.end());
+    r = run(a);
+    EXPECT_EQ(r.status, 2) << extra[0] << ": " << r.err;
+    EXPECT_TRUE(has(r.err, "--resume")) << r.err;
+  }
+}
+
+// The stopped points are counted from the status column, whatever the other cells hold.
+TEST_F(sweep_cli, StoppedPointsAreCountedByTheirStatus) {
+  const auto r = run({"sweep", "--grid", "scenario.name=\"a,completed,b\"", "--grid",
+                      "safety.max_tracking_error=[1e-5,1e-5]", "--out", "s", "--no-plots", "--set",
+                      "simulation.duration=0.3"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(has(r.out, "1 stopped early")) << r.out;
 }
 
 TEST_F(sweep_cli, InterruptedThenResumedRunsEveryPointOnce) {

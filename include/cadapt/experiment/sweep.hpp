@@ -138,8 +138,9 @@ struct SweepOptions {
   /// Once true, the points in progress are abandoned (not written: a resume runs them again)
   /// and no other starts. Null: never.
   const std::atomic<bool>* stop_request = nullptr;
-  /// Told (points finished, points in all) after each point, one call at a time.
-  std::function<void(std::size_t done, std::size_t total)> progress;
+  /// Told (points finished, points in all, points found finished by a resume) after each
+  /// point, one call at a time.
+  std::function<void(std::size_t done, std::size_t total, std::size_t already)> progress;
 };
 
 /// What run_sweep did.
@@ -148,7 +149,7 @@ struct SweepResult {
   std::size_t points = 0;       ///< In the study.
   std::size_t already = 0;      ///< Found finished in sweep.csv (resume).
   std::size_t ran = 0;          ///< Run now.
-  std::size_t stopped = 0;      ///< Rows whose status is not "completed".
+  std::size_t stopped = 0;      ///< Rows whose status cell is not "completed".
   std::size_t workers = 0;      ///< Threads used.
   bool interrupted = false;     ///< Stopped before every point was run.
   bool figures_ok = true;       ///< False if figures were asked for and not rendered.
