@@ -81,15 +81,48 @@ def _distributed(definition, header, points, folder, resume, client, progress):
     from distributed import as_completed
 
     csv = os.path.join(folder, "sweep.csv")
+    if not resume:
+        os.makedirs(folder, exist_ok=True)
+        if os.listdir(folder):
+            raise ValueError(f"out: {folder}: not empty (continue a stopped study with "
+                             "resume=True, or choose another folder)")
+    with _FolderLock(folder):
+        return _distributed_locked(definition, header, points, folder, resume, client, progress,
+                                   csv, as_completed)
+
+
+class _FolderLock:
+    """The study's folder held by one process, as `cadapt sweep` holds it (an exclusive flock
+    on FOLDER/.sweep.lock): a second process on the same study is refused."""
+
+    def __init__(self, folder):
+        self.folder = folder
+        self.f = None
+
+    def __enter__(self):
+        import fcntl
+
+        self.f = open(os.path.join(self.folder, ".sweep.lock"), "a")
+        try:
+            fcntl.flock(self.f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            self.f.close()
+            raise ValueError(f"out: {self.folder}: another cadapt sweep is running this study") \
+                from None
+        return self
+
+    def __exit__(self, *exc):
+        self.f.close()
+        return False
+
+
+def _distributed_locked(definition, header, points, folder, resume, client, progress, csv,
+                        as_completed):
     if resume:
         rows = _cadapt._sweep_rows(_read(csv), header, points) if os.path.exists(csv) \
             else [""] * points
         _cadapt._sweep_write_sorted(folder, header, rows)
     else:
-        os.makedirs(folder, exist_ok=True)
-        if os.listdir(folder):
-            raise ValueError(f"out: {folder}: not empty (continue a stopped study with "
-                             "resume=True, or choose another folder)")
         with open(os.path.join(folder, "sweep.json"), "w", encoding="utf-8") as f:
             f.write(definition)
         with open(csv, "w", encoding="utf-8") as f:
@@ -97,9 +130,9 @@ def _distributed(definition, header, points, folder, resume, client, progress):
         rows = [""] * points
     todo = [i for i in range(points) if not rows[i]]
     done = points - len(todo)
-    # One task per point: the definition (a few kB) and the index travel, the row comes back.
-    remote = client.scatter(definition, broadcast=True)
-    futures = client.map(_run_point, [remote] * len(todo), todo, pure=False)
+    # One task per point: the definition (a few kB of text) and the index travel in the task
+    # itself, so the scheduler can rerun any task whatever workers were lost; the row comes back.
+    futures = client.map(_run_point, [definition] * len(todo), todo, pure=False)
     try:
         with open(csv, "a", encoding="utf-8") as f:
             for future in as_completed(futures):
