@@ -87,9 +87,11 @@ std::vector<std::string> python_arguments(const SweepArgs& a) {
   each("--grid", a.grids);
   each("--random", a.randoms);
   each("--set", a.sets);
-  v.insert(v.end(), {"--samples", std::to_string(a.samples), "--random-seed",
-                     std::to_string(a.random_seed), "--seeds", std::to_string(a.seeds),
-                     "--seed-key", a.seed_key, "--scheduler", a.scheduler});
+  v.insert(v.end(), {"--samples", std::to_string(a.samples), "--seeds", std::to_string(a.seeds),
+                     "--scheduler", a.scheduler});
+  // Only if given: with --resume they are refused.
+  if (a.random_seed_given) v.insert(v.end(), {"--random-seed", std::to_string(a.random_seed)});
+  if (a.seed_key_given) v.insert(v.end(), {"--seed-key", a.seed_key});
   if (!a.controllers.empty()) v.insert(v.end(), {"--controllers", a.controllers});
   if (!a.out.empty()) v.insert(v.end(), {"--out", a.out});
   if (a.workers) v.insert(v.end(), {"--workers", std::to_string(a.workers)});

@@ -15,9 +15,9 @@ def _parser():
     s.add_argument("--grid", "-g", action="append", default=[])
     s.add_argument("--random", "-r", action="append", default=[])
     s.add_argument("--samples", "-n", type=int, default=0)
-    s.add_argument("--random-seed", type=int, default=1)
+    s.add_argument("--random-seed", type=int)  # None: not given (1)
     s.add_argument("--seeds", type=int, default=0)
-    s.add_argument("--seed-key", default="controller.initial.nominal_seed")
+    s.add_argument("--seed-key")  # None: not given (controller.initial.nominal_seed)
     s.add_argument("--controllers", "-c", default="")
     s.add_argument("--set", "-s", action="append", default=[])
     s.add_argument("--workers", "-j", type=int, default=0)
@@ -36,11 +36,14 @@ def _progress(quiet):
         return None
     start = time.monotonic()
     last = [0.0]
+    base = []  # the points done before this run (a resume's): not in the rate
 
     def tell(done, total):
+        if not base:
+            base.append(done - 1)
         now = time.monotonic() - start
         if done == total or now - last[0] >= 5.0:
-            left = now * (total - done) / done
+            left = now * (total - done) / (done - base[0])
             print(f"sweep: points: {100.0 * done / total:3.0f}% ({left:.0f} s left, "
                   f"{now:.0f} s so far)", file=sys.stderr, flush=True)
             last[0] = now
@@ -49,10 +52,14 @@ def _progress(quiet):
 
 
 def _default_out(a):
-    import cadapt
+    """`cadapt sweep`'s default folder: out/<scenario.name>-sweep/<date-time>[-2, -3, …] of
+    every configuration file and --set (the library's rule, default_sweep_folder)."""
+    from . import _cadapt
 
-    name = cadapt.load_config(a.config[0] if a.config else None)["scenario"]["name"]
-    return os.path.join("out", f"{name}-sweep", time.strftime("%Y%m%d-%H%M%S"))
+    paths = [os.path.abspath(p) for p in a.config]
+    definition = _cadapt._sweep_plan(paths, list(a.set), [], [], 0, 1, 0, a.seed_key, [], False,
+                                     False)[0]
+    return _cadapt._sweep_default_out(definition)
 
 
 def main(argv=None):
@@ -60,10 +67,18 @@ def main(argv=None):
     import cadapt
     from . import _sweep
 
+    out = a.out
     try:
-        if a.resume and (a.config or a.grid or a.random or a.set or a.controllers or a.seeds):
-            raise ValueError(f"--resume: the study is the one in {a.out}/sweep.json; give only "
-                             "--out, --workers and --quiet")
+        if a.resume and (a.config or a.grid or a.random or a.set or a.controllers or a.seeds
+                         or a.samples or a.keep_runs or a.force or a.random_seed is not None
+                         or a.seed_key is not None):
+            raise ValueError(f"--resume: the study is the one in {a.out}/sweep.json (its "
+                             "--random-seed, --seed-key and --force too); give only --out, "
+                             "--workers, --no-plots and --quiet")
+        if a.random_seed is None:
+            a.random_seed = 1
+        if a.seed_key is None:
+            a.seed_key = "controller.initial.nominal_seed"
         out = a.out or (None if a.resume else _default_out(a))
         client = None
         if a.scheduler:
@@ -90,7 +105,7 @@ def main(argv=None):
         return 0
     except KeyboardInterrupt:
         print(f"cadapt sweep: interrupted; continue with: python3 -m cadapt sweep --resume "
-              f"--out {a.out}", file=sys.stderr)
+              f"--out {out}", file=sys.stderr)
         return 3
     except (ValueError, cadapt.ConfigError) as e:
         print(f"cadapt: error: {e}", file=sys.stderr)

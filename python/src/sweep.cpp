@@ -104,6 +104,9 @@ void bind_sweep(py::module_& m) {
         return py::make_tuple(sweep_csv_header(d, sweep_joints(d)), sweep_points(d));
       },
       py::arg("definition"), py::arg("every_point") = false);
+  m.def("_sweep_default_out", [](const std::string& definition) {
+    return default_sweep_folder(parse_sweep_json(definition)).string();
+  });
   m.def("_sweep_rows", [](const std::string& text, const std::string& header, std::size_t n) {
     return sweep_rows(text, header, n);
   });

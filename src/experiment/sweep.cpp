@@ -108,20 +108,6 @@ std::string controller_name(const SweepDefinition& def, std::size_t index, const
   return name;
 }
 
-std::string default_folder(const SweepDefinition& def) {
-  const Config base = load_config(def.config_paths, def.overrides);
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  localtime_r(&now, &tm);
-  char stamp[32];
-  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tm);
-  fs::path p = fs::path("out") / (base.scenario.name + "-sweep") / stamp;
-  for (int k = 2; fs::exists(p); ++k) {
-    p = fs::path("out") / (base.scenario.name + "-sweep") / fmt::format("{}-{}", stamp, k);
-  }
-  return p.string();
-}
-
 // Appends lines to sweep.csv, one call at a time, each flushed; a failed write is an
 // OutputError naming the file, and every later one too (a line after a half-written one would
 // fuse with it).
@@ -206,6 +192,20 @@ std::size_t cell_count(const std::string& line) {
 }
 
 }  // namespace
+
+fs::path default_sweep_folder(const SweepDefinition& def) {
+  const Config base = load_config(def.config_paths, def.overrides);
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  localtime_r(&now, &tm);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tm);
+  fs::path p = fs::path("out") / (base.scenario.name + "-sweep") / stamp;
+  for (int k = 2; fs::exists(p); ++k) {
+    p = fs::path("out") / (base.scenario.name + "-sweep") / fmt::format("{}-{}", stamp, k);
+  }
+  return p;
+}
 
 int sweep_joints(const SweepDefinition& def) {
   return make_robot(load_config(def.config_paths, def.overrides)).truth->num_joints();
@@ -343,7 +343,7 @@ void write_sorted_sweep_csv(const fs::path& folder, const std::string& header,
 SweepResult run_sweep(const SweepOptions& o) {
   const SweepDefinition& def = o.definition;
   SweepResult res;
-  res.folder = o.out.empty() ? fs::path(default_folder(def)) : o.out;
+  res.folder = o.out.empty() ? default_sweep_folder(def) : o.out;
   res.points = sweep_points(def);
   const int joints = sweep_joints(def);
   const std::string header = sweep_csv_header(def, joints);

@@ -149,6 +149,16 @@ def test_python_m_cadapt_sweep_with_a_scheduler(tmp_path):
                     "slotine_li,pd_gravity", "--set", "simulation.duration=0.3", "--scheduler",
                     cluster.address, "--out", str(tmp_path / "c"), "--no-plots")
         assert "4 point(s) on Dask scheduler" in c.stdout
+        # A study folder another process holds is refused on the Dask path too.
+        import fcntl
+        from distributed import Client
+
+        with open(tmp_path / "m" / ".sweep.lock", "a") as held:
+            fcntl.flock(held, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            client = Client(cluster.address)
+            with pytest.raises(ValueError, match="another cadapt sweep"):
+                cadapt.sweep(client=client, out=tmp_path / "m", resume=True)
+            client.close()
     finally:
         cluster.close()
     assert _without_wall_time((tmp_path / "m" / "sweep.csv").read_text()) == \
@@ -156,3 +166,22 @@ def test_python_m_cadapt_sweep_with_a_scheduler(tmp_path):
     bad = subprocess.run([sys.executable, "-m", "cadapt", "sweep", "--grid", "plant.payload.x=1",
                           "--out", str(tmp_path / "bad")], capture_output=True, text=True)
     assert bad.returncode == 2 and "plant.payload.x" in bad.stderr
+    # The default folder follows the command line's rule: every --set counts.
+    d = subprocess.run([sys.executable, "-m", "cadapt", "sweep", "--set", "scenario.name=zz",
+                        "--set", "simulation.duration=0.05", "--no-plots", "--quiet"],
+                       cwd=tmp_path, capture_output=True, text=True, timeout=60)
+    assert d.returncode == 0, d.stderr
+    made = list((tmp_path / "out" / "zz-sweep").iterdir())
+    assert len(made) == 1 and (made[0] / "sweep.csv").exists()
+    # --resume refuses another study's options, even given at their defaults.
+    for extra in (["--random-seed", "1"], ["--seed-key", "x"], ["--force"]):
+        r = subprocess.run([sys.executable, "-m", "cadapt", "sweep", "--resume", "--out",
+                            str(made[0]), *extra], capture_output=True, text=True, timeout=60)
+        assert r.returncode == 2 and "--resume" in r.stderr, (extra, r.stderr)
+    # The local path: a folder another process holds is refused.
+    import fcntl
+
+    with open(made[0] / ".sweep.lock", "a") as held:
+        fcntl.flock(held, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        with pytest.raises(ValueError, match="another cadapt sweep"):
+            cadapt.sweep(out=made[0], resume=True)

@@ -115,6 +115,9 @@ SweepDefinition read_sweep_json(const std::string& text, bool every_point = true
 /// theta_rel_error_final, theta_learn_time_10pct, theta_learn_time_5pct, pe_min_eig,
 /// safety_reason, safety_joint, safety_time). `joints` is n.
 std::string sweep_csv_header(const SweepDefinition& def, int joints);
+/// A new study's default folder: out/<scenario.name>-sweep/<YYYYmmdd-HHMMSS> (local time), with
+/// -2, -3, … appended while that exists (`cadapt sweep` and `python3 -m cadapt sweep` alike).
+std::filesystem::path default_sweep_folder(const SweepDefinition& def);
 /// The number of joints of the study's arm.
 int sweep_joints(const SweepDefinition& def);
 
