@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 
 #include "cadapt/experiment/sweep.hpp"
@@ -57,13 +58,25 @@ std::string plain(const std::string& s) {
   for (const char c : s) p += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
   return p;
 }
+// A label inside a gnuplot '...' string: no quote or backslash (the string would end), and no
+// control character (a line break would start a command: the keys and values come from
+// sweep.json, which is input).
 std::string label(const std::string& s) {
   std::string p;
   for (const char c : s) {
-    if (c == '\'' || c == '\\' || c == '"') continue;
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\'' || c == '\\' || c == '"' || u < 0x20 || u == 0x7f) continue;
     p += c;
   }
   return p;
+}
+
+// A number cell: NaN if empty or not entirely a number (a damaged cell is not an exception).
+double number_cell(const std::string& s) {
+  if (s.empty()) return std::nan("");
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  return end == s.c_str() + s.size() ? v : std::nan("");
 }
 
 struct Point {
@@ -79,6 +92,7 @@ struct Study {
   std::vector<Point> points;
   std::vector<std::string> controllers;
   std::size_t rows = 0;
+  std::size_t no_metric = 0;                   // completed, but the metric is not finite
   std::map<std::string, std::size_t> rows_of;  // per controller, every status
 };
 
@@ -103,21 +117,30 @@ Study read_study(const fs::path& folder, const SweepDefinition& def, int joints)
     ++st.rows_of[cells[c_ctrl]];
     if (cells[c_status] != "completed") continue;
     Point p;
-    p.index = std::stoul(cells[0]);
+    p.index = static_cast<std::size_t>(l - 1);
+    const double index = number_cell(cells[0]);
+    if (index >= 0 && index < 1e18) p.index = static_cast<std::size_t>(index);
     p.controller = cells[c_ctrl];
-    for (int j = 1; j <= joints; ++j) {
-      const std::string& v = cells[col(fmt::format("rms_error_tail_{}", j))];
-      p.metric = std::max(p.metric, v.empty() ? std::nan("") : 1e3 * std::stod(v));
+    if (std::find(st.controllers.begin(), st.controllers.end(), p.controller) ==
+        st.controllers.end()) {
+      st.controllers.push_back(p.controller);
+    }
+    // The worst joint; a joint without a finite value leaves the point out of the figures
+    // (std::max would take a NaN for a 0).
+    for (int j = 1; j <= joints && std::isfinite(p.metric); ++j) {
+      const std::size_t k = col(fmt::format("rms_error_tail_{}", j));
+      const double v = k < cells.size() ? number_cell(cells[k]) : std::nan("");
+      p.metric = std::isfinite(v) ? std::max(p.metric, 1e3 * v) : std::nan("");
+    }
+    if (!std::isfinite(p.metric)) {
+      ++st.no_metric;
+      continue;
     }
     for (const auto& g : def.grids) {
       const auto& values = g.values;
       std::string cell = cells[col(g.key)];
       p.grid.push_back(
           static_cast<std::size_t>(std::find(values.begin(), values.end(), cell) - values.begin()));
-    }
-    if (std::find(st.controllers.begin(), st.controllers.end(), p.controller) ==
-        st.controllers.end()) {
-      st.controllers.push_back(p.controller);
     }
     st.points.push_back(std::move(p));
   }
@@ -131,10 +154,12 @@ HtmlReportResult write_sweep_report(const fs::path& folder, const SweepDefinitio
   const Study st = read_study(folder, def, joints);
   HtmlReport r;
   r.title = fmt::format("cadapt sweep: {} points", sweep_points(def));
-  r.notes.push_back(
-      fmt::format("{} rows in sweep.csv, {} completed; the metric: the worst "
-                  "joint's tail RMS error [mrad]",
-                  st.rows, st.points.size()));
+  r.notes.push_back(fmt::format(
+      "{} rows in sweep.csv, {} completed{}; the metric: the worst "
+      "joint's tail RMS error [mrad]",
+      st.rows, st.points.size() + st.no_metric,
+      st.no_metric ? fmt::format(" ({} without a finite metric, left out)", st.no_metric)
+                   : std::string()));
   ReportTable t;
   t.title = "Per controller";
   t.header = {"controller", "points", "completed", "median [mrad]", "min [mrad]", "max [mrad]"};
@@ -156,9 +181,9 @@ HtmlReportResult write_sweep_report(const fs::path& folder, const SweepDefinitio
       series.y.push_back(p.metric);
     }
     const auto [lo, hi] = std::minmax_element(m.begin(), m.end());
-    t.rows.push_back({c, std::to_string(st.rows_of.at(c)), std::to_string(m.size()),
-                      fmt::format("{:.4g}", median(m)), fmt::format("{:.4g}", *lo),
-                      fmt::format("{:.4g}", *hi)});
+    const auto g = [&m](double v) { return m.empty() ? std::string() : fmt::format("{:.4g}", v); };
+    t.rows.push_back({c, std::to_string(st.rows_of.at(c)), std::to_string(m.size()), g(median(m)),
+                      g(m.empty() ? 0.0 : *lo), g(m.empty() ? 0.0 : *hi)});
     chart.series.push_back(std::move(series));
   }
   r.tables.push_back(std::move(t));

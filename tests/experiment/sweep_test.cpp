@@ -11,6 +11,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <numeric>
 #include <set>
 
@@ -187,6 +189,66 @@ TEST(sweep, AStudysFolderIsLocked) {
     EXPECT_NE(std::string(e.what()).find(folder.string()), std::string::npos) << e.what();
   }
   ::close(fd);
+  std::filesystem::remove_all(folder);
+}
+
+}  // namespace
+}  // namespace cadapt
+
+namespace cadapt {
+namespace {
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream f(p);
+  return {std::istreambuf_iterator<char>(f), {}};
+}
+
+// The figures and the page read sweep.csv and sweep.json, which are input: a metric cell that
+// is empty or not a number leaves its point out (counted, not plotted as 0, no exception), and
+// a key or value with a line break cannot add a line to the gnuplot script.
+TEST(sweep, FiguresTakeDamagedCellsAndValuesSafely) {
+  const auto folder = std::filesystem::temp_directory_path() /
+                      ("cadapt-sweep-figures-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(folder);
+  SweepOptions o;
+  o.definition.grids = {{"plant.payload.mass", {"0", "0.5", "1"}}};
+  o.definition.overrides = {"simulation.duration=0.01"};
+  prepare_sweep(o.definition, false);
+  o.out = folder;
+  o.figures = false;
+  o.workers = 1;
+  ASSERT_EQ(run_sweep(o).ran, 3u);
+  // Points 0 and 1: completed, their first joint's tail RMS error empty and damaged.
+  std::string csv = slurp(folder / "sweep.csv");
+  std::vector<std::string> lines;
+  for (std::size_t a = 0, b; (b = csv.find('\n', a)) != std::string::npos; a = b + 1) {
+    lines.push_back(csv.substr(a, b - a));
+  }
+  ASSERT_EQ(lines.size(), 4u);
+  std::size_t col = 0;
+  for (std::size_t a = 0; lines[0].compare(a, 17, "rms_error_tail_1,") != 0; ++a) {
+    col += lines[0][a] == ',';
+  }
+  for (std::size_t l : {1u, 2u}) {
+    std::size_t a = 0;
+    for (std::size_t k = 0; k < col; ++k) a = lines[l].find(',', a) + 1;
+    lines[l].replace(a, lines[l].find(',', a) - a, l == 1 ? "" : "x1");
+  }
+  csv.clear();
+  for (const auto& l : lines) csv += l + "\n";
+  std::ofstream(folder / "sweep.csv") << csv;
+  const int joints = sweep_joints(o.definition);
+  (void)write_sweep_report(folder, o.definition, joints);
+  EXPECT_NE(slurp(folder / "report.html").find("(2 without a finite metric, left out)"),
+            std::string::npos);
+  // A value of a grid key (as a hand-edited sweep.json could hold it) with a line break.
+  SweepDefinition injected = o.definition;
+  injected.grids[0].values[2] = "1\nsystem('touch pwned')";
+  (void)render_sweep_figures(folder, injected, joints);
+  const std::string gp = slurp(folder / "figures/sweep.gp");
+  ASSERT_FALSE(gp.empty());
+  EXPECT_EQ(gp.find("\nsystem("), std::string::npos) << gp;
+  EXPECT_EQ(gp.find("pwned'"), std::string::npos) << gp;
   std::filesystem::remove_all(folder);
 }
 
