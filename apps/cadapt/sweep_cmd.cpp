@@ -28,6 +28,7 @@ struct SweepArgs {
   int samples = 0, seeds = 0, workers = 0;
   std::uint64_t random_seed = 1;
   bool resume = false, keep_runs = false, force = false, no_plots = false, quiet = false;
+  bool random_seed_given = false, seed_key_given = false;  // set on the command line
 };
 
 std::vector<std::string> split_names(const std::string& text) {
@@ -62,14 +63,19 @@ SweepDefinition definition_of(const SweepArgs& a) {
 SweepDefinition resumed_definition(const SweepArgs& a) {
   if (a.out.empty()) throw UsageError("--resume: name the study's folder with --out");
   if (!a.config_paths.empty() || !a.sets.empty() || !a.grids.empty() || !a.randoms.empty() ||
-      a.samples || a.seeds || !a.controllers.empty() || a.keep_runs) {
+      a.samples || a.seeds || !a.controllers.empty() || a.keep_runs || a.random_seed_given ||
+      a.seed_key_given || a.force) {
     throw UsageError("--resume: the study is the one in " + a.out +
-                     "/sweep.json; give only --out, --workers and --quiet");
+                     "/sweep.json (its --random-seed, --seed-key and --force too); give only "
+                     "--out, --workers, --no-plots and --quiet");
   }
   const fs::path json = fs::path(a.out) / "sweep.json";
   std::error_code ec;
   if (!fs::exists(json, ec)) throw UsageError("--resume: " + json.string() + " not found");
-  return parse_sweep_json(read_input_file(json, "sweep.json", std::uintmax_t{64} << 20));
+  // Checked as a new study is (the draws kept): a damaged or edited sweep.json is refused
+  // before anything runs.
+  return read_sweep_json(read_input_file(json, "sweep.json", std::uintmax_t{64} << 20), true,
+                         StopOnSignals::flag());
 }
 
 // The same options for `python3 -m cadapt sweep` (python/cadapt/__main__.py).
@@ -81,9 +87,11 @@ std::vector<std::string> python_arguments(const SweepArgs& a) {
   each("--grid", a.grids);
   each("--random", a.randoms);
   each("--set", a.sets);
-  v.insert(v.end(), {"--samples", std::to_string(a.samples), "--random-seed",
-                     std::to_string(a.random_seed), "--seeds", std::to_string(a.seeds),
-                     "--seed-key", a.seed_key, "--scheduler", a.scheduler});
+  v.insert(v.end(), {"--samples", std::to_string(a.samples), "--seeds", std::to_string(a.seeds),
+                     "--scheduler", a.scheduler});
+  // Only if given: with --resume they are refused.
+  if (a.random_seed_given) v.insert(v.end(), {"--random-seed", std::to_string(a.random_seed)});
+  if (a.seed_key_given) v.insert(v.end(), {"--seed-key", a.seed_key});
   if (!a.controllers.empty()) v.insert(v.end(), {"--controllers", a.controllers});
   if (!a.out.empty()) v.insert(v.end(), {"--out", a.out});
   if (a.workers) v.insert(v.end(), {"--workers", std::to_string(a.workers)});
@@ -133,8 +141,10 @@ int cmd_sweep(const SweepArgs& a) {
   o.figures = !a.no_plots;
   o.stop_request = StopOnSignals::flag();
   if (auto bar = command_progress("sweep: points", a.quiet)) {
-    o.progress = [bar](std::size_t done, std::size_t total) {
-      bar(static_cast<double>(done) / static_cast<double>(total));
+    // The fraction of the points this run has to run (a resume's finished points are not
+    // counted: the time left is estimated from the rate of this run).
+    o.progress = [bar](std::size_t done, std::size_t total, std::size_t already) {
+      bar(static_cast<double>(done - already) / static_cast<double>(total - already));
     };
   }
   const SweepResult r = run_sweep(o);
@@ -156,7 +166,7 @@ int cmd_sweep(const SweepArgs& a) {
                r.already + r.ran, r.points, r.folder.string());
     return kExitStopped;
   }
-  return kExitOk;
+  return status_after_writing(r.folder);  // 3 if a signal came while the figures rendered
 }
 
 }  // namespace
@@ -196,7 +206,11 @@ Subcommand add_sweep(CLI::App& app) {
                   "tcp://HOST:PORT of a Dask scheduler: run the points on its workers "
                   "(python3 -m cadapt sweep)");
   cmd->allow_extras(false);
-  return {cmd, [a] { return cmd_sweep(*a); }};
+  return {cmd, [a, cmd] {
+            a->random_seed_given = cmd->count("--random-seed") > 0;
+            a->seed_key_given = cmd->count("--seed-key") > 0;
+            return cmd_sweep(*a);
+          }};
 }
 
 }  // namespace cadapt::app

@@ -3,13 +3,19 @@
 
 #include "cadapt/experiment/sweep.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
+#include <memory>
 #include <mutex>
 #include <thread>
 
@@ -102,22 +108,9 @@ std::string controller_name(const SweepDefinition& def, std::size_t index, const
   return name;
 }
 
-std::string default_folder(const SweepDefinition& def) {
-  const Config base = load_config(def.config_paths, def.overrides);
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  localtime_r(&now, &tm);
-  char stamp[32];
-  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tm);
-  fs::path p = fs::path("out") / (base.scenario.name + "-sweep") / stamp;
-  for (int k = 2; fs::exists(p); ++k) {
-    p = fs::path("out") / (base.scenario.name + "-sweep") / fmt::format("{}-{}", stamp, k);
-  }
-  return p.string();
-}
-
 // Appends lines to sweep.csv, one call at a time, each flushed; a failed write is an
-// OutputError naming the file.
+// OutputError naming the file, and every later one too (a line after a half-written one would
+// fuse with it).
 class RowFile {
  public:
   explicit RowFile(const fs::path& path) : path_(path), f_(std::fopen(path.c_str(), "a")) {
@@ -130,7 +123,9 @@ class RowFile {
   RowFile& operator=(const RowFile&) = delete;
   void append(const std::string& line) {
     const std::lock_guard<std::mutex> lock(mutex_);
+    if (failed_) throw OutputError(path_.string() + ": not written after an earlier failed write");
     if (std::fputs((line + "\n").c_str(), f_) == EOF || std::fflush(f_) != 0) {
+      failed_ = true;
       throw OutputError(path_.string() + ": write failed");
     }
   }
@@ -139,9 +134,78 @@ class RowFile {
   fs::path path_;
   std::FILE* f_;
   std::mutex mutex_;
+  bool failed_ = false;
 };
 
+// The study's folder held by one process: an exclusive flock on FOLDER/.sweep.lock for the
+// whole run (not on sweep.csv, which is renamed over). A second process is refused
+// (OutputFolderError: exit 2) naming the folder.
+class FolderLock {
+ public:
+  explicit FolderLock(const fs::path& folder) {
+    const fs::path path = folder / kSweepLockName;
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw OutputFolderError(path.string() + ": cannot open: " + std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      const int err = errno;
+      ::close(fd_);
+      throw OutputFolderError(folder.string() +
+                              (err == EWOULDBLOCK
+                                   ? ": another cadapt sweep is running this study"
+                                   : std::string(": cannot lock: ") + std::strerror(err)));
+    }
+  }
+  ~FolderLock() { ::close(fd_); }
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+// Cell k of a CSV line, as written (a quoted cell with its quotes).
+std::string cell_at(const std::string& line, std::size_t k) {
+  std::size_t at = 0;
+  bool quoted = false;
+  std::string cell;
+  for (const char c : line) {
+    if (c == '"') quoted = !quoted;
+    if (c == ',' && !quoted) {
+      if (at++ == k) return cell;
+      cell.clear();
+    } else {
+      cell += c;
+    }
+  }
+  return at == k ? cell : std::string();
+}
+
+// The cells of a CSV line: commas outside quotes, plus one.
+std::size_t cell_count(const std::string& line) {
+  std::size_t n = 1;
+  bool quoted = false;
+  for (const char c : line) {
+    if (c == '"') quoted = !quoted;
+    n += (c == ',' && !quoted) ? 1 : 0;
+  }
+  return n;
+}
+
 }  // namespace
+
+fs::path default_sweep_folder(const SweepDefinition& def) {
+  const Config base = load_config(def.config_paths, def.overrides);
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  localtime_r(&now, &tm);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tm);
+  fs::path p = fs::path("out") / (base.scenario.name + "-sweep") / stamp;
+  for (int k = 2; fs::exists(p); ++k) {
+    p = fs::path("out") / (base.scenario.name + "-sweep") / fmt::format("{}-{}", stamp, k);
+  }
+  return p;
+}
 
 int sweep_joints(const SweepDefinition& def) {
   return make_robot(load_config(def.config_paths, def.overrides)).truth->num_joints();
@@ -172,24 +236,32 @@ std::string run_sweep_point(const SweepDefinition& def, std::size_t index, const
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::string> sets = def.overrides;
   for (auto& s : point_overrides(def, index)) sets.push_back(std::move(s));
-  const Config cfg = load_config(def.config_paths, sets);
-  const int joints = make_robot(cfg).truth->num_joints();
-  const std::string controller = controller_name(def, index, cfg);
-  std::vector<std::string> cells = point_cells(def, index, controller);
   Metrics m;
-  std::string failure;
+  std::string failure, controller;
+  int joints = 0;
+  // Everything the point builds is in the try: a point that cannot run is a "failed" row, not
+  // the end of the study.
   try {
+    const Config cfg = load_config(def.config_paths, sets);
+    controller = controller_name(def, index, cfg);
     if (run_dir.empty()) {
       Scenario sc = build_scenario(cfg);
+      joints = sc.model->num_joints();
       m = simulate(sc, nullptr, {}, stop);
     } else {
+      joints = make_robot(cfg).truth->num_joints();
       m = run_into(cfg, run_dir, false, {}, stop).metrics;
     }
   } catch (const OutputError&) {
     throw;
   } catch (const std::exception& e) {
     failure = e.what();
+    if (controller.empty() && !def.controllers.empty()) {
+      controller = def.controllers[index % def.controllers.size()];
+    }
+    joints = sweep_joints(def);  // the header's (the study's configuration was checked)
   }
+  std::vector<std::string> cells = point_cells(def, index, controller);
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (interrupted)
@@ -215,6 +287,7 @@ std::string run_sweep_point(const SweepDefinition& def, std::size_t index, const
 std::vector<std::string> sweep_rows(const std::string& text, const std::string& header,
                                     std::size_t points) {
   std::vector<std::string> rows(points);
+  const std::size_t width = cell_count(header);
   std::size_t pos = 0;
   bool first = true;
   while (pos < text.size()) {
@@ -241,6 +314,11 @@ std::vector<std::string> sweep_rows(const std::string& text, const std::string& 
       throw ConfigError("sweep.csv", fmt::format("sweep.csv: a row of no point of the study: '{}'",
                                                  line.substr(0, 60)));
     }
+    if (cell_count(line) != width) {
+      throw ConfigError("sweep.csv", fmt::format("sweep.csv: the row of point {} has {} cells, "
+                                                 "the header {} (a damaged line): '{}'",
+                                                 i, cell_count(line), width, line.substr(0, 60)));
+    }
     if (!rows[i].empty()) {
       throw ConfigError("sweep.csv", fmt::format("sweep.csv: point {} twice", i));
     }
@@ -265,13 +343,15 @@ void write_sorted_sweep_csv(const fs::path& folder, const std::string& header,
 SweepResult run_sweep(const SweepOptions& o) {
   const SweepDefinition& def = o.definition;
   SweepResult res;
-  res.folder = o.out.empty() ? fs::path(default_folder(def)) : o.out;
+  res.folder = o.out.empty() ? default_sweep_folder(def) : o.out;
   res.points = sweep_points(def);
   const int joints = sweep_joints(def);
   const std::string header = sweep_csv_header(def, joints);
   std::vector<std::string> rows(res.points);
   const fs::path csv = res.folder / "sweep.csv";
+  std::unique_ptr<FolderLock> held;
   if (o.resume) {
+    held = std::make_unique<FolderLock>(res.folder);
     std::error_code ec;
     if (fs::exists(csv, ec))
       rows = sweep_rows(read_input_file(csv, "sweep.csv", std::uintmax_t{1} << 34), header,
@@ -288,6 +368,7 @@ SweepResult run_sweep(const SweepOptions& o) {
                               "another --out)");
     }
     create_folder(res.folder);
+    held = std::make_unique<FolderLock>(res.folder);
     write_text_file(res.folder / "sweep.json", sweep_json(def));
     write_text_file(csv, header + "\n");
   }
@@ -332,7 +413,7 @@ SweepResult run_sweep(const SweepOptions& o) {
         const std::lock_guard<std::mutex> lock(told);
         rows[i] = std::move(row);
         ++res.ran;
-        if (o.progress) o.progress(++done, res.points);
+        if (o.progress) o.progress(++done, res.points, res.already);
       } catch (...) {
         const std::lock_guard<std::mutex> lock(told);
         if (!error) error = std::current_exception();
@@ -347,8 +428,11 @@ SweepResult run_sweep(const SweepOptions& o) {
   for (auto& t : pool) t.join();
   if (error) std::rethrow_exception(error);
   res.interrupted = std::any_of(rows.begin(), rows.end(), [](const auto& r) { return r.empty(); });
+  // The status column's cell (a swept text value or a message may hold ",completed,").
+  const std::size_t status = def.grids.size() + def.randoms.size() + 2 +
+                             (def.randoms.empty() ? 0 : 1) + (def.seeds > 0 ? 1 : 0);
   for (const auto& r : rows) {
-    if (!r.empty() && r.find(",completed,") == std::string::npos) ++res.stopped;
+    if (!r.empty() && cell_at(r, status) != "completed") ++res.stopped;
   }
   if (!res.interrupted) {
     write_sorted_sweep_csv(res.folder, header, rows);

@@ -54,7 +54,16 @@ struct SweepDefinition {
   /// configuration's controller, no controller column swept.
   std::vector<std::string> controllers;
   bool keep_runs = false;  ///< Each point's run folder kept in runs/<point>/.
+  bool force = false;      ///< Asked with --force (more than kSweepMaxPoints): a resume keeps it.
+  /// The study's configuration (config_paths, then overrides) as `cadapt config` writes it
+  /// (to_yaml), recorded by prepare_sweep; a resume whose files now say something else is
+  /// refused. Empty: not recorded yet (or a sweep.json from before it was).
+  std::string config_text;
 };
+
+/// The file of a study's folder that run_sweep (and Python's Dask path) holds an exclusive flock
+/// on while it writes there: a second process on the same study is refused.
+constexpr const char* kSweepLockName = ".sweep.lock";
 
 /// The bound on a study's points without `force` (kSweepMaxPoints).
 constexpr std::size_t kSweepMaxPoints = 1000000;
@@ -69,10 +78,17 @@ SweepRandom parse_sweep_random(const std::string& text);
 
 /// Completes and checks a definition: draws the samples (random_seed; a portable generator and
 /// transforms), checks the counts (samples ≥ 1 with random keys, seeds ≥ 0, a key swept
-/// twice), the number of points against kSweepMaxPoints unless `force`, and loads the
-/// configuration of every point (load_config: an unknown key or a bad value is a ConfigError
-/// naming the point's overrides) — before anything runs. Throws ConfigError.
-void prepare_sweep(SweepDefinition& def, bool force, const std::atomic<bool>* stop = nullptr);
+/// twice), the number of points against kSweepMaxPoints unless `force` (or def.force, which
+/// records it), and builds every point's run (load_config and build_scenario: an unknown key, a
+/// bad value or a combination the run refuses is a ConfigError naming the point's overrides) —
+/// before anything runs. Draws already made (a definition read back from sweep.json) are kept.
+/// The configuration the points start from (config_paths, then overrides) is recorded in
+/// def.config_text, or compared with it if set: a ConfigError (key "sweep.json") if the files
+/// now give another. With `every_point` false only the definition itself is checked (counts,
+/// draws, bound), not the configurations: what a worker running one point of a checked study
+/// needs. Throws ConfigError.
+void prepare_sweep(SweepDefinition& def, bool force, const std::atomic<bool>* stop = nullptr,
+                   bool every_point = true);
 
 /// Number of points: the product of the grid sizes, samples, seeds and controllers (each at
 /// least 1).
@@ -83,8 +99,14 @@ std::vector<std::string> point_overrides(const SweepDefinition& def, std::size_t
 
 /// sweep.json: the definition.
 std::string sweep_json(const SweepDefinition& def);
-/// The definition sweep.json holds. Throws ConfigError (key "sweep.json") if it is malformed.
+/// The definition sweep.json holds, as written: parse_sweep_json alone does not check it (use
+/// read_sweep_json). Throws ConfigError (key "sweep.json") if it is malformed.
 SweepDefinition parse_sweep_json(const std::string& text);
+/// parse_sweep_json, then prepare_sweep(def, def.force, stop, every_point) (its draws kept):
+/// the definition of a resumed or distributed study checked as a new one is. Throws
+/// ConfigError.
+SweepDefinition read_sweep_json(const std::string& text, bool every_point = true,
+                                const std::atomic<bool>* stop = nullptr);
 
 /// sweep.csv's header line (no newline): point, the swept keys, sample, seed, controller,
 /// status, stop_reason, stop_time, wall_time, then the metrics (per joint j = 1 … n:
@@ -93,6 +115,9 @@ SweepDefinition parse_sweep_json(const std::string& text);
 /// theta_rel_error_final, theta_learn_time_10pct, theta_learn_time_5pct, pe_min_eig,
 /// safety_reason, safety_joint, safety_time). `joints` is n.
 std::string sweep_csv_header(const SweepDefinition& def, int joints);
+/// A new study's default folder: out/<scenario.name>-sweep/<YYYYmmdd-HHMMSS> (local time), with
+/// -2, -3, … appended while that exists (`cadapt sweep` and `python3 -m cadapt sweep` alike).
+std::filesystem::path default_sweep_folder(const SweepDefinition& def);
 /// The number of joints of the study's arm.
 int sweep_joints(const SweepDefinition& def);
 
@@ -116,8 +141,9 @@ struct SweepOptions {
   /// Once true, the points in progress are abandoned (not written: a resume runs them again)
   /// and no other starts. Null: never.
   const std::atomic<bool>* stop_request = nullptr;
-  /// Told (points finished, points in all) after each point, one call at a time.
-  std::function<void(std::size_t done, std::size_t total)> progress;
+  /// Told (points finished, points in all, points found finished by a resume) after each
+  /// point, one call at a time.
+  std::function<void(std::size_t done, std::size_t total, std::size_t already)> progress;
 };
 
 /// What run_sweep did.
@@ -126,7 +152,7 @@ struct SweepResult {
   std::size_t points = 0;       ///< In the study.
   std::size_t already = 0;      ///< Found finished in sweep.csv (resume).
   std::size_t ran = 0;          ///< Run now.
-  std::size_t stopped = 0;      ///< Rows whose status is not "completed".
+  std::size_t stopped = 0;      ///< Rows whose status cell is not "completed".
   std::size_t workers = 0;      ///< Threads used.
   bool interrupted = false;     ///< Stopped before every point was run.
   bool figures_ok = true;       ///< False if figures were asked for and not rendered.
@@ -138,13 +164,15 @@ struct SweepResult {
 /// Runs a study into `options.out`: sweep.json first, then a row of sweep.csv as each point
 /// finishes (appended, flushed), at the end sweep.csv sorted by point and the summary figures.
 /// A new study refuses a non-empty folder (OutputFolderError); `resume` reads sweep.json and
-/// sweep.csv there (a torn last line dropped) and runs only the points without a row. Throws
-/// OutputError if a row cannot be written.
+/// sweep.csv there (a torn last line dropped) and runs only the points without a row. The
+/// folder is locked (kSweepLockName) for the run: a second process on it is an
+/// OutputFolderError. Throws OutputError if a row cannot be written (no row is written after).
 SweepResult run_sweep(const SweepOptions& options);
 
 /// The rows of a sweep.csv `text` whose header is `header`, by point: `rows[i]` is point i's
 /// line or empty. A line cut short (no newline) is dropped; a row of a point outside the study,
-/// or a point twice, is a ConfigError (key "sweep.csv").
+/// a point twice, or a row whose cells are not the header's in number is a ConfigError (key
+/// "sweep.csv").
 std::vector<std::string> sweep_rows(const std::string& text, const std::string& header,
                                     std::size_t points);
 
