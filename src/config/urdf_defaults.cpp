@@ -44,8 +44,12 @@ constexpr double kRateCap = 0.4;
 constexpr double kModeCap = 0.7;
 // The safety damping's largest T_s eig(D^½ M(q)⁻¹ D^½) over the poses: half the validator's 1.
 constexpr double kDampingStep = 0.5;
-constexpr double kHomeLoad = 0.8;       // = kMargin: the trajectory needs at most 80 % of an effort
-constexpr double kFallMargin = 1.5;     // safety.velocity_max ≥ 1.5 × the start-up fall
+constexpr double kHomeLoad = 0.8;    // = kMargin: the trajectory needs at most 80 % of an effort
+constexpr double kFallMargin = 1.5;  // safety.velocity_max ≥ 1.5 × the start-up fall
+// The start-up run's work bound (periods × RK4 substeps; the default 1 kHz with 10 substeps is
+// 3000): beyond it the run is skipped and the bound-based thresholds stand, so that deriving the
+// defaults never takes long whatever the configuration asks (validation judges the settings).
+constexpr double kStartUpWorkMax = 1e6;
 constexpr double kCoulombShare = 0.03;  // friction truth: F_C = 3 % of the effort limit
 constexpr double kViscousShare = 0.01;  // F_v = 1 % of it per rad/s [s/rad]
 constexpr int kSamples = 2000;          // trajectory samples for the effort check and Γ1
@@ -345,9 +349,14 @@ constexpr double kStartUpSpan = 0.3;  // [s]
 // with a wrong size: validation names it later) or diverged.
 bool startup_run(const ChainArm& arm, const Config& config, const Config& d,
                  const SmoothMultisineParameters& traj, StartUp& start) {
+  const double Ts = config.simulation.sample_time;
+  const double span = std::min(kStartUpSpan, config.simulation.duration);
+  if (!(Ts >= limits::kSampleTimeMin) || !(span > 0.0) || config.simulation.substeps < 1 ||
+      !(span / Ts * config.simulation.substeps <= kStartUpWorkMax)) {
+    return false;
+  }
   try {
-    const StartUpPeaks peaks =
-        startup_peaks(arm, config, d, traj, std::min(kStartUpSpan, config.simulation.duration));
+    const StartUpPeaks peaks = startup_peaks(arm, config, d, traj, span);
     if (!peaks.finite) return false;
     start.run_speed = peaks.speed;
     start.run_error = peaks.error;

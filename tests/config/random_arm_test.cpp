@@ -159,6 +159,43 @@ TEST(RandomArm, TheSpeedThresholdCoversTheStartUpFall) {
   fs::remove(file);
 }
 
+// The start-up run of the derivation (urdf_startup.cpp) raises safety.velocity_max where the
+// closed loop's first 0.3 s is faster than the URDF allows (arm 286's joint 2, kicked by the
+// adaptation), to 1.5 times the run's peak speed; and a
+// configuration whose run would be too long (the most substeps, the shortest period) or whose
+// period is refused skips it at once instead of hanging the derivation.
+TEST(RandomArm, TheStartUpRunRaisesTheSpeedLimitAndIsSkippedWhenTooLong) {
+  const fs::path file = fs::temp_directory_path() / "cadapt_random_arm_startup_test.urdf";
+  const tools::RandomArm drawn = tools::random_arm(286);
+  {
+    std::ofstream f(file);
+    f << drawn.urdf;
+  }
+  const std::vector<std::string> urdf{"robot.model=urdf", "robot.urdf=" + file.string()};
+  auto with = [&](std::vector<std::string> extra) {
+    extra.insert(extra.begin(), urdf.begin(), urdf.end());
+    return parse_config("", extra);
+  };
+  const Config c = with({});
+  const ChainArm arm(std::make_shared<const ChainModel>(load_urdf_file(file.string())));
+  const Vec fall = fall_by_vertices(c.controller.gains.K_D, gravity(arm, c.plant.initial_q),
+                                    c.plant.friction.static_level);
+  const double limit2 = drawn.velocity[1];
+  EXPECT_LT(1.5 * fall[1], limit2);             // the bound alone keeps joint 2's limit …
+  EXPECT_GT(c.safety.velocity_max[1], limit2);  // … the run raises it
+  // The most substeps accepted, or the shortest period accepted (3·10⁶ RK4 steps, over an hour
+  // for a 7-joint arm at 10⁻⁶ s): no run, the bound-based threshold (the URDF's limit here).
+  for (const std::vector<std::string>& sets :
+       {std::vector<std::string>{"simulation.substeps=10000"},
+        std::vector<std::string>{"simulation.sample_time=1e-6", "simulation.pe_window=0.1"}}) {
+    SCOPED_TRACE(sets.front());
+    EXPECT_EQ(with(sets).safety.velocity_max[1], limit2);
+  }
+  // A period below the smallest accepted: named by validation, not a run of 3·10¹¹ periods.
+  EXPECT_THROW(with({"simulation.sample_time=1e-12"}), ConfigError);
+  fs::remove(file);
+}
+
 TEST(RandomArm, EveryModeOfTheDampingAlongTheTrajectoryIsWithinTheCap) {
   // eig(M(q)^-1 K_D) <= 0.7 / T_s at the 200 samples of the trajectory the defaults use, over
   // the first 20 s (docs/theory.md §10.9), and within 5 % of it between them; K_D is SPD.
