@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "cadapt/sim/mujoco_plant.hpp"
 #include "cli_runner.hpp"
 #include "test_support.hpp"
 
@@ -192,9 +193,13 @@ TEST_F(sweep_cli, BadInputIsRefusedBeforeAnythingRuns) {
       {{"--grid", "plant.payload.mass=0,1", "--seeds", "500001"}, "1000002 points"},
       {{"--grid", "plant.payload.mass=0,1", "--grid", "plant.payload.mass=2"}, "swept twice"},
       {{"--controllers", "composite_friction,nope"}, "controller.type"},
-      // load_config accepts it, building the run does not (a payload needs the analytic plant).
+      // load_config accepts it, building the run does not (a payload needs the analytic plant;
+      // a build without MuJoCo stops at the backend itself).
       {{"--grid", "plant.backend=analytic,mujoco", "--set", "plant.payload.mass=0.5"},
-       "point 1 (--set plant.backend=mujoco): plant.payload.mass"},
+       cadapt::mujoco_available()
+           ? "point 1 (--set plant.backend=mujoco): plant.payload.mass"
+           : "point 1 (--set plant.backend=mujoco): plant.backend: mujoco: this "
+             "build of cadapt has no MuJoCo"},
   };
   for (const auto& [args, message] : cases) {
     std::vector<std::string> a{"sweep", "--out", "never"};
