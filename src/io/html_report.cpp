@@ -129,6 +129,13 @@ int time_digits(const std::vector<double>& t) {
   return top < 1000.0 ? 7 : std::min(17, 4 + 1 + static_cast<int>(std::floor(std::log10(top))));
 }
 
+// A link that starts with two slashes (or backslashes, which browsers read as slashes) names
+// another host: "//host/x" is not a file beside the page.
+bool names_a_host(const std::string& href) {
+  const auto slash = [](char c) { return c == '/' || c == '\\'; };
+  return href.size() >= 2 && slash(href[0]) && slash(href[1]);
+}
+
 std::string chart_json(const ReportChart& c) {
   std::string s = fmt::format(
       "{{\"title\":{},\"ylabel\":{},\"xlabel\":{},\"logy\":{},\"linked\":{},\"points\":{},"
@@ -338,10 +345,7 @@ std::string render_html_report(const HtmlReport& r, const ReportLibraries& libs)
     for (const auto& [text, href] : r.links) {
       // Relative paths only: anything with a scheme (javascript:, http:) is shown as text.
       // A leading "//" (or a backslash, which browsers read as a slash) names another host.
-      const auto slash = [&](std::size_t i) {
-        return href.size() > i && (href[i] == '/' || href[i] == '\\');
-      };
-      const bool relative = href.find(':') == std::string::npos && !(slash(0) && slash(1));
+      const bool relative = href.find(':') == std::string::npos && !names_a_host(href);
       s += relative ? "<li><a href=\"" + html(href) + "\">" + html(text) + "</a></li>\n"
                     : "<li>" + html(text) + "</li>\n";
     }
